@@ -248,29 +248,36 @@ class ArrestingGearVectorEnv(VectorEnv):
                 f_drive = np.maximum(self._F_gain * P_mean, 0.0)  # a cable cannot push: slack below 0
             else:
                 f_drive = force_cmd
-            x, v, tension = self._mechanics(x, v, g, w, f_drive, self._h)
+            x, v, tension, slip = self._mechanics(x, v, g, w, f_drive, self._h)
             g = geometry.direction_cosine(x, L)
             w = -g * v
         self.x, self.v = x, v
         fric = f_drive - tension
         return dict(
             drive_force=f_drive, exit_tension=tension, arresting_force=2.0 * tension * g,
-            friction_force=fric, friction_power=fric * w, valve_current=current,
+            friction_force=fric, friction_power=fric * slip, valve_current=current,
             load_pressure=self.P if hydraulic else f_drive / self._F_gain,
         )
 
     def _mechanics(self, x, v, g, w, f_drive, h):
         """One step h of m dv/dt = H(v) - 2 g(x) T with capstan + Stribeck friction and true
         stiction; g = g(x), w = -g v the cable speed. The drive force [N] is held over the
-        step. Returns (x, v, exit tension)."""
+        step. Returns (x, v, exit tension [N], slip speed [m/s] the friction law used)."""
         V = self.values
         m = V["uuv.mass"]
         H = hydrodynamics.net_hydro_force(v, V["hydro.thrust"], V["hydro.drag_coeff"], V["hydro.rel_water_speed"], V["hydro.bias"], self._towing)
         # --- sliding: friction opposes the slip; exit tension by the capstan law
-        mu = friction.stribeck_mu(w, self._mu_s, V["friction.mu_c"], V["friction.v_s"], self._delta, V["friction.viscous"])
-        t_slide = f_drive * friction.capstan_ratio(w, mu, V["friction.wrap_angle"])
+        # Heun (trapezoidal) in v with the slip direction of the step's start; the drive force
+        # is the exact hydraulic mean over the step
         two_g = 2.0 * g
-        v_slide = v + (H - two_g * t_slide) * (h / m)
+        t_slide = self._exit_tension(w, f_drive)
+        a0 = (H - two_g * t_slide) / m
+        v_pred = v + a0 * h
+        g1 = geometry.direction_cosine(x + v * h, V["geometry.half_span"])
+        H1 = hydrodynamics.net_hydro_force(v_pred, V["hydro.thrust"], V["hydro.drag_coeff"], V["hydro.rel_water_speed"], V["hydro.bias"], self._towing)
+        t1 = self._exit_tension(np.copysign(g1 * v_pred, w), f_drive)  # slip speed at the predictor, direction held
+        v_slide = v + 0.5 * h * (a0 + (H1 - 2.0 * g1 * t1) / m)
+        t_slide = 0.5 * (t_slide + t1)
         # --- at rest (now, or reached within the step): stick if the holding tension is in the band
         lo, hi = f_drive / self._k_s, f_drive * self._k_s
         f_lo, f_hi = self._H0 - two_g * lo, self._H0 - two_g * hi
@@ -279,8 +286,11 @@ class ArrestingGearVectorEnv(VectorEnv):
         t_break = np.where(reel_in, lo, hi)
         a_break = np.where(reel_in, f_lo, f_hi) / m
         rest = v * v_slide <= 0.0  # at rest, or came to rest inside the step
+        # slip speed the friction law was applied at (sign of the step's start: a dock crossing
+        # inside the step, where g changes sign, flips it only from the next step on)
+        slip = np.copysign(0.5 * (np.abs(w) + np.abs(g1 * v_slide)), w)
         if not rest.any():  # the common case: everything slides through the whole step
-            return x + 0.5 * (v + v_slide) * h, v_slide, t_slide
+            return x + 0.5 * (v + v_slide) * h, v_slide, t_slide, slip
         stopping = rest & (v != 0.0)
         tau = np.where(stopping, v / np.where(stopping, v - v_slide, 1.0), 0.0)  # fraction of h to rest
         rem = (1.0 - tau) * h
@@ -290,7 +300,13 @@ class ArrestingGearVectorEnv(VectorEnv):
         x_new = np.where(rest, x_rest, x + 0.5 * (v + v_slide) * h)
         t_hold = np.clip(self._H0 / np.where(g == 0.0, np.inf, two_g), lo, hi)
         tension = np.where(rest, np.where(stick, t_hold, t_break), t_slide)
-        return x_new, v_new, tension
+        return x_new, v_new, tension, np.where(rest, -g * v_rest, slip)
+
+    def _exit_tension(self, w, f_drive):
+        """Exit tension [N] of a slipping cable at slip speed w [m/s] (capstan + Stribeck)."""
+        V = self.values
+        mu = friction.stribeck_mu(w, self._mu_s, V["friction.mu_c"], V["friction.v_s"], self._delta, V["friction.viscous"])
+        return f_drive * friction.capstan_ratio(w, mu, V["friction.wrap_angle"])
 
     # ------------------------------------------------------------------ misc
     def close_extras(self, **kwargs: Any) -> None:

@@ -1,0 +1,36 @@
+import numpy as np
+import pytest
+
+from envs import ArrestingGearVectorEnv, load_preset
+
+
+@pytest.fixture
+def towing():
+    return load_preset("towing")
+
+
+def run_forces(params, forces, x0=None, v0=None, n=1):
+    """Step a DISABLED-autoreset env through a sequence of command forces [N] (shape (T,) or
+    (T, n)); returns {info key: array (T, n)}."""
+    env = ArrestingGearVectorEnv(n, params, autoreset_mode="disabled")
+    state = {}
+    if x0 is not None:
+        state["x"] = x0
+    if v0 is not None:
+        state["v"] = v0
+    env.reset(seed=0, options={"state": state} if state else None)
+    out = {}
+    fmax = params.drive.force_max
+    for f in np.asarray(forces, dtype=float):
+        a = np.broadcast_to(2.0 * f / fmax - 1.0, (n,)).reshape(n, 1)
+        _, r, term, trunc, info = env.step(a)
+        info = dict(info, reward=r, terminated=term, truncated=trunc)
+        for k, val in info.items():
+            if isinstance(val, np.ndarray) and val.shape == (n,):
+                out.setdefault(k, []).append(val.copy())
+    return {k: np.array(v) for k, v in out.items()}
+
+
+@pytest.fixture
+def run():
+    return run_forces

@@ -1,0 +1,177 @@
+"""The simulator against analytic limits of its own model (paper sections 3.1-3.2)."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.linalg import expm
+
+from envs import friction, hydraulics, load_preset
+from envs.geometry import direction_cosine
+
+PHI = 2.0  # wrap angle of the presets [rad]
+
+
+# ------------------------------------------------------------------ friction laws
+def test_stribeck_curve_at_given_speeds():
+    mu_s, mu_c, v_s = 0.37, 0.30, 0.1
+    mu = lambda w, delta=1.0, visc=0.0: float(friction.stribeck_mu(w, mu_s, mu_c, v_s, delta, visc))
+    assert mu(0.0) == pytest.approx(0.37, abs=1e-15)
+    assert mu(0.1) == pytest.approx(0.30 + 0.07 / math.e, rel=1e-13)
+    assert mu(-0.1) == mu(0.1)  # a magnitude law
+    assert mu(0.05) == pytest.approx(0.30 + 0.07 * math.exp(-0.5), rel=1e-13)
+    assert mu(2.0) == pytest.approx(0.30, abs=1e-9)
+    assert mu(0.2, delta=2.0) == pytest.approx(0.30 + 0.07 * math.exp(-4.0), rel=1e-13)
+    assert mu(0.2, visc=0.5) == pytest.approx(0.30 + 0.07 * math.exp(-2.0) + 0.1, rel=1e-13)
+    w = np.linspace(0.0, 1.0, 101)
+    assert np.all(np.diff(friction.stribeck_mu(w, mu_s, mu_c, v_s, 1.0)) < 0)  # monotone fall
+
+
+def test_capstan_ratio_formula_both_ways():
+    assert float(friction.capstan_ratio(0.02, 0.3, PHI)) == pytest.approx(math.exp(-0.6))
+    assert float(friction.capstan_ratio(-0.02, 0.3, PHI)) == pytest.approx(math.exp(0.6))
+    lo, hi = friction.stiction_band(1000.0, 0.37, PHI)
+    assert lo == pytest.approx(1000 * math.exp(-0.74)) and hi == pytest.approx(1000 * math.exp(0.74))
+
+
+@pytest.mark.parametrize("v0,sign", [(-0.03, -1.0), (0.03, +1.0)])
+def test_capstan_ratio_in_the_simulator(run, v0, sign):
+    """Reeling in (v < 0 at x > 0) the exit tension is F_d e^{-mu phi}, paying out F_d e^{+mu phi}."""
+    # a vehicle so heavy that v stays v0 over the step: the slip speed is known exactly
+    p = load_preset("towing", **{"drive.model": "ideal", "uuv.mass": 1e15})
+    out = run(p, [700.0], x0=2.0, v0=v0)
+    w = -direction_cosine(2.0, 1.0) * v0
+    mu = 0.30 + 0.07 * math.exp(-abs(w) / 0.1)
+    ratio = out["exit_tension"][0, 0] / out["drive_force"][0, 0]
+    # (the slip speed still drifts by g'(x) v dt within the step: 1e-5 relative)
+    assert ratio == pytest.approx(math.exp(sign * mu * PHI), rel=1e-5)
+
+
+# ------------------------------------------------------------------ hydraulics
+def test_zoh_is_the_exact_matrix_exponential():
+    tau, Kq, Kce, Vt, be, Dm, r = 0.01, 5e-5, 3e-12, 1e-4, 1.4e9, 5e-5, 0.5
+    h, i, w, xv0, P0 = 0.1, 0.7, 0.03, 0.2, 3e6
+    z = hydraulics.HydraulicZOH.build(h, tau, Kq, Kce, Vt, be, Dm, r)
+    a = 4 * be / Vt
+    # augmented system [x_v, P, int P, 1]: exact by expm
+    A = np.array([[-1 / tau, 0, 0, i / tau], [a * Kq, -a * Kce, 0, -a * Dm * w / r], [0, 1, 0, 0], [0, 0, 0, 0]])
+    s = expm(A * h) @ np.array([xv0, P0, 0.0, 1.0])
+    xv, P, Pm = z.step(np.array([xv0]), np.array([P0]), i, w, 1e12)
+    assert xv[0] == pytest.approx(s[0], rel=1e-12)
+    assert P[0] == pytest.approx(s[1], rel=1e-10)
+    assert Pm[0] == pytest.approx(s[2] / h, rel=1e-10)
+
+
+def test_steady_pressure_for_a_current():
+    """Held current and cable speed: P_L -> (K_q i - D_m w / r_d) / K_ce."""
+    z = hydraulics.HydraulicZOH.build(0.1, 0.01, 5e-5, 3e-12, 1e-4, 1.4e9, 5e-5, 0.5)
+    xv, P = np.zeros(1), np.zeros(1)
+    for _ in range(20):
+        xv, P, _ = z.step(xv, P, 0.5, 0.02, 1e12)
+    expected = (5e-5 * 0.5 - 5e-5 * 0.02 / 0.5) / 3e-12
+    assert P[0] == pytest.approx(expected, rel=1e-9)
+    assert float(hydraulics.steady_pressure(0.5, 0.0, 5e-5, 3e-12, 5e-5, 0.5)) == pytest.approx(8.333e6, rel=1e-3)
+    # Table 3's literal K_q = 0.05 m^3/(s A) would hold 8333 MPa at 0.5 A (the documented deviation)
+    assert float(hydraulics.steady_pressure(0.5, 0.0, 0.05, 3e-12, 5e-5, 0.5)) == pytest.approx(8.333e9, rel=1e-3)
+
+
+def test_inner_loop_delivers_the_commanded_force_at_rest(run):
+    """Stuck UUV (literal preset, 1200 N holds it): drive force -> command, P -> F r_d / (eta D_m)."""
+    p = load_preset("literal")
+    out = run(p, np.full(30, 1200.0))
+    assert np.all(out["v"] == 0.0)
+    P_ref = 1200.0 * 0.5 / (0.92 * 5e-5)
+    assert out["load_pressure"][-1, 0] == pytest.approx(P_ref, rel=1e-9)
+    assert out["drive_force"][-1, 0] == pytest.approx(1200.0, rel=1e-9)
+    assert out["valve_current"][-1, 0] == pytest.approx(3e-12 * P_ref / 5e-5, rel=1e-12)
+
+
+def test_relief_valve_caps_pressure(run):
+    p = load_preset("literal", **{"drive.force_max": 5000.0})
+    out = run(p, np.full(20, 5000.0))
+    assert np.all(out["load_pressure"] <= 21e6 + 1e-6)
+
+
+# ------------------------------------------------------------------ free drift
+def _tanh_drift(t, x0, u0, u_inf, m, c, u_w):
+    """Exact x(t) of m du/dt = c (u_inf^2 - u^2), u = u_w + v, from u(0) = u0."""
+    k = c * u_inf / m
+    p0 = math.atanh(u0 / u_inf)
+    return x0 + (m / c) * (np.log(np.cosh(k * t + p0)) - math.log(math.cosh(p0))) - u_w * t
+
+
+@pytest.mark.parametrize("model,tol", [("ideal", 2e-4), ("hydraulic", 2e-3)])
+def test_free_drift_towing_matches_ode(run, model, tol):
+    p = load_preset("towing", **{"drive.model": model})
+    out = run(p, np.zeros(1000))
+    c, u_w, m = p.drag_coeff, 0.25, 450000.0
+    t = 0.1 * np.arange(1, 1001)
+    x = _tanh_drift(t, 2.5, u_w, math.sqrt((1450.0 + 100.0) / c), m, c, u_w)
+    assert np.max(np.abs(out["x"][:, 0] - x)) < tol
+    assert out["x"][-1, 0] > 2.5  # drifts away from the dock
+
+
+def test_free_drift_literal_matches_ode(run):
+    p = load_preset("literal", **{"drive.model": "ideal"})
+    out = run(p, np.zeros(300))
+    c, m = p.drag_coeff, 450000.0
+    t = 0.1 * np.arange(1, 301)
+    x = _tanh_drift(t, 2.5, 0.0, math.sqrt(1450.0 / c), m, c, 0.0)
+    assert np.max(np.abs(out["x"][:, 0] - x)) < 1e-3
+
+
+# ------------------------------------------------------------------ equilibria and stiction
+def test_equilibrium_under_constant_tension_without_friction(run):
+    """mu = 0: the UUV settles where 2 F g(x) = b, x* = L b / sqrt(4 F^2 - b^2)."""
+    F, b, L = 300.0, 100.0, 1.0
+    p = load_preset("towing", **{"drive.model": "ideal", "friction.mu_s": 0.0, "friction.mu_c": 0.0,
+                                  "episode.max_steps": 40000})
+    out = run(p, np.full(30000, F))
+    x_star = L * b / math.sqrt(4 * F * F - b * b)
+    assert out["x"][-1, 0] == pytest.approx(x_star, abs=1e-4)
+    assert abs(out["v"][-1, 0]) < 1e-6
+
+
+def test_constant_tension_rests_inside_the_stiction_band(run):
+    """With friction the UUV comes to rest (v exactly 0) somewhere the band holds it:
+    2 F e^{-mu_s phi} g(x) <= b <= 2 F e^{+mu_s phi} g(x)."""
+    F, b, L = 600.0, 100.0, 1.0
+    p = load_preset("towing", **{"drive.model": "ideal", "episode.max_steps": 5000})
+    out = run(p, np.full(3000, F))
+    assert np.all(out["v"][-100:, 0] == 0.0)
+    x = out["x"][-1, 0]
+    k = math.exp(0.37 * PHI)
+    g = direction_cosine(x, L)
+    assert 2 * F / k * g <= b + 1e-9 <= 2 * F * k * g + 2e-9
+
+
+@pytest.mark.parametrize("F,expect", [(500.0, "hold"), (1000.0, "hold"), (1600.0, "hold"), (300.0, "out"), (1700.0, "in")])
+def test_stiction_holds_inside_band_and_slips_outside(run, F, expect):
+    """Literal preset at x = 2.5 m needs T = 1450 / (2 g) = 781 N at the hook; a stuck cable
+    holds it for any drive force in [781 e^{-mu_s phi}, 781 e^{+mu_s phi}] = [372, 1638] N."""
+    p = load_preset("literal", **{"drive.model": "ideal"})
+    out = run(p, np.full(50, F))
+    v = out["v"][:, 0]
+    if expect == "hold":
+        assert np.all(v == 0.0) and np.all(out["x"][:, 0] == 2.5)
+        T_req = 1450.0 / (2 * direction_cosine(2.5, 1.0))
+        assert out["exit_tension"][-1, 0] == pytest.approx(T_req, rel=1e-12)
+    elif expect == "out":
+        assert np.all(v > 0.0)
+    else:
+        assert np.all(v < 0.0)
+
+
+def test_dissipation_is_non_negative(run):
+    rng = np.random.default_rng(3)
+    for preset in ("towing", "literal"):
+        forces = np.repeat(rng.uniform(0, 1800, (50, 8)), 20, axis=0)
+        out = run(load_preset(preset), forces, n=8)
+        assert np.all(out["friction_power"] >= -1e-9)
+        assert np.all(out["exit_tension"] >= 0.0)
+
+
+def test_literal_reading_cannot_dock_with_paper_sized_forces(run):
+    """Under the literal reading the paper's force profile (peak 800 N) never moves the UUV in."""
+    out = run(load_preset("literal"), np.concatenate([np.full(300, 800.0), np.full(700, 200.0)]))
+    assert out["x"][:, 0].min() >= 2.5
