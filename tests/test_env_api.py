@@ -1,0 +1,158 @@
+"""Gymnasium API, batching, seeding and robustness of the environment."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import envs
+from envs import INFO_KEYS, ArrestingGearEnv, ArrestingGearVectorEnv, load_preset
+
+PERTURB_ALL = {name: 0.1 for name in envs.params.PERTURBABLE if name not in ("hydro.drag_coeff",)}
+
+
+def test_check_env_passes():
+    env = gym.make(envs.ENV_ID)
+    check_env(env.unwrapped, skip_render_check=True)
+    check_env(ArrestingGearEnv("literal"), skip_render_check=True)
+
+
+def test_make_vec_returns_the_batched_env():
+    venv = gym.make_vec(envs.ENV_ID, num_envs=7, vectorization_mode="vector_entry_point")
+    assert isinstance(venv.unwrapped, ArrestingGearVectorEnv)
+    assert venv.num_envs == 7
+    assert venv.single_observation_space.shape == (2,) and venv.single_action_space.shape == (1,)
+    obs, _ = venv.reset(seed=1)
+    assert obs.shape == (7, 2) and obs.dtype == np.float32
+    obs, r, te, tr, info = venv.step(np.zeros((7, 1), dtype=np.float32))
+    assert r.shape == (7,) and te.dtype == bool and set(INFO_KEYS) <= set(info)
+
+
+def test_observation_is_normalised():
+    env = ArrestingGearVectorEnv(1)
+    obs, _ = env.reset(seed=0, options={"state": {"x": 1.25, "v": -0.025}})
+    np.testing.assert_allclose(obs, [[0.5, -0.5]])
+
+
+def test_action_maps_to_force_and_is_clipped():
+    env = ArrestingGearVectorEnv(4, "towing")
+    env.reset(seed=0)
+    _, _, _, _, info = env.step(np.array([[-1.0], [0.0], [1.0], [3.0]]))
+    np.testing.assert_allclose(info["force_cmd"], [0.0, 900.0, 1800.0, 1800.0])
+
+
+def test_non_finite_action_raises():
+    env = ArrestingGearVectorEnv(3)
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"non-finite action in environments \[1\]"):
+        env.step(np.array([[0.0], [np.nan], [0.0]]))
+
+
+def _rollout(env, actions):
+    obs, _ = env.reset(seed=123)
+    traj = [obs]
+    for a in actions:
+        obs, r, te, tr, info = env.step(a)
+        traj.append(np.column_stack([obs, r, te, tr, info["x"], info["load_pressure"]]))
+    return traj
+
+
+def test_n_envs_together_equal_each_alone():
+    p = load_preset("towing", **{"scenario.perturb": PERTURB_ALL, "scenario.x0_range": 0.2, "scenario.v0_range": 0.02})
+    N, T = 5, 400
+    acts = np.random.default_rng(0).uniform(-1, 1, (T, N, 1))
+    together = _rollout(ArrestingGearVectorEnv(N, p), acts)
+    for i in range(N):
+        alone = _rollout(ArrestingGearVectorEnv(1, p, env_index_offset=i), acts[:, i : i + 1])
+        for a, b in zip(together, alone):
+            np.testing.assert_array_equal(a[i : i + 1], b)
+
+
+def test_same_seed_same_trajectory_different_seed_differs():
+    p = load_preset("towing", **{"scenario.perturb": {"friction.mu_s": 0.1}, "scenario.x0_range": 0.2})
+    acts = np.random.default_rng(0).uniform(-1, 1, (300, 4, 1))
+    a = _rollout(ArrestingGearVectorEnv(4, p), acts)
+    b = _rollout(ArrestingGearVectorEnv(4, p), acts)
+    for u, w in zip(a, b):
+        np.testing.assert_array_equal(u, w)
+    env = ArrestingGearVectorEnv(4, p)
+    obs_other, _ = env.reset(seed=124)
+    assert not np.array_equal(obs_other, a[0])
+
+
+def test_scenario_draws_are_within_ranges():
+    p = load_preset("towing", **{"scenario.perturb": {"friction.mu_c": 0.1, "uuv.mass": 0.05}, "scenario.x0_range": 0.2, "scenario.v0_range": 0.02})
+    env = ArrestingGearVectorEnv(2000, p)
+    env.reset(seed=0)
+    assert np.all(np.abs(env.x - 2.5) <= 0.2) and np.all(np.abs(env.v) <= 0.02)
+    mu_c = env.values["friction.mu_c"] / 0.30
+    assert 0.9 <= mu_c.min() < 0.91 and 1.09 < mu_c.max() <= 1.1
+    assert np.all(env.values["friction.mu_s"] == 0.37)  # untouched
+
+
+def test_thrust_tied_to_drag_keeps_the_bias():
+    p = load_preset("towing", **{"scenario.perturb": {"hydro.drag_coeff": 0.1}, "scenario.thrust": "tied"})
+    env = ArrestingGearVectorEnv(50, p)
+    env.reset(seed=0)
+    np.testing.assert_allclose(env._H0, 100.0, atol=1e-9)  # thrust follows drag: H(0) = b
+    p = p.replace(**{"scenario.thrust": "independent"})
+    env = ArrestingGearVectorEnv(50, p)
+    env.reset(seed=0)
+    assert np.ptp(env._H0) > 100.0  # 10% of c u_w^2 = 145 N either way
+
+
+@pytest.mark.parametrize("preset", ["towing", "literal"])
+def test_no_nan_over_full_episodes_random_and_extreme(preset):
+    p = load_preset(preset, **{"scenario.perturb": PERTURB_ALL, "scenario.x0_range": 0.2, "scenario.v0_range": 0.02})
+    N, T = 64, 1000
+    env = ArrestingGearVectorEnv(N, p)
+    env.reset(seed=7)
+    rng = np.random.default_rng(7)
+    for t in range(T):
+        a = np.where(np.arange(N)[:, None] < N // 2, rng.uniform(-1, 1, (N, 1)), np.where((t // 7) % 2, 1.0, -1.0))
+        obs, r, te, tr, info = env.step(a)
+        for val in (obs, r, info["load_pressure"], info["exit_tension"]):
+            assert np.all(np.isfinite(val))
+
+
+def test_same_step_autoreset():
+    p = load_preset("towing", **{"episode.max_steps": 5})
+    env = ArrestingGearVectorEnv(3, p)
+    env.reset(seed=0)
+    for t in range(5):
+        obs, r, te, tr, info = env.step(np.zeros((3, 1)))
+    assert tr.all() and info["_final_obs"].all()
+    assert info["final_obs"].shape == (3, 2)
+    np.testing.assert_array_equal(obs, np.tile([[1.0, 0.0]], (3, 1)))  # already reset
+    assert np.all(env.steps == 0)
+
+
+def test_disabled_autoreset_and_masked_reset():
+    p = load_preset("towing", **{"episode.max_steps": 5})
+    env = ArrestingGearVectorEnv(3, p, autoreset_mode="disabled")
+    env.reset(seed=0)
+    for _ in range(5):
+        obs, r, te, tr, info = env.step(np.ones((3, 1)))
+    assert tr.all() and "final_obs" not in info and np.all(env.steps == 5)
+    env.reset(options={"reset_mask": np.array([True, False, False])})
+    assert env.steps.tolist() == [0, 5, 5]
+
+
+def test_success_terminates():
+    env = ArrestingGearVectorEnv(1, "towing", autoreset_mode="disabled")
+    env.reset(seed=0, options={"state": {"x": 0.12, "v": -0.004}})
+    for _ in range(100):
+        obs, r, te, tr, info = env.step(np.array([[-0.2]]))
+        if te[0]:
+            break
+    assert te[0] and info["success"][0] and info["r_final"][0] == 150.0
+
+
+def test_leaving_the_safe_range_terminates():
+    env = ArrestingGearVectorEnv(1, "literal", autoreset_mode="disabled")
+    env.reset(seed=0)
+    for t in range(1000):
+        _, _, te, tr, info = env.step(np.array([[-1.0]]))  # zero force: the thrust pushes it out
+        if te[0]:
+            break
+    assert te[0] and not info["success"][0] and info["x"][0] > 8.0

@@ -1,0 +1,67 @@
+"""The hybrid reward of paper 4.2 against hand-computed values."""
+
+import math
+
+import numpy as np
+import pytest
+
+from envs import load_preset
+from envs import reward as R
+
+
+@pytest.fixture
+def rp():
+    return load_preset("towing").reward
+
+
+def test_velocity_envelope(rp):
+    assert float(R.velocity_limit(2.5, rp)) == 0.05  # sqrt(0.05) = 0.22 clipped to v_max
+    assert float(R.velocity_limit(0.05, rp)) == pytest.approx(math.sqrt(2 * 0.01 * 0.05))
+    assert float(R.velocity_limit(0.0, rp)) == 0.006  # v_min floor
+    assert float(R.velocity_limit(-0.05, rp)) == float(R.velocity_limit(0.05, rp))
+
+
+def test_potential(rp):
+    assert float(R.potential(0.0, rp)) == 200.0
+    assert float(R.potential(1.25, rp)) == 100.0
+    assert float(R.potential(-1.25, rp)) == 100.0
+    assert float(R.potential(3.0, rp)) == 0.0
+
+
+def test_terms_hand_computed(rp):
+    # a step from x = 1.0 to x = 0.9 at v = -0.06 (0.01 above the 0.05 envelope)
+    phi_prev = 200 * (1 - 1.0 / 2.5)
+    base, pbrs, final, total, phi = R.reward_terms(np.array(phi_prev), np.array(0.9), np.array(-0.06),
+                                                   np.array(False), np.array(False), rp)
+    assert float(base) == pytest.approx(-5.0 * 0.9 - 100.0 * 0.01)
+    assert float(pbrs) == pytest.approx(0.98 * 200 * (1 - 0.9 / 2.5) - 120.0)
+    assert float(final) == 0.0
+    assert float(total) == pytest.approx(float(base + pbrs))
+    # success: |x| < 0.1 and |v| < 0.01 adds k4 = 150
+    _, _, final, _, _ = R.reward_terms(np.array(195.0), np.array(0.05), np.array(-0.005), np.array(True), np.array(True), rp)
+    assert float(final) == 150.0
+
+
+def test_switches_remove_exactly_their_term():
+    base_p = load_preset("towing").reward
+    args = (np.array([120.0, 50.0]), np.array([0.9, 0.05]), np.array([-0.06, -0.005]), np.array([False, True]), np.array([False, True]))
+    full = R.reward_terms(*args, base_p)
+    for flag, k in (("use_base", 0), ("use_pbrs", 1), ("use_terminal", 2)):
+        p = load_preset("towing", **{f"reward.{flag}": False}).reward
+        off = R.reward_terms(*args, p)
+        assert np.all(off[k] == 0.0)
+        np.testing.assert_allclose(off[3], full[3] - full[k], rtol=0, atol=1e-12)
+
+
+def test_pbrs_terminal_zero_option():
+    p = load_preset("towing", **{"reward.pbrs_terminal": "zero"}).reward
+    _, pbrs, _, _, _ = R.reward_terms(np.array(190.0), np.array(0.05), np.array(0.0), np.array(True), np.array(True), p)
+    assert float(pbrs) == -190.0
+
+
+def test_env_reward_is_the_sum_of_its_terms(run):
+    out = run(load_preset("towing"), np.full(200, 900.0))
+    np.testing.assert_allclose(out["reward"], out["r_base"] + out["r_pbrs"] + out["r_final"], atol=1e-12)
+    # PBRS telescopes: sum_t gamma Phi(x_t) - Phi(x_{t-1}) over the episode so far
+    phi = R.potential(np.concatenate([[2.5], out["x"][:, 0]]), load_preset("towing").reward)
+    np.testing.assert_allclose(out["r_pbrs"][:, 0], 0.98 * phi[1:] - phi[:-1], atol=1e-12)
