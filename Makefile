@@ -1,0 +1,43 @@
+# wsr-ppo: `make help` lists the targets.
+SHELL := /bin/bash
+PYTHON ?= python3
+VENV ?= .venv
+PY := $(VENV)/bin/python
+# torch is installed first, pinned, so that pip never resolves a loose `torch` itself (on Linux
+# that pulls a multi-GB CUDA build). On this machine torch==2.13.0 is a local CPU wheel. Elsewhere
+# keep the pin and add PyTorch's CPU wheel index, e.g.
+#   make test TORCH_PIP_ARGS="--index-url <PyTorch CPU wheel index>"
+# or choose another release with TORCH_SPEC="torch==2.x.y".
+TORCH_SPEC ?= torch==2.13.0
+TORCH_PIP_ARGS ?=
+STAMP := $(VENV)/.installed
+
+.DEFAULT_GOAL := help
+.PHONY: help install run test bench model-figures clean
+
+help: ## list the targets
+	@grep -E '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | awk 'BEGIN {FS = ":.*## "}; {printf "  make %-14s %s\n", $$1, $$2}'
+
+$(STAMP): pyproject.toml
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -c "import torch" 2>/dev/null || $(PY) -m pip install -q "$(TORCH_SPEC)" $(TORCH_PIP_ARGS)
+	$(PY) -m pip install -q -e ".[dev]"
+	touch $(STAMP)
+
+install: $(STAMP) ## create .venv and install the project with its dev extra
+
+run: $(STAMP) ## the main job on the small built-in default (writes outputs/..., prints where)
+	$(PY) experiments/simulate.py
+
+test: $(STAMP) ## create .venv if missing, install, run the test suite
+	$(PY) -m pytest
+
+bench: $(STAMP) ## simulator throughput (env-steps/s) at N = 1, 30, 1024, 4096
+	$(PY) experiments/bench.py
+
+model-figures: $(STAMP) ## regenerate the open-loop figures of docs/model.md
+	$(PY) experiments/model_figures.py
+
+clean: ## remove generated outputs (keeps .venv)
+	rm -rf outputs multirun runs .pytest_cache

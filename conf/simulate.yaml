@@ -1,0 +1,13 @@
+# experiments/simulate.py: open-loop responses of the simulator (no learning).
+defaults:
+  - env: towing
+  - _self_
+
+forces: [800.0, 1200.0]   # N, constant command forces (cf. the constant-tension baseline)
+low_force: 100.0          # N, a low force like the failed ablations' (Figs 17-19: 27-102 N)
+
+hydra:
+  run:
+    dir: outputs/simulate/${now:%Y-%m-%d_%H-%M-%S}
+  job:
+    chdir: false
