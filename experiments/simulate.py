@@ -13,6 +13,7 @@ directory (outputs/simulate/<time>/).
 
 from __future__ import annotations
 
+import csv
 from pathlib import Path
 
 import hydra
@@ -102,10 +103,10 @@ def run(params: EnvParams, forces: list[float], low_force: float, outdir: Path, 
                          final_x_m=float(out["x"][-1, i]), peak_speed_mps=float(np.abs(out["v"][:, i]).max()),
                          peak_force_N=float(out["force_cmd"][:, i].max())))
     outdir.mkdir(parents=True, exist_ok=True)
-    with open(outdir / f"{stem}_summary.csv", "w") as f:
-        f.write(",".join(rows[0]) + "\n")
-        for r in rows:
-            f.write(",".join(str(v) for v in r.values()) + "\n")
+    with open(outdir / f"{stem}_summary.csv", "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
     cols = ["t_s"] + [f"{k}[{j}]" for j in range(len(curves)) for k in ("x", "v", "force_cmd", "exit_tension")]
     T = max(out["x"].shape[0] for _, out, _ in curves)
     data = [np.arange(1, T + 1) * dt]

@@ -1,5 +1,6 @@
 """The experiment entry points run and write what they promise."""
 
+import csv
 import subprocess
 import sys
 from pathlib import Path
@@ -34,8 +35,9 @@ def test_simulate_main_job_writes_plot_and_csv(tmp_path):
     assert r.returncode == 0, r.stderr
     for name in ("trajectories.png", "trajectories.csv", "trajectories_summary.csv"):
         assert (tmp_path / name).stat().st_size > 0
-    summary = (tmp_path / "trajectories_summary.csv").read_text().splitlines()
-    assert summary[0].startswith("controller,success,recovery_time_s")
-    # the bang-hold-coast search docks the towing preset (measured: 81.4 s)
-    bhc = [line for line in summary if line.startswith("bang-hold-coast")][0].split(",")
-    assert bhc[1] == "True" and 60.0 < float(bhc[2]) < 100.0
+    rows = list(csv.DictReader(open(tmp_path / "trajectories_summary.csv")))
+    # the bang-hold-coast search docks the towing preset (measured: 81.4 s); constant 100 N does not
+    bhc = [r for r in rows if r["controller"].startswith("bang-hold-coast")][0]
+    assert bhc["success"] == "True" and 60.0 < float(bhc["recovery_time_s"]) < 100.0
+    low = [r for r in rows if r["controller"] == "constant 100 N"][0]
+    assert low["success"] == "False"
