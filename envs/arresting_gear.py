@@ -278,29 +278,32 @@ class ArrestingGearVectorEnv(VectorEnv):
         t1 = self._exit_tension(np.copysign(g1 * v_pred, w), f_drive)  # slip speed at the predictor, direction held
         v_slide = v + 0.5 * h * (a0 + (H1 - 2.0 * g1 * t1) / m)
         t_slide = 0.5 * (t_slide + t1)
-        # --- at rest (now, or reached within the step): stick if the holding tension is in the band
-        lo, hi = f_drive / self._k_s, f_drive * self._k_s
-        f_lo, f_hi = self._H0 - two_g * lo, self._H0 - two_g * hi
-        stick = f_lo * f_hi <= 0.0
-        reel_in = g * f_lo < 0.0  # breaking away toward the dock (sign(f_lo) = direction of motion)
-        t_break = np.where(reel_in, lo, hi)
-        a_break = np.where(reel_in, f_lo, f_hi) / m
-        rest = v * v_slide <= 0.0  # at rest, or came to rest inside the step
+        x_new = x + 0.5 * (v + v_slide) * h
         # slip speed the friction law was applied at (sign of the step's start: a dock crossing
         # inside the step, where g changes sign, flips it only from the next step on)
         slip = np.copysign(0.5 * (np.abs(w) + np.abs(g1 * v_slide)), w)
-        if not rest.any():  # the common case: everything slides through the whole step
-            return x + 0.5 * (v + v_slide) * h, v_slide, t_slide, slip
-        stopping = rest & (v != 0.0)
-        tau = np.where(stopping, v / np.where(stopping, v - v_slide, 1.0), 0.0)  # fraction of h to rest
+        rest = np.flatnonzero(v * v_slide <= 0.0)  # at rest, or came to rest inside the step
+        if rest.size == 0:  # the common case: everything slides through the whole step
+            return x_new, v_slide, t_slide, slip
+        # --- at rest (computed on those environments only): stick if the holding tension
+        # T_req = H(0) / 2g lies in the band [F_d e^{-mu_s phi}, F_d e^{+mu_s phi}]
+        vr, vs, gr, fd, k_s, H0 = v[rest], v_slide[rest], g[rest], f_drive[rest], self._k_s[rest], self._H0[rest]
+        lo, hi = fd / k_s, fd * k_s
+        f_lo, f_hi = H0 - 2.0 * gr * lo, H0 - 2.0 * gr * hi
+        stick = f_lo * f_hi <= 0.0
+        reel_in = gr * f_lo < 0.0  # breaking away toward the dock (sign(f_lo) = direction of motion)
+        moving = vr != 0.0
+        tau = np.where(moving, vr / np.where(moving, vr - vs, 1.0), 0.0)  # fraction of h to rest
         rem = (1.0 - tau) * h
-        v_rest = np.where(stick, 0.0, a_break * rem)
-        x_rest = x + 0.5 * (v * tau * h + v_rest * rem)
-        v_new = np.where(rest, v_rest, v_slide)
-        x_new = np.where(rest, x_rest, x + 0.5 * (v + v_slide) * h)
-        t_hold = np.clip(self._H0 / np.where(g == 0.0, np.inf, two_g), lo, hi)
-        tension = np.where(rest, np.where(stick, t_hold, t_break), t_slide)
-        return x_new, v_new, tension, np.where(rest, -g * v_rest, slip)
+        v_rest = np.where(stick, 0.0, np.where(reel_in, f_lo, f_hi) * (rem / m[rest]))
+        t_hold = np.clip(H0 / np.where(gr == 0.0, np.inf, 2.0 * gr), lo, hi)
+        x_new[rest] = x[rest] + 0.5 * (vr * tau * h + v_rest * rem)
+        v_new = v_slide.copy()
+        v_new[rest] = v_rest
+        tension = t_slide.copy()
+        tension[rest] = np.where(stick, t_hold, np.where(reel_in, lo, hi))
+        slip[rest] = -gr * v_rest
+        return x_new, v_new, tension, slip
 
     def _exit_tension(self, w, f_drive):
         """Exit tension [N] of a slipping cable at slip speed w [m/s] (capstan + Stribeck)."""
