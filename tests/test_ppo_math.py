@@ -1,0 +1,115 @@
+"""GAE, PPO losses and the actor-critic against small hand-computed cases."""
+
+import math
+
+import pytest
+import torch
+
+from wsr_ppo.gae import gae
+from wsr_ppo.losses import approx_kl, clip_fraction, clipped_surrogate, explained_variance, normalize, value_loss
+from wsr_ppo.networks import Actor, Critic
+
+R = torch.tensor([[1.0], [2.0], [3.0]])
+V = torch.tensor([[0.5], [1.0], [1.5]])
+F = torch.zeros(3, 1, dtype=torch.bool)
+
+
+def _flags(t=None):
+    f = F.clone()
+    if t is not None:
+        f[t, 0] = True
+    return f
+
+
+def test_gae_without_episode_end():
+    # gamma = lambda = 0.5: deltas 1.0, 1.75, 2.5; A = 1.59375, 2.375, 2.5
+    adv, ret = gae(R, V, torch.tensor([[1.0], [1.5], [2.0]]), F, F, 0.5, 0.5)
+    torch.testing.assert_close(adv[:, 0], torch.tensor([1.59375, 2.375, 2.5]))
+    torch.testing.assert_close(ret, adv + V)
+
+
+def test_gae_termination_does_not_bootstrap():
+    # episode terminates at t = 1: V(s_2') is ignored (set to 99 to prove it) and A_0 stops there
+    adv, _ = gae(R, V, torch.tensor([[1.0], [99.0], [2.0]]), _flags(1), F, 0.5, 0.5)
+    torch.testing.assert_close(adv[:, 0], torch.tensor([1.25, 1.0, 2.5]))
+
+
+def test_gae_truncation_bootstraps_the_final_observation():
+    # truncated at t = 1 with V(final obs) = 4: delta_1 = 2 + 0.5 * 4 - 1 = 3; no carry into t = 2
+    adv, _ = gae(R, V, torch.tensor([[1.0], [4.0], [2.0]]), F, _flags(1), 0.5, 0.5)
+    torch.testing.assert_close(adv[:, 0], torch.tensor([1.75, 3.0, 2.5]))
+
+
+def test_gae_limits():
+    nv = torch.tensor([[1.0], [1.5], [2.0]])
+    adv0, _ = gae(R, V, nv, F, _flags(2), 0.9, 0.0)  # lambda = 0: the TD error (truncated: bootstrapped)
+    torch.testing.assert_close(adv0[:, 0], R[:, 0] + 0.9 * nv[:, 0] - V[:, 0])
+    adv1, _ = gae(R, V, nv, _flags(2), F, 0.9, 1.0)  # lambda = 1, terminated: Monte-Carlo return - V
+    mc = torch.tensor([1 + 0.9 * 2 + 0.81 * 3, 2 + 0.9 * 3, 3.0])
+    torch.testing.assert_close(adv1[:, 0], mc - V[:, 0])
+
+
+def test_normalize():
+    a = normalize(torch.tensor([1.0, 2.0, 3.0, 4.0]))
+    assert abs(float(a.mean())) < 1e-7 and float(a.std(unbiased=False)) == pytest.approx(1.0, abs=1e-6)
+
+
+def test_ratio_one_gives_the_plain_policy_gradient():
+    logp = torch.tensor([-1.0, -0.3, -2.0])
+    adv = torch.tensor([0.5, -1.0, 2.0])
+    loss, ratio = clipped_surrogate(logp, logp, adv, 0.2)
+    assert torch.equal(ratio, torch.ones(3))
+    assert float(loss) == pytest.approx(-float(adv.mean()))
+    assert float(approx_kl(logp, logp)) == 0.0 and float(clip_fraction(ratio, 0.2)) == 0.0
+
+
+def test_clipped_surrogate_hand_computed():
+    r = torch.tensor([0.5, 1.0, 1.5, 1.1])
+    adv = torch.tensor([1.0, -1.0, 1.0, -2.0])
+    logp_old = torch.zeros(4)
+    logp_new = torch.log(r).requires_grad_()
+    loss, ratio = clipped_surrogate(logp_new, logp_old, adv, 0.2)
+    # min terms: 0.5, -1, 1.2 (clipped), -2.2 -> mean -0.375
+    assert loss.item() == pytest.approx(0.375)
+    assert float(clip_fraction(ratio, 0.2)) == 0.5
+    kl = ((r - 1) - torch.log(r)).mean()
+    assert float(approx_kl(logp_new, logp_old)) == pytest.approx(float(kl))
+    loss.backward()
+    # d loss / d logp_i = -r_i A_i / 4 where unclipped, 0 where the clip is active (i = 2)
+    torch.testing.assert_close(logp_new.grad, torch.tensor([-0.125, 0.25, 0.0, 0.55]))
+
+
+def test_value_loss_plain_and_clipped():
+    v, tgt, old = torch.tensor([1.0, 3.0]), torch.tensor([2.0, 2.0]), torch.tensor([0.0, 2.0])
+    assert float(value_loss(v, tgt)) == pytest.approx(1.0)
+    # clip 0.5: first: max(1, (0.5 - 2)^2 = 2.25); second: max(1, (2.5 - 2)^2) = 1 -> 1.625
+    assert float(value_loss(v, tgt, old, 0.5)) == pytest.approx(1.625)
+
+
+def test_explained_variance():
+    y = torch.tensor([1.0, 2.0, 3.0])
+    assert float(explained_variance(y, y)) == 1.0
+    assert float(explained_variance(torch.zeros(3) + 2.0, y)) == pytest.approx(0.0)
+
+
+def test_actor_log_prob_and_entropy_are_gaussian():
+    torch.manual_seed(0)
+    actor = Actor(log_std_init=math.log(0.5))
+    obs = torch.randn(5, 2)
+    a = torch.randn(5, 1)
+    mu = actor.mu(obs)
+    expected = -0.5 * ((a - mu) / 0.5) ** 2 - math.log(0.5) - 0.5 * math.log(2 * math.pi)
+    torch.testing.assert_close(actor.log_prob(obs, a), expected.sum(-1))
+    torch.testing.assert_close(actor.entropy(obs), torch.full((5,), 0.5 + 0.5 * math.log(2 * math.pi) + math.log(0.5)))
+    det, _ = actor.act(obs * 1e6, deterministic=True)
+    assert det.abs().max() <= 1.0
+
+
+def test_network_shapes_match_table_2_and_init_is_orthogonal():
+    actor, critic = Actor(), Critic()
+    assert [m.out_features for m in actor.mu if isinstance(m, torch.nn.Linear)] == [128, 128, 1]
+    assert [m.out_features for m in critic.v if isinstance(m, torch.nn.Linear)] == [128, 64, 1]
+    assert sum(isinstance(m, torch.nn.Tanh) for m in actor.mu) == 2
+    w = critic.v[2].weight  # 64 x 128: orthonormal rows scaled by sqrt(2)
+    torch.testing.assert_close(w @ w.T, 2.0 * torch.eye(64), atol=1e-5, rtol=0)
+    assert critic(torch.zeros(7, 2)).shape == (7,)

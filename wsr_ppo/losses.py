@@ -1,0 +1,52 @@
+"""PPO loss pieces as small pure functions (paper 4.3, Algorithm 1; CleanRL's tags).
+
+All take flat tensors over a minibatch and return scalars.
+"""
+
+from __future__ import annotations
+
+import torch
+
+
+def normalize(adv: torch.Tensor, eps: float = 1e-8) -> torch.Tensor:
+    """(A - mean) / (std + eps), Algorithm 1 line 17 (population std; a single sample -> 0)."""
+    return (adv - adv.mean()) / (adv.std(unbiased=False) + eps)
+
+
+def clipped_surrogate(logp_new, logp_old, adv, clip: float):
+    """Policy loss -E[min(r A, clip(r, 1-eps, 1+eps) A)] with r = exp(logp_new - logp_old).
+    Returns (loss, ratio)."""
+    ratio = torch.exp(logp_new - logp_old)
+    unclipped = ratio * adv
+    clipped = torch.clamp(ratio, 1.0 - clip, 1.0 + clip) * adv
+    return -torch.min(unclipped, clipped).mean(), ratio
+
+
+def value_loss(v_pred, v_target, v_old=None, clip: float | None = None):
+    """Critic loss E[(V - R)^2] (the paper's L_VF). With ``clip`` the PPO2-style clipped value
+    loss max((V - R)^2, (V_old + clip(V - V_old, -c, c) - R)^2)."""
+    err = (v_pred - v_target) ** 2
+    if clip is None:
+        return err.mean()
+    v_clipped = v_old + torch.clamp(v_pred - v_old, -clip, clip)
+    return torch.max(err, (v_clipped - v_target) ** 2).mean()
+
+
+@torch.no_grad()
+def approx_kl(logp_new, logp_old):
+    """k3 estimator of KL(pi_old || pi_new): E[(r - 1) - log r], unbiased and >= 0."""
+    log_ratio = logp_new - logp_old
+    return ((torch.exp(log_ratio) - 1.0) - log_ratio).mean()
+
+
+@torch.no_grad()
+def clip_fraction(ratio, clip: float):
+    """Share of samples whose ratio left [1 - clip, 1 + clip]."""
+    return ((ratio - 1.0).abs() > clip).float().mean()
+
+
+@torch.no_grad()
+def explained_variance(y_pred, y_true):
+    """1 - Var[y - y_pred] / Var[y]; nan where Var[y] = 0."""
+    var = y_true.var(unbiased=False)
+    return torch.nan if var == 0 else 1.0 - (y_true - y_pred).var(unbiased=False) / var

@@ -1,0 +1,69 @@
+"""Actor-critic networks of paper Table 2, orthogonally initialised.
+
+Actor: 2 -> 128 -> 128 -> 1 (tanh), a diagonal Gaussian on the normalised action with a
+state-independent log standard deviation. Critic: 2 -> 128 -> 64 -> 1 (tanh).
+
+Action treatment: the policy samples u ~ N(mu, sigma) on the real line; u is what is stored and
+what log-prob and entropy refer to. The environment clips u to [-1, 1] (its action space), so
+the clipping is part of the environment's dynamics, and the stored log-probabilities stay exact
+densities of the stored actions (no squashing Jacobian is needed because nothing is squashed).
+The deterministic policy is clip(mu, -1, 1).
+"""
+
+from __future__ import annotations
+
+import math
+
+import torch
+from torch import nn
+from torch.distributions import Normal
+
+
+def _layer(n_in: int, n_out: int, gain: float) -> nn.Linear:
+    layer = nn.Linear(n_in, n_out)
+    nn.init.orthogonal_(layer.weight, gain)
+    nn.init.zeros_(layer.bias)
+    return layer
+
+
+def mlp(sizes: list[int], out_gain: float) -> nn.Sequential:
+    """tanh MLP; hidden layers with gain sqrt(2), the output layer with out_gain."""
+    layers: list[nn.Module] = []
+    for a, b in zip(sizes[:-2], sizes[1:-1]):
+        layers += [_layer(a, b, math.sqrt(2.0)), nn.Tanh()]
+    layers.append(_layer(sizes[-2], sizes[-1], out_gain))
+    return nn.Sequential(*layers)
+
+
+class Actor(nn.Module):
+    def __init__(self, obs_dim: int = 2, act_dim: int = 1, hidden=(128, 128), log_std_init: float = 0.0):
+        super().__init__()
+        self.mu = mlp([obs_dim, *hidden, act_dim], out_gain=0.01)
+        self.log_std = nn.Parameter(torch.full((act_dim,), float(log_std_init)))
+
+    def dist(self, obs: torch.Tensor) -> Normal:
+        mu = self.mu(obs)
+        return Normal(mu, self.log_std.exp().expand_as(mu))
+
+    def log_prob(self, obs, act):
+        """Sum over action dimensions of log N(act; mu(obs), sigma)."""
+        return self.dist(obs).log_prob(act).sum(-1)
+
+    def entropy(self, obs):
+        return self.dist(obs).entropy().sum(-1)
+
+    @torch.no_grad()
+    def act(self, obs, deterministic: bool = False):
+        """(action, log-prob) for a batch of observations."""
+        d = self.dist(obs)
+        a = d.mean.clamp(-1.0, 1.0) if deterministic else d.sample()
+        return a, d.log_prob(a).sum(-1)
+
+
+class Critic(nn.Module):
+    def __init__(self, obs_dim: int = 2, hidden=(128, 64)):
+        super().__init__()
+        self.v = mlp([obs_dim, *hidden, 1], out_gain=1.0)
+
+    def forward(self, obs):
+        return self.v(obs).squeeze(-1)
