@@ -106,11 +106,9 @@ class ArrestingGearVectorEnv(VectorEnv):
         self.P = np.zeros(n)
         self.steps = np.zeros(n, dtype=np.int64)
         self._phi = np.zeros(n)
-        self._done = np.zeros(n, dtype=bool)
         self._h = e.dt / e.substeps
-        # per-environment plant constants (perturbed per episode), filled by _apply_values
-        self._nominal = scenarios.nominal_values(p)
-        self.values: dict[str, np.ndarray] = {k: np.full(n, v) for k, v in self._nominal.items()}
+        # per-environment plant constants (perturbed per episode at reset), by dotted name
+        self.values: dict[str, np.ndarray] = {k: np.full(n, v) for k, v in scenarios.nominal_values(p).items()}
         self._towing = p.hydro.mode == "towing"
         self._mu_s, self._k_s, self._H0, self._F_gain = (np.zeros(n) for _ in range(4))
         self._zoh = hydraulics.HydraulicZOH.build(self._h, *(np.ones(n) for _ in range(7)))
@@ -179,7 +177,6 @@ class ArrestingGearVectorEnv(VectorEnv):
         self.x_v[idx] = 0.0
         self.P[idx] = 0.0
         self.steps[idx] = 0
-        self._done[idx] = False
         self._phi[idx] = reward.potential(self.x[idx], self.params.reward)
 
     def _obs(self) -> np.ndarray:
@@ -215,10 +212,10 @@ class ArrestingGearVectorEnv(VectorEnv):
                 info["final_obs"] = obs.copy()
                 info["_final_obs"] = done
                 info["final_info"] = {k: v_.copy() for k, v_ in info.items() if k in INFO_KEYS}
+                # the info arrays alias the state: detach them before resetting in place
+                self.x, self.v, self.P = self.x.copy(), self.v.copy(), self.P.copy()
                 self._reset_envs(done)
                 obs = self._obs()
-            else:
-                self._done |= done
         return obs, rew, terminated, truncated, info
 
     def _check_finite(self, x_prev, a) -> None:

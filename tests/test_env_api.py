@@ -120,8 +120,11 @@ def test_same_step_autoreset():
     env = ArrestingGearVectorEnv(3, p)
     env.reset(seed=0)
     for t in range(5):
-        obs, r, te, tr, info = env.step(np.zeros((3, 1)))
+        obs, r, te, tr, info = env.step(np.ones((3, 1)))
     assert tr.all() and info["_final_obs"].all()
+    # the step's info still describes the state reached, not the reset one
+    np.testing.assert_array_equal(info["x"], info["final_info"]["x"])
+    assert np.all(info["x"] != 2.5) and np.all(info["load_pressure"] > 0)
     assert info["final_obs"].shape == (3, 2)
     np.testing.assert_array_equal(obs, np.tile([[1.0, 0.0]], (3, 1)))  # already reset
     assert np.all(env.steps == 0)
