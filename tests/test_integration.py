@@ -32,7 +32,7 @@ def test_position_error_under_1cm_over_100s(name, preset):
     p = load_preset(preset)
     forces = PROFILES[name]
     x_ref, _ = simulate(p, forces, h_fine=1e-3)
-    assert np.max(np.abs(_env_x(p, forces) - x_ref)) < 0.01  # measured: ~0.2 mm (towing)
+    assert np.max(np.abs(_env_x(p, forces) - x_ref)) < 0.01  # measured: 0.2-0.3 mm towing, <= 1.0 mm literal
 
 
 @pytest.mark.slow
