@@ -308,10 +308,6 @@ class ArrestingGearVectorEnv(VectorEnv):
         mu = friction.stribeck_mu(w, self._mu_s, V["friction.mu_c"], V["friction.v_s"], self._delta, V["friction.viscous"])
         return f_drive * friction.capstan_ratio(w, mu, V["friction.wrap_angle"])
 
-    # ------------------------------------------------------------------ misc
-    def close_extras(self, **kwargs: Any) -> None:
-        pass
-
 
 class ArrestingGearEnv(gym.Env):
     """The single Gymnasium environment: the batched simulator at N = 1 (no second copy of

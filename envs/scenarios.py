@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from envs.params import EnvParams
+from envs.params import PERTURBABLE, EnvParams
 
 
 def env_generators(seed: int | None, indices) -> list[np.random.Generator]:
@@ -21,8 +21,6 @@ def env_generators(seed: int | None, indices) -> list[np.random.Generator]:
 
 def nominal_values(p: EnvParams) -> dict[str, float]:
     """Every perturbable parameter at its nominal value (derived drag coefficient filled in)."""
-    from envs.params import PERTURBABLE
-
     vals = {name: float(p.get(name)) if p.get(name) is not None else None for name in PERTURBABLE}
     vals["hydro.drag_coeff"] = p.drag_coeff
     return vals

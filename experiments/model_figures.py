@@ -21,7 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from simulate import rollout, run  # noqa: E402
+from simulate import bang_hold_coast, rollout, run, search_bang_hold_coast  # noqa: E402
 
 from envs import friction, load_preset  # noqa: E402
 from envs.geometry import direction_cosine  # noqa: E402
@@ -39,7 +39,8 @@ def friction_figure(p) -> None:
     k = math.exp(f.mu_s * f.wrap_angle)
     ax.vlines(0.0, 1 / k, k, colors="k", lw=3, label=f"stuck: any ratio in [{1 / k:.2f}, {k:.2f}]")
     # the ratio along the bang-hold-coast recovery of open_loop_towing.png
-    out = rollout(p, lambda x, v: np.where(-v < np.where(x > 1.1, 0.045, 0.003), p.drive.force_max, 0.0), 1)
+    _, best, _, _ = search_bang_hold_coast(p)
+    out = rollout(p, bang_hold_coast(*best, p.drive.force_max), 1)
     g = direction_cosine(out["x"][:, 0], p.geometry.half_span)
     slip = -g * out["v"][:, 0]
     ok = out["drive_force"][:, 0] > 1.0
