@@ -20,46 +20,9 @@ import hydra
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
-from envs import ArrestingGearVectorEnv, EnvParams, from_dict
-from envs.reward import velocity_limit
-
-
-def rollout(params: EnvParams, policy, n: int, steps: int | None = None) -> dict[str, np.ndarray]:
-    """Run n environments under policy(x, v) -> command force [N] (arrays of n); environments
-    that end are frozen at their last state. Returns {info key: (T, n)} plus 'done_step'."""
-    env = ArrestingGearVectorEnv(n, params, autoreset_mode="disabled")
-    env.reset(seed=0)
-    steps = steps or params.episode.max_steps
-    fmax = params.drive.force_max
-    done = np.zeros(n, dtype=bool)
-    end = np.full(n, -1)
-    success = np.zeros(n, dtype=bool)
-    log: dict[str, list] = {}
-    for t in range(steps):
-        force = np.clip(policy(env.x, env.v), 0.0, fmax)
-        _, _, term, trunc, info = env.step((2.0 * force / fmax - 1.0)[:, None])
-        for k in ("x", "v", "force_cmd", "drive_force", "exit_tension", "valve_current", "load_pressure", "friction_power"):
-            val = np.where(done, log[k][-1], info[k]) if t else info[k]
-            log.setdefault(k, []).append(val)
-        newly = (term | trunc) & ~done
-        end[newly] = t + 1
-        success |= newly & info["success"]
-        done |= term | trunc
-        if done.all():
-            break
-    out = {k: np.array(v) for k, v in log.items()}
-    out["done_step"], out["success"] = end, success
-    return out
-
-
-def recovery_time(out, dt: float) -> np.ndarray:
-    """Time of success [s] per environment (inf where it never docked)."""
-    return np.where(out["success"], out["done_step"] * dt, np.inf)
-
-
-def envelope_violation(out, params: EnvParams) -> np.ndarray:
-    """Largest excess of |v| over the velocity envelope [m/s] per environment."""
-    return np.max(np.abs(out["v"]) - velocity_limit(out["x"], params.reward), axis=0)
+from envs import EnvParams, from_dict
+from envs.closed_loop import envelope_violation, recovery_time
+from envs.closed_loop import run as rollout
 
 
 def bang_hold_coast(v_cap, x_s, v_creep, fmax):

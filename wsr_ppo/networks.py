@@ -53,11 +53,17 @@ class Actor(nn.Module):
         return self.dist(obs).entropy().sum(-1)
 
     @torch.no_grad()
-    def act(self, obs, deterministic: bool = False):
-        """(action, log-prob) for a batch of observations."""
-        d = self.dist(obs)
-        a = d.mean.clamp(-1.0, 1.0) if deterministic else d.sample()
-        return a, d.log_prob(a).sum(-1)
+    def sample(self, obs, generator: torch.Generator | None = None):
+        """u = mu(obs) + sigma * N(0, 1), the noise drawn from ``generator`` (the trainer's
+        seeded stream). The rollout hot path: no log-prob (computed batched afterwards)."""
+        mu = self.mu(obs)
+        return mu + self.log_std.exp() * torch.randn(mu.shape, generator=generator)
+
+    @torch.no_grad()
+    def act(self, obs, deterministic: bool = False, generator: torch.Generator | None = None):
+        """(action, log-prob) for a batch of observations; deterministic: clip(mu, -1, 1)."""
+        a = self.mu(obs).clamp(-1.0, 1.0) if deterministic else self.sample(obs, generator)
+        return a, self.log_prob(obs, a)
 
 
 class Critic(nn.Module):

@@ -1,0 +1,24 @@
+# WSR-E-PPO (paper 4.3, Algorithm 1, Tables 2 and 4): PBRS (env.reward.use_pbrs) + entropy bonus.
+name: wsr_e_ppo
+batch_episodes: 30          # Table 4 "batch episodes (update frequency)": complete episodes per iteration
+gamma: 0.98                 # Table 4 (must equal env.reward.gamma, the PBRS discount)
+gae_lambda: 0.90            # Table 4
+update_epochs: 10           # Table 4 "grad update (epochs)" K
+# Not in the paper. Algorithm 1 takes one Adam step per epoch on the whole batch (10 steps per
+# 30 episodes). We split each epoch into 32 shuffled minibatches (~700-940 transitions each),
+# the SB3/CleanRL practice: measured in docs/reproduction.md, the literal full-batch reading
+# (num_minibatches: 1) learns far more slowly with the same episode budget.
+num_minibatches: 32
+clip_coef: 0.2              # Table 4 epsilon
+ent_coef: 0.01              # Table 4 entropy coefficient c
+actor_lr: 3.0e-4            # Table 4
+critic_lr: 1.0e-3           # Table 4
+adam_eps: 1.0e-5            # not in the paper; CleanRL/SB3 PPO value
+normalize_advantages: true  # Algorithm 1 line 17, once over the whole batch
+clip_value: null            # not in the paper; Algorithm 1's critic loss is the plain squared error
+max_grad_norm: 0.5          # not in the paper; CleanRL/SB3 default, guards the first updates against
+                            # returns of order 1e3 (the critic starts at 0)
+target_kl: null             # not in the paper: no early stopping
+log_std_init: 0.0           # not in the paper; sigma = 1 on the normalised action
+actor_hidden: [128, 128]    # Table 2
+critic_hidden: [128, 64]    # Table 2

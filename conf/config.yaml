@@ -1,0 +1,35 @@
+# experiments/train.py: one WSR-E-PPO training run (paper 4.3, Algorithm 1).
+#   python experiments/train.py                                  # Table 4 run, in-process rollouts
+#   python experiments/train.py experiment=smoke                 # seconds, for tests
+#   python experiments/train.py algo=no_pbrs seed=3              # an ablation
+#   python experiments/train.py -m seed=0,1,2,3,4                # a seed sweep (multirun)
+#   python experiments/train.py resume=outputs/train/<run>       # continue a killed run
+# Groups: env/ (simulator preset), algo/ (PPO variant), rollout/ (backend), experiment/ (named
+# runs that override any of the above), hydra/launcher/ (optional parallel/SLURM sweeps).
+defaults:
+  - _self_
+  - env: towing
+  - algo: wsr_e_ppo
+  - rollout: in_process
+  - experiment: null
+
+seed: 0                     # fixes init, action noise, minibatch order and scenario draws
+total_episodes: 4200        # Table 4 (= 140 iterations of algo.batch_episodes = 30)
+run_dir: null               # null: the Hydra run dir (experiments/train.py) or outputs/train/<time>
+resume: null                # a run directory: continue it from checkpoints/last.pt with its saved config
+checkpoint_every: 10        # iterations between checkpoints (and always at the end)
+torch_threads: 1            # intra-op threads; 1 is fastest for these 128-wide nets (make bench)
+progress: true              # tqdm bar: episodes, batch return, success rate
+
+eval:                       # run at the end of training on the training env's scenario
+  episodes: 100             # deterministic and stochastic policy, each over this many episodes
+  seed: 12345               # scenario draws and action noise of the evaluation (held out from training)
+
+hydra:
+  run:
+    dir: outputs/train/${algo.name}/${now:%Y-%m-%d_%H-%M-%S}_seed${seed}
+  sweep:
+    dir: multirun/train/${now:%Y-%m-%d_%H-%M-%S}
+    subdir: ${hydra.job.num}_${algo.name}_seed${seed}
+  job:
+    chdir: false

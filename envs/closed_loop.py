@@ -1,0 +1,55 @@
+"""Run a force policy on the batched simulator: the one loop every evaluation uses.
+
+A policy maps the state arrays (x [m], v [m/s], each of shape (n,)) to command forces [N];
+controllers, trained actors (wsr_ppo.evaluation) and open-loop profiles all fit it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from envs.arresting_gear import INFO_KEYS, ArrestingGearVectorEnv
+from envs.params import EnvParams
+from envs.reward import velocity_limit
+
+#: the per-step series ``run`` records (info keys that are physical quantities, plus reward)
+SERIES = tuple(k for k in INFO_KEYS if k != "success") + ("reward",)
+
+
+def run(params: EnvParams, policy, n: int, steps: int | None = None, seed: int = 0, state: dict | None = None) -> dict[str, np.ndarray]:
+    """Run n environments under ``policy(x, v) -> force [N]``; environments that end are
+    frozen at their last values. Returns {series: (T, n)} plus 'done_step' (steps, -1 if the
+    episode did not end) and 'success' (n,). ``state`` = {"x", "v"} overrides the start."""
+    env = ArrestingGearVectorEnv(n, params, autoreset_mode="disabled")
+    env.reset(seed=seed, options={"state": state} if state else None)
+    steps = steps or params.episode.max_steps
+    fmax = params.drive.force_max
+    done = np.zeros(n, dtype=bool)
+    end = np.full(n, -1)
+    success = np.zeros(n, dtype=bool)
+    log: dict[str, list] = {k: [] for k in SERIES}
+    for t in range(steps):
+        force = np.clip(policy(env.x, env.v), 0.0, fmax)
+        _, rew, term, trunc, info = env.step((2.0 * force / fmax - 1.0)[:, None])
+        info = dict(info, reward=rew)
+        for k in SERIES:
+            log[k].append(np.where(done, log[k][-1], info[k]) if t else info[k])
+        newly = (term | trunc) & ~done
+        end[newly] = t + 1
+        success |= newly & info["success"]
+        done |= term | trunc
+        if done.all():
+            break
+    out = {k: np.array(v) for k, v in log.items()}
+    out["done_step"], out["success"] = end, success
+    return out
+
+
+def recovery_time(out, dt: float) -> np.ndarray:
+    """Time of success [s] per environment (inf where it never docked)."""
+    return np.where(out["success"], out["done_step"] * dt, np.inf)
+
+
+def envelope_violation(out, params: EnvParams) -> np.ndarray:
+    """Largest excess of |v| over the velocity envelope [m/s] per environment."""
+    return np.max(np.abs(out["v"]) - velocity_limit(out["x"], params.reward), axis=0)

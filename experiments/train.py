@@ -1,0 +1,39 @@
+"""Train WSR-E-PPO (or an ablation): a thin Hydra entry point around wsr_ppo.train.train.
+
+    python experiments/train.py [experiment=paper|smoke] [algo=...] [seed=...] [-m seed=0,1,2]
+See conf/config.yaml for every option.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import hydra
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig, open_dict
+
+from wsr_ppo.config import ConfigError
+from wsr_ppo.train import train
+
+
+@hydra.main(version_base="1.3", config_path="../conf", config_name="config")
+def main(cfg: DictConfig) -> dict:
+    with open_dict(cfg):
+        if cfg.run_dir is None:
+            cfg.run_dir = cfg.resume or HydraConfig.get().runtime.output_dir
+    try:
+        summary = train(cfg)
+    except ConfigError as exc:
+        print(f"config error: {exc}", file=sys.stderr)
+        sys.exit(2)
+    d = summary["eval_deterministic"]
+    print(f"trained {summary['episodes']} episodes in {summary['train_time_s']:.0f} s; deterministic policy: "
+          f"success {d['success_rate']:.0%}, recovery {d['recovery_time_s']:.1f} s, peak |v| {d['peak_speed_mps']:.3f} m/s")
+    run = summary["run_dir"]
+    print(f"outputs in {run}/: policy.ts (TorchScript), checkpoints/last.pt, learning_curve.png, evaluation.png, "
+          f"episodes.csv, summary.json; TensorBoard: tensorboard --logdir {run}/tb")
+    return summary
+
+
+if __name__ == "__main__":
+    main()

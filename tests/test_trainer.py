@@ -1,0 +1,340 @@
+"""The trainer: PPO update on fixed batches, ablation switches, workers, determinism, resume,
+export, configs and the TensorBoard/CSV outputs."""
+
+from __future__ import annotations
+
+import copy
+import csv
+import json
+import math
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+from hydra import compose, initialize_config_dir
+from omegaconf import OmegaConf
+
+from envs import ArrestingGearVectorEnv, ConfigError, load_preset
+from wsr_ppo import checkpoint
+from wsr_ppo.config import settings
+from wsr_ppo.networks import Actor, Critic
+from wsr_ppo.ppo import Batch, PPOSettings, make_batch, update
+from wsr_ppo.rollout import Collector, RolloutWorkerError, WorkerPool, make_backend
+from wsr_ppo.train import CHECKPOINT, load_actor, train
+
+ROOT = Path(__file__).resolve().parent.parent
+EXPERIMENTS = sorted(p.stem for p in (ROOT / "conf" / "experiment").glob("*.yaml"))
+ALGOS = sorted(p.stem for p in (ROOT / "conf" / "algo").glob("*.yaml"))
+
+
+def compose_cfg(*overrides: str):
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        return compose(config_name="config", overrides=list(overrides))
+
+
+def smoke(tmp_path: Path, name: str, *overrides: str):
+    cfg = compose_cfg("experiment=smoke", "progress=false", f"run_dir={tmp_path / name}", *overrides)
+    return OmegaConf.to_container(cfg, resolve=True)
+
+
+def read(path: Path) -> str:
+    return path.read_text()
+
+
+# ----------------------------------------------------------------------------- configs
+@pytest.mark.parametrize("experiment", EXPERIMENTS)
+@pytest.mark.parametrize("algo", ALGOS)
+def test_every_experiment_and_algo_composes_and_validates(experiment, algo):
+    s = settings(compose_cfg(f"experiment={experiment}", f"algo={algo}"))
+    assert s.algo["name"] == algo or experiment == "paper" and s.algo["name"] == "wsr_e_ppo"
+
+
+def test_ablations_switch_exactly_their_terms():
+    base = settings(compose_cfg())
+    variants = {a: settings(compose_cfg(f"algo={a}")) for a in ("no_pbrs", "no_entropy", "vanilla_ppo")}
+    assert base.env.reward.use_pbrs and base.ppo.ent_coef == 0.01
+    expect = {"no_pbrs": (False, 0.01), "no_entropy": (True, 0.0), "vanilla_ppo": (False, 0.0)}
+    for name, s in variants.items():
+        assert (s.env.reward.use_pbrs, s.ppo.ent_coef) == expect[name], name
+        # nothing else changes
+        assert s.ppo == PPOSettings(**{**base.ppo.__dict__, "ent_coef": s.ppo.ent_coef})
+        assert s.env == base.env.replace(**{"reward.use_pbrs": s.env.reward.use_pbrs})
+
+
+def test_paper_experiment_is_table_4():
+    s = settings(compose_cfg("experiment=paper"))
+    assert s.num_iterations == 140 and s.algo["batch_episodes"] == 30
+    assert (s.ppo.gamma, s.ppo.gae_lambda, s.ppo.update_epochs, s.ppo.clip_coef, s.ppo.ent_coef) == (0.98, 0.90, 10, 0.2, 0.01)
+    assert (s.algo["actor_lr"], s.algo["critic_lr"]) == (3e-4, 1e-3)
+    assert s.algo["actor_hidden"] == [128, 128] and s.algo["critic_hidden"] == [128, 64]
+    assert s.env.episode.max_steps == 1000
+
+
+@pytest.mark.parametrize("override,key", [
+    ("algo.clip_coef=1.5", "algo.clip_coef"),
+    ("algo.gamma=0", "algo.gamma"),
+    ("algo.update_epochs=0", "algo.update_epochs"),
+    ("algo.actor_lr=-1", "algo.actor_lr"),
+    ("algo.batch_episodes=11", "total_episodes"),
+    ("rollout.num_workers=-1", "rollout.num_workers"),
+    ("rollout.num_workers=31", "rollout.num_workers"),
+    ("algo.gamma=0.99", "env.reward.gamma"),
+    ("seed=-2", "seed"),
+    ("env.episode.dt=0", "env.episode.dt"),
+    ("algo.normalize_advantages=3", "algo.normalize_advantages"),
+])
+def test_bad_values_name_the_key(override, key):
+    with pytest.raises(ConfigError, match="^" + re.escape(key)):
+        settings(compose_cfg(override))
+
+
+def test_unknown_keys_are_refused_with_and_without_hydra(tmp_path):
+    c = smoke(tmp_path, "r")
+    c["algo"]["clip_coeff"] = 0.2
+    with pytest.raises(ConfigError, match=r"algo\.clip_coeff: unknown key"):
+        settings(c)
+    with pytest.raises(Exception, match="clip_coeff"):
+        compose_cfg("algo.clip_coeff=0.2")
+
+
+def test_bad_override_fails_on_the_command_line_before_any_work(tmp_path):
+    run = tmp_path / "run"
+    proc = subprocess.run([sys.executable, str(ROOT / "experiments" / "train.py"), "experiment=smoke", "algo.clip_coef=2",
+                           f"run_dir={run}"], capture_output=True, text=True, cwd=tmp_path)
+    assert proc.returncode != 0 and "algo.clip_coef" in proc.stderr
+    assert not (run / "config.yaml").exists()
+
+
+# ----------------------------------------------------------------------------- PPO update
+def _fixed_batch(n: int = 16, seed: int = 0) -> tuple[Actor, Critic, Batch]:
+    torch.manual_seed(seed)
+    actor, critic = Actor(), Critic()
+    obs = torch.randn(n, 2)
+    act = torch.randn(n, 1)
+    with torch.no_grad():
+        logp = actor.log_prob(obs, act)
+        values = critic(obs)
+    return actor, critic, Batch(obs=obs, actions=act, logp=logp, advantages=torch.randn(n), returns=torch.randn(n) * 5, values=values)
+
+
+def test_update_losses_equal_hand_computation_on_a_fixed_batch():
+    actor, critic, b = _fixed_batch()
+    s = PPOSettings(update_epochs=1, num_minibatches=1, max_grad_norm=None)
+    with torch.no_grad():
+        mu, sigma = actor.mu(b.obs)[:, 0], actor.log_std.exp()[0]
+        a = b.actions[:, 0]
+        logp = -0.5 * ((a - mu) / sigma) ** 2 - torch.log(sigma) - 0.5 * math.log(2 * math.pi)
+        adv = (b.advantages - b.advantages.mean()) / (b.advantages.std(unbiased=False) + 1e-8)
+        ratio = torch.exp(logp - b.logp)
+        pg = -torch.minimum(ratio * adv, ratio.clamp(0.8, 1.2) * adv).mean()
+        vloss = ((critic(b.obs) - b.returns) ** 2).mean()
+        entropy = 0.5 + 0.5 * math.log(2 * math.pi) + torch.log(sigma)
+    m = update(actor, critic, torch.optim.Adam(actor.parameters()), torch.optim.Adam(critic.parameters()), b, s, torch.Generator().manual_seed(0))
+    assert m["losses/policy_loss"] == pytest.approx(pg.item(), abs=1e-6)
+    assert m["losses/value_loss"] == pytest.approx(vloss.item(), rel=1e-6)
+    assert m["losses/entropy"] == pytest.approx(entropy.item(), rel=1e-6)
+    assert m["losses/first_ratio_dev"] < 1e-6 and m["losses/approx_kl"] < 1e-12 and m["losses/clipfrac"] == 0.0
+
+
+def test_entropy_coefficient_zero_removes_exactly_the_entropy_term():
+    # with plain SGD (lr 1) the update is linear in the loss: the entropy bonus c H of a Gaussian
+    # with state-independent log sigma moves log sigma by exactly +c and nothing else
+    actor0, critic, b = _fixed_batch()
+    outs = {}
+    for c in (0.0, 0.01):
+        actor = copy.deepcopy(actor0)
+        s = PPOSettings(update_epochs=1, num_minibatches=1, ent_coef=c, max_grad_norm=None)
+        update(actor, copy.deepcopy(critic), torch.optim.SGD(actor.parameters(), lr=1.0), torch.optim.SGD(critic.parameters(), lr=0.0), b, s, torch.Generator().manual_seed(0))
+        outs[c] = actor
+    assert (outs[0.01].log_std - outs[0.0].log_std).item() == pytest.approx(0.01, abs=1e-6)
+    for p0, p1 in zip(outs[0.0].mu.parameters(), outs[0.01].mu.parameters()):
+        assert torch.equal(p0, p1)
+
+
+def test_pbrs_off_removes_exactly_the_shaping_term():
+    p_on = load_preset("towing")
+    p_off = p_on.replace(**{"reward.use_pbrs": False})
+    acts = np.random.default_rng(1).uniform(-1, 1, size=(300, 3, 1))
+    envs = {k: ArrestingGearVectorEnv(3, p, autoreset_mode="disabled") for k, p in (("on", p_on), ("off", p_off))}
+    for e in envs.values():
+        e.reset(seed=0)
+    for a in acts:
+        (_, r_on, *_, i_on), (_, r_off, *_, i_off) = (envs[k].step(a) for k in ("on", "off"))
+        assert np.all(i_off["r_pbrs"] == 0.0)
+        np.testing.assert_allclose(r_on - i_on["r_pbrs"], r_off, rtol=0, atol=1e-12)
+
+
+def test_ratio_is_one_on_the_first_minibatch_after_a_real_rollout():
+    p = load_preset("towing", **{"episode.max_steps": 50})
+    torch.manual_seed(0)
+    actor, critic = Actor(), Critic()
+    ro = Collector(make_backend(p, 4, 0), 50).collect(actor, 0, torch.Generator().manual_seed(0))
+    s = PPOSettings(num_minibatches=4)
+    b = make_batch(ro, actor, critic, s)
+    m = update(actor, critic, torch.optim.Adam(actor.parameters(), lr=3e-4), torch.optim.Adam(critic.parameters(), lr=1e-3), b, s, torch.Generator().manual_seed(0))
+    assert m["losses/first_ratio_dev"] < 1e-6
+    assert len(b) == int(ro.lengths.sum()) == 200
+
+
+@pytest.mark.parametrize("x0,ends", [(2.5, "truncated"), (0.05, "terminated")])
+def test_make_batch_bootstraps_on_truncation_only(x0, ends):
+    # x0 = 2.5 m: no episode ends before the 20-step limit (truncation); x0 = 0.05 m at rest:
+    # the first step lands in the success box (termination)
+    p = load_preset("towing", **{"episode.max_steps": 20, "episode.x0": x0})
+    torch.manual_seed(0)
+    actor, critic = Actor(), Critic()
+    ro = Collector(make_backend(p, 2, 0), 20).collect(actor, 0, torch.Generator().manual_seed(0))
+    T = ro.rewards.shape[0]
+    assert getattr(ro, ends)[T - 1].all() and not getattr(ro, "terminated" if ends == "truncated" else "truncated").any()
+    b = make_batch(ro, actor, critic, PPOSettings())
+    with torch.no_grad():
+        v = critic(ro.obs[:, 0])
+    bootstrap = 0.98 * v[T] if ends == "truncated" else 0.0
+    expect = ro.rewards[T - 1, 0] + bootstrap - v[T - 1]  # the last step's advantage is its delta
+    assert b.advantages[(T - 1) * 2].item() == pytest.approx(float(expect), rel=1e-5, abs=1e-5)
+
+
+# ----------------------------------------------------------------------------- workers
+def test_workers_never_import_torch_and_match_in_process():
+    p = load_preset("towing", **{"episode.max_steps": 30})
+    outs = {}
+    for w in (0, 3):
+        be = make_backend(p, 5, w)
+        try:
+            if w:
+                assert [i["torch_loaded"] for i in be.info] == [False] * 3
+            torch.manual_seed(0)
+            outs[w] = Collector(be, 30).collect(Actor(), 7, torch.Generator().manual_seed(0))
+        finally:
+            be.close()
+    assert torch.equal(outs[0].obs, outs[3].obs) and torch.equal(outs[0].rewards, outs[3].rewards)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    with open(f"/proc/{pid}/stat") as f:  # a zombie is not alive
+        return f.read().split(")")[-1].split()[0] != "Z"
+
+
+@pytest.mark.parametrize("fault", ["kill", "hang"])
+def test_a_dead_or_hung_worker_stops_the_pool_naming_it_and_leaves_no_orphans(fault):
+    p = load_preset("towing")
+    pool = WorkerPool(p, 6, 3, step_timeout_s=2.0)
+    pids = [i["pid"] for i in pool.info]
+    pool.reset(0)
+    pool.step()
+    os.kill(pids[1], signal.SIGKILL if fault == "kill" else signal.SIGSTOP)
+    t0 = time.monotonic()
+    with pytest.raises(RolloutWorkerError, match=r"rollout worker 1 \(pid \d+\)") as exc:
+        for _ in range(10):
+            pool.step()
+    assert time.monotonic() - t0 < 10.0
+    assert ("SIGKILL" in str(exc.value)) if fault == "kill" else ("hung" in str(exc.value))
+    assert not any(_alive(pid) for pid in pids)
+
+
+def test_a_worker_that_raises_reports_its_traceback():
+    p = load_preset("towing")
+    pool = WorkerPool(p, 4, 2)
+    try:
+        pool.reset(0)
+        pool.block[0, 3] = np.nan  # non-finite action for env 3 (worker 1's slice)
+        with pytest.raises(RolloutWorkerError, match=r"(?s)rollout worker 1 .*non-finite action"):
+            pool.step()
+    finally:
+        pool.close()
+
+
+# ----------------------------------------------------------------------------- runs
+def _run_files(run: Path) -> dict[str, str]:
+    return {name: read(run / name) for name in ("episodes.csv", "iterations.csv")}
+
+
+def _weights(run: Path) -> dict[str, torch.Tensor]:
+    st = checkpoint.load(run / CHECKPOINT)
+    return {f"{n}.{k}": v for n in ("actor", "critic") for k, v in st[n].items()}
+
+
+def test_same_seed_gives_identical_runs_for_any_number_of_workers(tmp_path):
+    runs = {w: tmp_path / f"w{w}" for w in (0, 2, 4)}
+    for w, run in runs.items():
+        train(smoke(tmp_path, run.name, f"rollout.num_workers={w}"))
+    ref_files, ref_w = _run_files(runs[0]), _weights(runs[0])
+    for w in (2, 4):
+        assert _run_files(runs[w]) == ref_files
+        assert all(torch.equal(ref_w[k], v) for k, v in _weights(runs[w]).items())
+    train(smoke(tmp_path, "seed1", "seed=1"))
+    assert _run_files(tmp_path / "seed1") != ref_files
+
+
+def test_resume_continues_exactly_like_an_uninterrupted_run(tmp_path):
+    extra = ("total_episodes=16", "checkpoint_every=2")
+    full = train(smoke(tmp_path, "full", *extra))
+    part = train(smoke(tmp_path, "part", *extra), stop_after_iterations=1)
+    assert part["stopped"] and checkpoint.load(tmp_path / "part" / CHECKPOINT)["iteration"] == 1
+    with pytest.raises(ConfigError, match="already holds a run"):
+        train(smoke(tmp_path, "part", *extra))
+    resumed = train({"resume": str(tmp_path / "part")})
+    assert resumed["episodes"] == full["episodes"] == 16
+    assert _run_files(tmp_path / "part") == _run_files(tmp_path / "full")
+    wf, wp = _weights(tmp_path / "full"), _weights(tmp_path / "part")
+    assert all(torch.equal(wf[k], wp[k]) for k in wf)
+    assert json.dumps(resumed["eval_deterministic"]) == json.dumps(full["eval_deterministic"])  # nan-safe
+
+
+def test_resume_of_a_missing_run_names_the_file(tmp_path):
+    with pytest.raises(ConfigError, match="config.yaml does not exist"):
+        train({"resume": str(tmp_path / "nothing")})
+    (tmp_path / "half").mkdir()
+    (tmp_path / "half" / "config.yaml").write_text("seed: 0\n")
+    with pytest.raises(FileNotFoundError, match="last.pt"):
+        train({"resume": str(tmp_path / "half")})
+
+
+def test_run_outputs_tensorboard_tags_csv_and_exported_policy(tmp_path):
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    summary = train(smoke(tmp_path, "run"))
+    run = Path(summary["run_dir"])
+    for name in ("config.yaml", "policy.ts", "learning_curve.png", "evaluation.png", "evaluation.csv", "summary.json", "episodes.csv"):
+        assert (run / name).is_file(), name
+    acc = EventAccumulator(str(run / "tb"))
+    acc.Reload()
+    tags = set(acc.Tags()["scalars"])
+    for tag in ("charts/episodic_return", "charts/episodic_return_min", "charts/episodic_return_max", "charts/success_rate",
+                "charts/recovery_time", "charts/SPS", "losses/policy_loss", "losses/value_loss", "losses/entropy",
+                "losses/approx_kl", "losses/clipfrac", "losses/explained_variance", "charts/policy_std", "eval/success_rate"):
+        assert tag in tags, tag
+    assert "_hparams_/experiment" in acc.summary_metadata and "_hparams_/session_start_info" in acc.summary_metadata
+    with open(run / "episodes.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 8 and set(rows[0]) >= {"return", "length", "success", "recovery_time"}
+
+    # the TorchScript policy reproduces the checkpoint's deterministic actions (as forces)
+    actor, s = load_actor(run)
+    ts = torch.jit.load(str(run / "policy.ts"))
+    state = torch.tensor(np.random.default_rng(0).uniform([-2.5, -0.3], [8.0, 0.3], size=(256, 2)), dtype=torch.float32)
+    obs = state / torch.tensor([s.env.reward.x_max, s.env.reward.v_max])
+    a, _ = actor.act(obs, deterministic=True)
+    expect = (a[:, 0] + 1.0) * 0.5 * s.env.drive.force_max
+    torch.testing.assert_close(ts(state), expect, rtol=0, atol=1e-3)
+
+
+def test_load_actor_refuses_a_checkpoint_of_another_architecture(tmp_path):
+    train(smoke(tmp_path, "a"))
+    st = checkpoint.load(tmp_path / "a" / CHECKPOINT)
+    st["config"]["algo"]["actor_hidden"] = [64, 64]
+    del st["format"]
+    checkpoint.save(tmp_path / "b.pt", st)
+    with pytest.raises(ValueError, match="does not match the actor"):
+        load_actor(tmp_path / "b.pt")

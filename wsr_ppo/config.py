@@ -1,0 +1,153 @@
+"""Validation of a training config (conf/config.yaml and its groups) before any work starts.
+
+``settings(cfg)`` checks every key's type and range and returns typed settings, or raises
+``ConfigError`` whose message starts with the dotted key (``algo.clip_coef: ...``). Unknown keys
+are refused too, so a typo in ``train(cfg)`` called without Hydra fails as loudly as on the
+command line.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Callable, Mapping
+
+from omegaconf import DictConfig, OmegaConf
+
+from envs.params import ConfigError, EnvParams, from_dict
+from wsr_ppo.ppo import PPOSettings
+
+__all__ = ["ConfigError", "Settings", "settings", "to_container"]
+
+_int = (int,)
+_num = (int, float)
+
+
+def _pos(v):
+    return v > 0
+
+
+def _nonneg(v):
+    return v >= 0
+
+
+def _unit(v):
+    return 0 < v <= 1
+
+
+# key: (allowed types, check or None, what the check means, may be null)
+Spec = dict[str, tuple[tuple[type, ...], Callable[[Any], bool] | None, str, bool]]
+
+TOP: Spec = {
+    "seed": (_int, _nonneg, ">= 0", False),
+    "total_episodes": (_int, _pos, ">= 1", False),
+    "run_dir": ((str,), None, "", True),
+    "resume": ((str,), None, "", True),
+    "checkpoint_every": (_int, _pos, ">= 1 (iterations)", False),
+    "torch_threads": (_int, _pos, ">= 1", False),
+    "progress": ((bool,), None, "", False),
+}
+ALGO: Spec = {
+    "name": ((str,), None, "", False),
+    "batch_episodes": (_int, _pos, ">= 1", False),
+    "gamma": (_num, _unit, "in (0, 1]", False),
+    "gae_lambda": (_num, lambda v: 0 <= v <= 1, "in [0, 1]", False),
+    "update_epochs": (_int, _pos, ">= 1", False),
+    "num_minibatches": (_int, _pos, ">= 1", False),
+    "clip_coef": (_num, lambda v: 0 < v < 1, "in (0, 1)", False),
+    "ent_coef": (_num, _nonneg, ">= 0", False),
+    "actor_lr": (_num, _pos, "> 0", False),
+    "critic_lr": (_num, _pos, "> 0", False),
+    "adam_eps": (_num, _pos, "> 0", False),
+    "normalize_advantages": ((bool,), None, "", False),
+    "clip_value": (_num, _pos, "> 0 or null", True),
+    "max_grad_norm": (_num, _pos, "> 0 or null", True),
+    "target_kl": (_num, _pos, "> 0 or null", True),
+    "log_std_init": (_num, None, "", False),
+    "actor_hidden": ((list,), lambda v: len(v) >= 1 and all(isinstance(n, int) and n >= 1 for n in v), "a list of layer widths >= 1", False),
+    "critic_hidden": ((list,), lambda v: len(v) >= 1 and all(isinstance(n, int) and n >= 1 for n in v), "a list of layer widths >= 1", False),
+}
+ROLLOUT: Spec = {
+    "num_workers": (_int, _nonneg, ">= 0", False),
+    "step_timeout_s": (_num, _pos, "> 0", False),
+    "startup_timeout_s": (_num, _pos, "> 0", False),
+}
+EVAL: Spec = {
+    "episodes": (_int, _pos, ">= 1", False),
+    "seed": (_int, _nonneg, ">= 0", False),
+}
+SECTIONS = {"algo": ALGO, "rollout": ROLLOUT, "eval": EVAL}
+
+
+@dataclass(frozen=True)
+class Settings:
+    """A validated training config."""
+
+    cfg: dict  # the resolved config as plain containers (what is saved beside the run)
+    top: dict  # seed, total_episodes, run_dir, resume, checkpoint_every, torch_threads, progress
+    env: EnvParams
+    ppo: PPOSettings
+    algo: dict
+    rollout: dict
+    eval: dict
+    num_iterations: int
+
+
+def to_container(cfg: DictConfig | Mapping) -> dict:
+    if isinstance(cfg, DictConfig):
+        try:
+            return OmegaConf.to_container(cfg, resolve=True, throw_on_missing=True)
+        except Exception as exc:  # noqa: BLE001 - name the key Hydra/OmegaConf could not resolve
+            raise ConfigError(f"{getattr(exc, 'full_key', '?')}: {exc}") from exc
+    return OmegaConf.to_container(OmegaConf.create(dict(cfg)), resolve=True)
+
+
+def _check(section: str, values: Mapping, spec: Spec) -> dict:
+    prefix = f"{section}." if section else ""
+    unknown = sorted(set(values) - set(spec))
+    if unknown:
+        raise ConfigError(f"{prefix}{unknown[0]}: unknown key (known: {sorted(spec)})")
+    out = {}
+    for key, (types, check, meaning, nullable) in spec.items():
+        name = f"{prefix}{key}"
+        if key not in values:
+            raise ConfigError(f"{name}: missing")
+        v = values[key]
+        if v is None:
+            if not nullable:
+                raise ConfigError(f"{name}: must not be null")
+            out[key] = None
+            continue
+        if isinstance(v, bool) and bool not in types or not isinstance(v, types):
+            raise ConfigError(f"{name}: expected {' or '.join(t.__name__ for t in types)}, got {v!r}")
+        if isinstance(v, float) and not math.isfinite(v):
+            raise ConfigError(f"{name}: must be finite, got {v!r}")
+        if check is not None and not check(v):
+            raise ConfigError(f"{name}: must be {meaning}, got {v!r}")
+        out[key] = float(v) if float in types and not isinstance(v, bool) else v
+    return out
+
+
+def settings(cfg: DictConfig | Mapping) -> Settings:
+    """Validate a whole training config; raises ConfigError naming the first bad key."""
+    c = to_container(cfg)
+    top = {k: v for k, v in c.items() if k not in ("env", *SECTIONS)}
+    top = _check("", top, TOP)
+    sec = {}
+    for name, spec in SECTIONS.items():
+        if not isinstance(c.get(name), Mapping):
+            raise ConfigError(f"{name}: missing section")
+        sec[name] = _check(name, c[name], spec)
+    if not isinstance(c.get("env"), Mapping):
+        raise ConfigError("env: missing section")
+    env = from_dict(c["env"])
+    a, r = sec["algo"], sec["rollout"]
+    if top["total_episodes"] % a["batch_episodes"]:
+        raise ConfigError(f"total_episodes: must be a multiple of algo.batch_episodes ({a['batch_episodes']}), got {top['total_episodes']}")
+    if r["num_workers"] > a["batch_episodes"]:
+        raise ConfigError(f"rollout.num_workers: at most one worker per environment (algo.batch_episodes = {a['batch_episodes']}), got {r['num_workers']}")
+    if env.reward.use_pbrs and env.reward.gamma != a["gamma"]:
+        raise ConfigError(f"env.reward.gamma: the shaping discount ({env.reward.gamma}) must equal algo.gamma ({a['gamma']}) "
+                          "for potential-based shaping to leave the optimal policy unchanged")
+    ppo = PPOSettings(**{k: a[k] for k in PPOSettings.__dataclass_fields__})
+    return Settings(cfg=c, top=top, env=env, ppo=ppo, algo=a, rollout=r, eval=sec["eval"], num_iterations=top["total_episodes"] // a["batch_episodes"])

@@ -1,0 +1,44 @@
+"""Deployment export of the deterministic actor: physical state in, command force out.
+
+``DeployedPolicy`` wraps the actor's mean network with the observation scaling of paper 5.1
+(x / x_max, v / v_max) and the action map of the environment (F = (clip(a) + 1) / 2 F_max), so a
+controller needs nothing but the exported file:
+
+    policy = torch.jit.load("policy.ts")
+    force_N = policy(torch.tensor([[x_m, v_mps]]))     # shape (n,), newtons
+"""
+
+from __future__ import annotations
+
+import copy
+import warnings
+from pathlib import Path
+
+import torch
+from torch import nn
+
+from envs.params import EnvParams
+
+
+class DeployedPolicy(nn.Module):
+    def __init__(self, actor, params: EnvParams):
+        super().__init__()
+        self.mu = copy.deepcopy(actor.mu).eval()
+        self.register_buffer("obs_scale", torch.tensor([params.reward.x_max, params.reward.v_max], dtype=torch.float32))
+        self.force_max = float(params.drive.force_max)
+
+    def forward(self, state: torch.Tensor) -> torch.Tensor:
+        """state: (n, 2) [x m, v m/s] -> command force (n,) [N]."""
+        a = self.mu(state.to(torch.float32) / self.obs_scale).clamp(-1.0, 1.0)[:, 0]
+        return (a + 1.0) * (0.5 * self.force_max)
+
+
+def export_torchscript(actor, params: EnvParams, path: str | Path) -> Path:
+    path = Path(path)
+    with warnings.catch_warnings():  # torch >= 2.10 flags TorchScript as deprecated; it still loads
+        warnings.filterwarnings("ignore", category=DeprecationWarning, message=".*torch.jit")  # everywhere, C++ included
+        module = torch.jit.script(DeployedPolicy(actor, params))
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    module.save(str(tmp))
+    tmp.replace(path)
+    return path

@@ -1,0 +1,217 @@
+"""``train(cfg)``: the WSR-E-PPO training run (Algorithm 1), callable with or without Hydra.
+
+One iteration = one batch of ``algo.batch_episodes`` complete episodes (one per environment
+slot, stepped by the rollout backend) -> GAE -> K epochs of PPO -> log -> maybe checkpoint.
+
+Run directory (``run_dir``):
+  config.yaml          the resolved config (the run is defined by it; ``resume`` reads it)
+  checkpoints/last.pt  actor, critic, optimisers, RNG state, counters (atomic, every
+                       ``checkpoint_every`` iterations and at the end)
+  tb/, episodes.csv, iterations.csv   logs (wsr_ppo.logger)
+  policy.ts            the deterministic actor with observation scaling (TorchScript)
+  learning_curve.png, evaluation.png, evaluation.csv, summary.json   at the end
+
+Seeding: ``seed`` fixes the network initialisation, the action noise and minibatch order (one
+torch.Generator), and each iteration's scenario draws (``iteration_seed(seed, i)``, per global
+environment index). Same seed and config give bitwise-identical runs for any rollout.num_workers.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+import torch
+from omegaconf import OmegaConf
+from tqdm.auto import tqdm
+
+from wsr_ppo import checkpoint, plots
+from wsr_ppo.config import ConfigError, Settings, settings, to_container
+from wsr_ppo.evaluation import evaluate
+from wsr_ppo.export import export_torchscript
+from wsr_ppo.logger import RunLogger
+from wsr_ppo.networks import Actor, Critic
+from wsr_ppo.ppo import make_batch, update
+from wsr_ppo.rollout import Collector, make_backend
+
+CHECKPOINT = Path("checkpoints") / "last.pt"
+
+
+def iteration_seed(seed: int, iteration: int) -> int:
+    """Seed of the scenario draws of one iteration (independent streams per (seed, iteration))."""
+    return int(np.random.SeedSequence([seed, iteration]).generate_state(1, np.uint64)[0] >> np.uint64(1))
+
+
+def _resolve_run(cfg) -> tuple[dict, dict | None]:
+    """The config to run and, when resuming, the checkpoint state."""
+    c = to_container(cfg)
+    if not c.get("resume"):
+        return c, None
+    run_dir = Path(c["resume"])
+    saved = run_dir / "config.yaml"
+    if not saved.is_file():
+        raise ConfigError(f"resume: {saved} does not exist (resume takes the directory of an earlier run)")
+    state = checkpoint.load(run_dir / CHECKPOINT)
+    c = OmegaConf.to_container(OmegaConf.load(saved))
+    c["resume"], c["run_dir"] = str(run_dir), str(run_dir)
+    return c, state
+
+
+def _prepare_dir(run_dir: Path, resuming: bool) -> None:
+    try:
+        run_dir.mkdir(parents=True, exist_ok=True)
+        probe = run_dir / ".write_test"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as exc:
+        raise ConfigError(f"run_dir: cannot write to {run_dir} ({exc.strerror or exc})") from exc
+    if not resuming and (run_dir / CHECKPOINT).exists():
+        raise ConfigError(f"run_dir: {run_dir} already holds a run; pass resume={run_dir} to continue it")
+
+
+def build(s: Settings) -> tuple[Actor, Critic, torch.optim.Adam, torch.optim.Adam]:
+    """Networks (Table 2) and their separate Adam optimisers (Table 4), seeded by ``seed``."""
+    a = s.algo
+    torch.manual_seed(s.top["seed"])
+    actor = Actor(hidden=tuple(a["actor_hidden"]), log_std_init=a["log_std_init"])
+    critic = Critic(hidden=tuple(a["critic_hidden"]))
+    opt_a = torch.optim.Adam(actor.parameters(), lr=a["actor_lr"], eps=a["adam_eps"])
+    opt_c = torch.optim.Adam(critic.parameters(), lr=a["critic_lr"], eps=a["adam_eps"])
+    return actor, critic, opt_a, opt_c
+
+
+def load_actor(run_or_checkpoint: str | Path) -> tuple[Actor, Settings]:
+    """The trained actor and settings of a run directory (or of a checkpoint file in one)."""
+    path = Path(run_or_checkpoint)
+    ckpt = path if path.is_file() else path / CHECKPOINT
+    state = checkpoint.load(ckpt)
+    s = settings(state["config"])
+    actor = build(s)[0]
+    try:
+        actor.load_state_dict(state["actor"])
+    except RuntimeError as exc:
+        raise ValueError(f"checkpoint {ckpt} does not match the actor of its config: {exc}") from exc
+    return actor.eval(), s
+
+
+def train(cfg, stop_after_iterations: int | None = None) -> dict:
+    """Train per ``cfg`` (a DictConfig or mapping of conf/config.yaml's shape). Returns the run
+    summary. ``stop_after_iterations`` ends this call early (after a checkpoint), as a kill
+    would, leaving the run resumable."""
+    c, state = _resolve_run(cfg)
+    s = settings(c)
+    top, p = s.top, s.env
+    run_dir = Path(top["run_dir"] or Path("outputs") / "train" / time.strftime("%Y-%m-%d_%H-%M-%S"))
+    _prepare_dir(run_dir, state is not None)
+    if state is None:
+        tmp = run_dir / "config.yaml.tmp"
+        tmp.write_text(OmegaConf.to_yaml(OmegaConf.create({**s.cfg, "run_dir": str(run_dir)})))
+        tmp.replace(run_dir / "config.yaml")
+    torch.set_num_threads(top["torch_threads"])
+
+    actor, critic, opt_a, opt_c = build(s)
+    gen = torch.Generator().manual_seed(top["seed"])
+    it0 = episodes = env_steps = 0
+    elapsed = 0.0
+    if state is not None:
+        try:
+            actor.load_state_dict(state["actor"])
+            critic.load_state_dict(state["critic"])
+        except RuntimeError as exc:
+            raise ValueError(f"checkpoint {run_dir / CHECKPOINT} does not match the networks of {run_dir / 'config.yaml'}: {exc}") from exc
+        opt_a.load_state_dict(state["opt_actor"])
+        opt_c.load_state_dict(state["opt_critic"])
+        gen.set_state(state["generator"])
+        it0, episodes, env_steps, elapsed = state["iteration"], state["episodes"], state["env_steps"], state["elapsed_s"]
+
+    def save_checkpoint() -> None:
+        checkpoint.save(run_dir / CHECKPOINT, {
+            "actor": actor.state_dict(), "critic": critic.state_dict(),
+            "opt_actor": opt_a.state_dict(), "opt_critic": opt_c.state_dict(),
+            "generator": gen.get_state(), "iteration": it, "episodes": episodes,
+            "env_steps": env_steps, "elapsed_s": elapsed, "config": {**s.cfg, "run_dir": str(run_dir), "resume": None},
+        })
+
+    B, dt = s.algo["batch_episodes"], p.episode.dt
+    r = s.rollout
+    backend = make_backend(p, B, r["num_workers"], r["step_timeout_s"], r["startup_timeout_s"])
+    logger = RunLogger(run_dir, s.cfg, resume_episodes=episodes if state else None, resume_iteration=it0 if state else None)
+    bar = tqdm(total=top["total_episodes"], initial=episodes, unit="ep", disable=not top["progress"], dynamic_ncols=True)
+    it = it0
+    try:
+        collector = Collector(backend, p.episode.max_steps)
+        for it in range(it0, s.num_iterations):
+            # --- phase 1: B complete episodes
+            t0 = time.perf_counter()
+            ro = collector.collect(actor, iteration_seed(top["seed"], it), gen)
+            t1 = time.perf_counter()
+            # --- phases 2-3: advantages, K epochs of PPO
+            batch = make_batch(ro, actor, critic, s.ppo)
+            losses = update(actor, critic, opt_a, opt_c, batch, s.ppo, gen, where=f"iteration {it}")
+            t2 = time.perf_counter()
+
+            # --- bookkeeping and logs (step = episodes completed, the paper's x-axis)
+            first = episodes
+            episodes += B
+            steps = int(ro.lengths.sum())
+            env_steps += steps
+            elapsed += t2 - t0
+            rec = ro.lengths[ro.success] * dt
+            metrics = {
+                "iteration": it, "episodes": episodes, "charts/env_steps": env_steps,
+                "charts/episodic_return": float(ro.returns.mean()),
+                "charts/episodic_return_min": float(ro.returns.min()),
+                "charts/episodic_return_max": float(ro.returns.max()),
+                "charts/episodic_length": float(ro.lengths.mean()),
+                "charts/success_rate": float(ro.success.mean()),
+                "charts/recovery_time": float(rec.mean()) if rec.size else math.nan,
+                **{f"charts/return_{k[2:]}": float(v.mean()) for k, v in ro.parts.items()},
+                **losses,
+                "charts/SPS": steps / (t2 - t0), "time/rollout_s": t1 - t0, "time/update_s": t2 - t1, "time/elapsed_s": elapsed,
+            }
+            logger.iteration(episodes, metrics)
+            logger.episodes([
+                {"episode": first + b, "iteration": it, "env": b, "return": float(ro.returns[b]), "length": int(ro.lengths[b]),
+                 "success": bool(ro.success[b]), "recovery_time": float(ro.lengths[b] * dt) if ro.success[b] else "",
+                 **{k: float(v[b]) for k, v in ro.parts.items()}}
+                for b in range(B)
+            ])
+            it += 1
+            if it % top["checkpoint_every"] == 0 or it == s.num_iterations:
+                save_checkpoint()
+            bar.update(B)
+            bar.set_postfix(ret=f"{metrics['charts/episodic_return']:.0f}", success=f"{metrics['charts/success_rate']:.2f}")
+            if stop_after_iterations is not None and it - it0 >= stop_after_iterations and it < s.num_iterations:
+                if it % top["checkpoint_every"]:
+                    save_checkpoint()
+                return {"run_dir": str(run_dir), "iterations": it, "episodes": episodes, "stopped": True}
+    finally:
+        bar.close()
+        backend.close()
+        if it < s.num_iterations:  # stopped early or failed: nothing more will be logged
+            logger.close()
+
+    # --- the end: export, evaluate, plot, summarise
+    try:
+        export_torchscript(actor, p, run_dir / "policy.ts")
+        det, sto, traj = evaluate(actor, p, s.eval["episodes"], s.eval["seed"])
+        for key, val in det.items():
+            logger.tb.add_scalar(f"eval/{key}", val, episodes)
+        logger.tb.add_scalar("eval/stochastic_success_rate", sto["success_rate"], episodes)
+    finally:
+        logger.close()
+    plots.save_trajectory_csv(traj, p, run_dir / "evaluation.csv")
+    plots.trajectory(traj, p, run_dir / "evaluation.png", title=f"{s.algo['name']}, seed {top['seed']}: deterministic policy after {episodes} episodes")
+    plots.learning_curve(run_dir / "episodes.csv", run_dir / "learning_curve.png", title=f"{s.algo['name']}, seed {top['seed']}")
+    summary = {
+        "run_dir": str(run_dir), "algo": s.algo["name"], "seed": top["seed"], "iterations": it, "episodes": episodes,
+        "env_steps": env_steps, "train_time_s": round(elapsed, 2), "eval_deterministic": det, "eval_stochastic": sto,
+    }
+    tmp = run_dir / "summary.json.tmp"
+    tmp.write_text(json.dumps(summary, indent=2))
+    os.replace(tmp, run_dir / "summary.json")
+    return summary
