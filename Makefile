@@ -13,7 +13,7 @@ TORCH_PIP_ARGS ?=
 STAMP := $(VENV)/.installed
 
 .DEFAULT_GOAL := help
-.PHONY: help install run test bench model-figures clean
+.PHONY: help install run smoke test bench model-figures simulate clean
 
 help: ## list the targets
 	@grep -E '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | awk 'BEGIN {FS = ":.*## "}; {printf "  make %-14s %s\n", $$1, $$2}'
@@ -27,14 +27,21 @@ $(STAMP): pyproject.toml
 
 install: $(STAMP) ## create .venv and install the project with its dev extra
 
-run: $(STAMP) ## the main job on the small built-in default (writes outputs/..., prints where)
+run: $(STAMP) ## the main job: the paper's training run (Table 4, ~4 min on 2 cores), prints where its outputs are
+	$(PY) experiments/train.py experiment=paper
+
+smoke: $(STAMP) ## a training run of a few seconds (experiment=smoke), same outputs as run
+	$(PY) experiments/train.py experiment=smoke
+
+simulate: $(STAMP) ## open-loop simulator demo (constant tensions, bang-hold-coast), no learning
 	$(PY) experiments/simulate.py
 
 test: $(STAMP) ## create .venv if missing, install, run the test suite
 	$(PY) -m pytest
 
-bench: $(STAMP) ## simulator throughput (env-steps/s) at N = 1, 30, 1024, 4096
-	$(PY) experiments/bench.py
+bench: $(STAMP) ## simulator and training throughput, the paper run's wall-clock, ours vs Stable-Baselines3 (~15 min)
+	$(PY) -m pip install -q -e ".[dev,bench]"
+	$(PY) experiments/bench.py sim train sb3 $(BENCH_ARGS)
 
 model-figures: $(STAMP) ## regenerate the open-loop figures of docs/model.md
 	$(PY) experiments/model_figures.py

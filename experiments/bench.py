@@ -1,8 +1,15 @@
-"""Simulator throughput: env-steps/s of the batched env at N = 1, 30, 1024, 4096 (hydraulics on),
-and the ratio against stepping the single Gymnasium env N times in a Python loop.
+"""Benchmarks, every ratio measured within one run of this script (make bench).
 
-Pinned to one core. Each figure is the best of 3 timed windows of ~0.5 s, all measured in this
-one run, so the ratios compare like with like. Usage: python experiments/bench.py [--sizes ...]
+sim    simulator throughput: env-steps/s of the batched env at N = 1, 30, 1024, 4096 (hydraulics
+       on) against stepping the single Gymnasium env N times in a Python loop. Pinned to one
+       core; each figure is the best of 3 timed windows of ~0.5 s.
+train  training throughput at the paper settings (Table 4; env-steps/s including the PPO
+       updates) with 0, 2 and 30 rollout workers, and the wall-clock of a whole run.
+sb3    Stable-Baselines3 PPO (pip install -e '.[bench]') with matched hyperparameters on the
+       same Gymnasium env for the same number of env steps as ours, side by side: wall-clock
+       ratio and the final policies' success rates.
+
+Usage: python experiments/bench.py [sim] [train] [sb3] [--episodes N] [--sizes ...]
 """
 
 from __future__ import annotations
@@ -62,17 +69,177 @@ def bench_single_loop(n: int) -> float:
     return _best_rate(step, n, window=0.5 if n <= 64 else 1.0, repeats=3 if n <= 64 else 1)
 
 
+# ----------------------------------------------------------------------------- training
+def _children(pid: int) -> list[int]:
+    out = []
+    for d in os.listdir("/proc"):
+        if d.isdigit():
+            try:
+                with open(f"/proc/{d}/stat") as f:
+                    if int(f.read().rsplit(")", 1)[1].split()[1]) == pid:
+                        out.append(int(d))
+            except (OSError, IndexError, ValueError):
+                pass
+    return out
+
+
+def tree_pss_mib() -> float:
+    """Proportional set size [MiB] of this process and all its descendants (shared pages
+    counted once in total): the honest memory of a multi-process run."""
+    total, todo = 0, [os.getpid()]
+    while todo:
+        pid = todo.pop()
+        try:
+            with open(f"/proc/{pid}/smaps_rollup") as f:
+                total += next(int(line.split()[1]) for line in f if line.startswith("Pss:"))
+        except (OSError, StopIteration):
+            continue
+        todo += _children(pid)
+    return total / 1024
+
+
+class PeakMemory:
+    """Samples tree_pss_mib every 0.25 s in a thread; .peak after the with-block."""
+
+    def __enter__(self):
+        import threading
+
+        self.peak, self._stop = 0.0, threading.Event()
+        self._t = threading.Thread(target=self._run, daemon=True)
+        self._t.start()
+        return self
+
+    def _run(self):
+        while not self._stop.is_set():
+            self.peak = max(self.peak, tree_pss_mib())
+            self._stop.wait(0.25)
+
+    def __exit__(self, *exc):
+        self._stop.set()
+        self._t.join()
+        self.peak = max(self.peak, tree_pss_mib())
+
+
+def paper_cfg(run_dir, *overrides: str) -> dict:
+    from hydra import compose, initialize_config_dir
+    from omegaconf import OmegaConf
+
+    conf = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "conf")
+    with initialize_config_dir(config_dir=os.path.abspath(conf), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=["experiment=paper", "progress=false", f"run_dir={run_dir}", *overrides])
+    return OmegaConf.to_container(cfg, resolve=True)
+
+
+def bench_train(episodes: int, workers=(0, 2, 30)) -> dict:
+    """env-steps/s of training (rollouts + updates) at Table 4 settings over `episodes`."""
+    import tempfile
+
+    from wsr_ppo.train import train
+
+    print(f"# training throughput, Table 4 settings (30 episodes x <= 1000 steps per iteration), {episodes} episodes each")
+    print(f"{'workers':>8} {'env-steps/s':>12} {'s/iteration':>12} {'peak PSS [MiB]':>15}")
+    out = {}
+    for w in workers:
+        with tempfile.TemporaryDirectory() as d, PeakMemory() as mem:
+            s = train(paper_cfg(d, f"total_episodes={episodes}", f"rollout.num_workers={w}", "eval.episodes=1"))
+        rate = s["env_steps"] / s["train_time_s"]
+        out[w] = rate
+        print(f"{w:>8} {rate:>12,.0f} {s['train_time_s'] / s['iterations']:>12.2f} {mem.peak:>15,.0f}", flush=True)
+    return out
+
+
+def bench_paper_run() -> dict:
+    import tempfile
+
+    from wsr_ppo.train import train
+
+    with tempfile.TemporaryDirectory() as d:
+        t0 = time.perf_counter()
+        s = train(paper_cfg(d))
+        wall = time.perf_counter() - t0
+    print(f"# experiment=paper (4200 episodes, in-process rollouts): {wall:.0f} s wall-clock "
+          f"({s['train_time_s']:.0f} s in iterations), final deterministic success {s['eval_deterministic']['success_rate']:.0%}", flush=True)
+    return {"wall_s": wall, **s}
+
+
+def bench_sb3(episodes: int, seed: int = 0) -> None:
+    """Ours vs Stable-Baselines3 PPO, matched hyperparameters, same env and env-step budget."""
+    import tempfile
+
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.env_util import make_vec_env
+
+    from envs import load_preset
+    from envs.closed_loop import run
+    from wsr_ppo.evaluation import force_policy, summarize
+    from wsr_ppo.train import load_actor, train
+
+    torch.set_num_threads(1)
+    params = load_preset("towing")
+    fmax, r = params.drive.force_max, params.reward
+    with tempfile.TemporaryDirectory() as d:
+        t0 = time.perf_counter()
+        ours = train(paper_cfg(d, f"total_episodes={episodes}", f"seed={seed}", "eval.episodes=100"))
+        t_ours = time.perf_counter() - t0
+        actor, _ = load_actor(d)
+        ours_det = summarize(run(params, force_policy(actor, params, True), 1), params)
+    steps = ours["env_steps"]
+
+    vec = make_vec_env(lambda: ArrestingGearEnv("towing"), n_envs=30, seed=seed)
+    model = PPO("MlpPolicy", vec, n_steps=1000, batch_size=1000, n_epochs=10, gamma=0.98, gae_lambda=0.90, clip_range=0.2,
+                ent_coef=0.01, learning_rate=3e-4, vf_coef=0.5, max_grad_norm=0.5, seed=seed, device="cpu",
+                policy_kwargs=dict(net_arch=dict(pi=[128, 128], vf=[128, 64]), activation_fn=torch.nn.Tanh, log_std_init=0.0))
+    t0 = time.perf_counter()
+    model.learn(total_timesteps=steps)
+    t_sb3 = time.perf_counter() - t0
+
+    def sb3_policy(deterministic):
+        def policy(x, v):
+            obs = np.stack((x / r.x_max, v / r.v_max), axis=1).astype(np.float32)
+            a, _ = model.predict(obs, deterministic=deterministic)
+            return (np.clip(a[:, 0], -1, 1) + 1.0) * 0.5 * fmax
+        return policy
+
+    sb3_det = summarize(run(params, sb3_policy(True), 1), params)
+    sb3_sto = summarize(run(params, sb3_policy(False), 100, seed=12345), params)
+    print(f"# ours vs Stable-Baselines3 PPO: {episodes} episodes = {steps:,} env steps each, matched Table 4 settings "
+          "(SB3: one Adam for actor+critic at 3e-4, 30 minibatches of 1000; ours: 3e-4 / 1e-3, 32 minibatches)")
+    print(f"{'':>6} {'wall [s]':>9} {'env-steps/s':>12} {'det. success':>13} {'stoch. success (100)':>21} {'det. final |x| [m]':>19}")
+    for name, t, det, sto in (("ours", t_ours, ours_det, ours["eval_stochastic"]), ("sb3", t_sb3, sb3_det, sb3_sto)):
+        print(f"{name:>6} {t:>9.1f} {steps / t:>12,.0f} {det['success_rate']:>13.0%} {sto['success_rate']:>21.0%} {det['final_abs_x_m']:>19.3f}")
+    print(f"# ours is {t_sb3 / t_ours:.1f}x faster per env step (wall-clock ratio, including start-up and evaluation)", flush=True)
+
+
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__)
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("what", nargs="*", default=["sim", "train", "sb3"], choices=["sim", "train", "paper", "sb3"])
     ap.add_argument("--sizes", type=int, nargs="+", default=[1, 30, 1024, 4096])
+    ap.add_argument("--episodes", type=int, default=90, help="training budget of 'train' (per worker count)")
+    ap.add_argument("--sb3-episodes", type=int, default=4200, help="budget of the SB3 comparison (4200 = the paper run)")
     args = ap.parse_args()
-    if hasattr(os, "sched_setaffinity"):
-        os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
+    if "sim" in args.what:
+        bench_sim(args.sizes)
+    if "train" in args.what:
+        bench_train(args.episodes)
+        bench_paper_run()
+    elif "paper" in args.what:
+        bench_paper_run()
+    if "sb3" in args.what:
+        bench_sb3(args.sb3_episodes)
+
+
+def bench_sim(sizes) -> None:
+    affinity = os.sched_getaffinity(0) if hasattr(os, "sched_setaffinity") else None
+    if affinity:
+        os.sched_setaffinity(0, {sorted(affinity)[0]})
     print(f"# simulator throughput, one core, {platform.processor() or platform.machine()}, numpy {np.__version__}")
     print(f"{'N':>6} {'batched env-steps/s':>20} {'single-env loop':>16} {'ratio':>8}")
-    for n in args.sizes:
+    for n in sizes:
         vec, loop = bench_vector(n), bench_single_loop(n)
         print(f"{n:>6} {vec:>20,.0f} {loop:>16,.0f} {vec / loop:>7.1f}x", flush=True)
+    if affinity:
+        os.sched_setaffinity(0, affinity)  # training benchmarks use the whole machine
 
 
 if __name__ == "__main__":

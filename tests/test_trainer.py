@@ -338,3 +338,42 @@ def test_load_actor_refuses_a_checkpoint_of_another_architecture(tmp_path):
     checkpoint.save(tmp_path / "b.pt", st)
     with pytest.raises(ValueError, match="does not match the actor"):
         load_actor(tmp_path / "b.pt")
+
+
+def test_a_short_training_run_improves_the_return(tmp_path):
+    # Measured (seed 0, this config, 40 iterations of 10 full-length episodes): the batch return
+    # rises from -7966 to about -7600 (last 5 iterations). The paper settings (30 episodes per
+    # iteration) need ~1500 episodes for a comparable rise, too long for a unit test.
+    c = smoke(tmp_path, "learn", "total_episodes=400", "algo.batch_episodes=10", "algo.update_epochs=10",
+              "algo.num_minibatches=8", "env.episode.max_steps=1000", "eval.episodes=1", "checkpoint_every=100")
+    train(c)
+    with open(tmp_path / "learn" / "iterations.csv", newline="") as f:
+        ret = [float(r["charts/episodic_return"]) for r in csv.DictReader(f)]
+    assert len(ret) == 40
+    assert np.mean(ret[-5:]) > ret[0] + 150.0, (ret[0], ret[-5:])
+
+
+def test_evaluate_entry_point_writes_the_trajectory(tmp_path):
+    train(smoke(tmp_path, "run"))
+    out = tmp_path / "eval"
+    proc = subprocess.run([sys.executable, str(ROOT / "experiments" / "evaluate.py"), f"checkpoint={tmp_path / 'run'}",
+                           "env_overrides={episode.x0: 2.3}", f"hydra.run.dir={out}"], capture_output=True, text=True, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    with open(out / "trajectory.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    for col in ("x", "v", "force_cmd", "exit_tension", "valve_current", "load_pressure", "friction_force"):
+        assert col in rows[0]
+    assert abs(float(rows[0]["x"]) - 2.3) < 0.01 and (out / "trajectory.png").is_file()
+
+
+@pytest.mark.parametrize("x0", [2.5, 0.05])  # truncated / terminated
+def test_td_value_target_is_the_one_step_target_of_algorithm_1(x0):
+    p = load_preset("towing", **{"episode.max_steps": 20, "episode.x0": x0})
+    torch.manual_seed(0)
+    actor, critic = Actor(), Critic()
+    ro = Collector(make_backend(p, 2, 0), 20).collect(actor, 0, torch.Generator().manual_seed(0))
+    b = make_batch(ro, actor, critic, PPOSettings(value_target="td"))
+    with torch.no_grad():
+        v = critic(ro.obs.reshape(-1, 2)).reshape(ro.obs.shape[:2])
+    expect = ro.rewards + 0.98 * v[1:] * (~ro.terminated)
+    torch.testing.assert_close(b.returns, expect[ro.valid])

@@ -63,6 +63,7 @@ ALGO: Spec = {
     "clip_value": (_num, _pos, "> 0 or null", True),
     "max_grad_norm": (_num, _pos, "> 0 or null", True),
     "target_kl": (_num, _pos, "> 0 or null", True),
+    "value_target": ((str,), lambda v: v in ("gae", "td"), "'gae' or 'td'", False),
     "log_std_init": (_num, None, "", False),
     "actor_hidden": ((list,), lambda v: len(v) >= 1 and all(isinstance(n, int) and n >= 1 for n in v), "a list of layer widths >= 1", False),
     "critic_hidden": ((list,), lambda v: len(v) >= 1 and all(isinstance(n, int) and n >= 1 for n in v), "a list of layer widths >= 1", False),

@@ -30,6 +30,7 @@ class PPOSettings:
     clip_value: float | None = None
     max_grad_norm: float | None = 0.5
     target_kl: float | None = None
+    value_target: str = "gae"  # "gae": A + V (lambda-return); "td": r + gamma V(s') (Algorithm 1, line 15)
 
 
 @dataclass
@@ -54,6 +55,8 @@ def make_batch(rollout: Rollout, actor, critic: nn.Module, s: PPOSettings) -> Ba
     v_all = critic(rollout.obs.reshape((T + 1) * B, -1)).reshape(T + 1, B)
     values, next_values = v_all[:T], v_all[1:]  # next_values[t]: V of the state step t reached
     adv, ret = gae(rollout.rewards, values, next_values, rollout.terminated, rollout.truncated, s.gamma, s.gae_lambda)
+    if s.value_target == "td":  # one-step target, no bootstrap past a termination
+        ret = rollout.rewards + s.gamma * next_values * (~rollout.terminated)
     m = rollout.valid
     obs, act = rollout.obs[:T][m], rollout.actions[m]
     return Batch(obs=obs, actions=act, logp=actor.log_prob(obs, act), advantages=adv[m], returns=ret[m], values=values[m])

@@ -18,6 +18,10 @@ normalize_advantages: true  # Algorithm 1 line 17, once over the whole batch
 clip_value: null            # not in the paper; Algorithm 1's critic loss is the plain squared error
 max_grad_norm: 0.5          # not in the paper; CleanRL/SB3 default, guards the first updates against
                             # returns of order 1e3 (the critic starts at 0)
+# Critic target. Algorithm 1 line 15 writes the one-step TD target r + gamma V(s') ("td"); we
+# use the GAE lambda-return A + V ("gae"), the target of PPO as published (Schulman et al. 2017)
+# and of CleanRL/SB3: with lambda = 0.9 it propagates the terminal bonus ~10x faster.
+value_target: gae
 target_kl: null             # not in the paper: no early stopping
 log_std_init: 0.0           # not in the paper; sigma = 1 on the normalised action
 actor_hidden: [128, 128]    # Table 2
