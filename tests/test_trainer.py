@@ -277,11 +277,21 @@ def test_same_seed_gives_identical_runs_for_any_number_of_workers(tmp_path):
     assert _run_files(tmp_path / "seed1") != ref_files
 
 
+def _tb_scalars(run: Path, tag: str) -> list[tuple[int, float]]:
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    acc = EventAccumulator(str(run / "tb"), purge_orphaned_data=True)
+    acc.Reload()
+    return [(e.step, e.value) for e in acc.Scalars(tag)]
+
+
 def test_resume_continues_exactly_like_an_uninterrupted_run(tmp_path):
-    extra = ("total_episodes=16", "checkpoint_every=2")
+    extra = ("total_episodes=16", "checkpoint_every=2")  # 4 iterations, checkpoints after 2 and 4
     full = train(smoke(tmp_path, "full", *extra))
-    part = train(smoke(tmp_path, "part", *extra), stop_after_iterations=1)
-    assert part["stopped"] and checkpoint.load(tmp_path / "part" / CHECKPOINT)["iteration"] == 1
+    # stopped after 3 iterations: the checkpoint holds 2, the logs already hold 3
+    part = train(smoke(tmp_path, "part", *extra), stop_after_iterations=3)
+    assert part["stopped"] and checkpoint.load(tmp_path / "part" / CHECKPOINT)["iteration"] == 2
+    assert len(read(tmp_path / "part" / "iterations.csv").splitlines()) == 1 + 3
     with pytest.raises(ConfigError, match="already holds a run"):
         train(smoke(tmp_path, "part", *extra))
     resumed = train({"resume": str(tmp_path / "part")})
@@ -290,6 +300,8 @@ def test_resume_continues_exactly_like_an_uninterrupted_run(tmp_path):
     wf, wp = _weights(tmp_path / "full"), _weights(tmp_path / "part")
     assert all(torch.equal(wf[k], wp[k]) for k in wf)
     assert json.dumps(resumed["eval_deterministic"]) == json.dumps(full["eval_deterministic"])  # nan-safe
+    for tag in ("charts/episodic_return", "losses/value_loss"):  # unbroken curves: no duplicate steps
+        assert _tb_scalars(tmp_path / "part", tag) == _tb_scalars(tmp_path / "full", tag)
 
 
 def test_resume_of_a_missing_run_names_the_file(tmp_path):
@@ -377,3 +389,21 @@ def test_td_value_target_is_the_one_step_target_of_algorithm_1(x0):
         v = critic(ro.obs.reshape(-1, 2)).reshape(ro.obs.shape[:2])
     expect = ro.rewards + 0.98 * v[1:] * (~ro.terminated)
     torch.testing.assert_close(b.returns, expect[ro.valid])
+
+
+def test_seed_sweep_multirun_keeps_a_resolved_config_per_run(tmp_path):
+    proc = subprocess.run([sys.executable, str(ROOT / "experiments" / "train.py"), "-m", "experiment=smoke", "progress=false",
+                           "seed=0,1", f"hydra.sweep.dir={tmp_path / 'sweep'}"], capture_output=True, text=True, cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    runs = sorted((tmp_path / "sweep").glob("*_wsr_e_ppo_seed*"))
+    assert [r.name for r in runs] == ["0_wsr_e_ppo_seed0", "1_wsr_e_ppo_seed1"]
+    for seed, run in enumerate(runs):
+        assert OmegaConf.load(run / "config.yaml").seed == seed and (run / "policy.ts").is_file()
+
+
+def test_launcher_configs_compose_when_their_plugins_are_installed():
+    for plugin, launcher in (("hydra_plugins.hydra_joblib_launcher", "local_parallel"), ("hydra_plugins.hydra_submitit_launcher", "slurm")):
+        pytest.importorskip(plugin)
+        with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+            cfg = compose(config_name="config", overrides=[f"hydra/launcher={launcher}"], return_hydra_config=True)
+        assert "_target_" in cfg.hydra.launcher

@@ -5,8 +5,8 @@ Files in the run directory:
   episodes.csv     one row per training episode (return, length, success, recovery time, parts)
   iterations.csv   one row per iteration, every deterministic metric (no wall-clock columns,
                    so two runs with the same seed give byte-identical files)
-On resume, rows past the checkpoint are dropped and TensorBoard purges events from the same
-step on, so the curves continue unbroken.
+On resume, rows past the checkpoint are dropped and TensorBoard purges the events logged after
+it, so the curves continue unbroken.
 """
 
 from __future__ import annotations
@@ -47,7 +47,8 @@ class RunLogger:
         if resumed:
             _truncate_csv(self.run_dir / "episodes.csv", "episode", resume_episodes)
             _truncate_csv(self.run_dir / "iterations.csv", "iteration", resume_iteration)
-        self.tb = SummaryWriter(str(self.run_dir / "tb"), purge_step=resume_episodes if resumed else None)
+        # the checkpoint's own point (step = resume_episodes) stays; everything logged after it goes
+        self.tb = SummaryWriter(str(self.run_dir / "tb"), purge_step=resume_episodes + 1 if resumed else None)
         if not resumed:
             # hparams in the same run as the scalars (add_hparams would open a second run)
             metrics = {"charts/success_rate": math.nan, "charts/episodic_return": math.nan, "eval/success_rate": math.nan}

@@ -101,8 +101,8 @@ def load_actor(run_or_checkpoint: str | Path) -> tuple[Actor, Settings]:
 
 def train(cfg, stop_after_iterations: int | None = None) -> dict:
     """Train per ``cfg`` (a DictConfig or mapping of conf/config.yaml's shape). Returns the run
-    summary. ``stop_after_iterations`` ends this call early (after a checkpoint), as a kill
-    would, leaving the run resumable."""
+    summary. ``stop_after_iterations`` ends this call early without a final checkpoint, as a
+    kill would; ``resume`` continues from the last checkpoint."""
     c, state = _resolve_run(cfg)
     s = settings(c)
     top, p = s.top, s.env
@@ -187,8 +187,7 @@ def train(cfg, stop_after_iterations: int | None = None) -> dict:
             bar.update(B)
             bar.set_postfix(ret=f"{metrics['charts/episodic_return']:.0f}", success=f"{metrics['charts/success_rate']:.2f}")
             if stop_after_iterations is not None and it - it0 >= stop_after_iterations and it < s.num_iterations:
-                if it % top["checkpoint_every"]:
-                    save_checkpoint()
+                # like a kill: what was logged after the last checkpoint is redone on resume
                 return {"run_dir": str(run_dir), "iterations": it, "episodes": episodes, "stopped": True}
     finally:
         bar.close()
