@@ -62,9 +62,14 @@ def make_batch(rollout: Rollout, actor, critic: nn.Module, s: PPOSettings) -> Ba
     return Batch(obs=obs, actions=act, logp=actor.log_prob(obs, act), advantages=adv[m], returns=ret[m], values=values[m])
 
 
-def _check_finite(name: str, value: torch.Tensor, where: str) -> None:
-    if not torch.isfinite(value):
-        raise FloatingPointError(f"non-finite {name} ({value.item()}) at {where}; the last checkpoint is left as it was")
+def _check_finite(losses: dict[str, torch.Tensor], where: str) -> None:
+    """One check for all losses (a single sync); names the offending one."""
+    if not torch.isfinite(sum(losses.values())):
+        bad = ", ".join(f"{k} = {v.item()}" for k, v in losses.items() if not torch.isfinite(v))
+        raise FloatingPointError(f"non-finite {bad} at {where}; the last checkpoint is left as it was")
+
+
+STATS = ("policy_loss", "value_loss", "entropy", "approx_kl", "clipfrac")
 
 
 def update(actor, critic, opt_actor, opt_critic, batch: Batch, s: PPOSettings, generator: torch.Generator, where: str = "update") -> dict[str, float]:
@@ -72,48 +77,49 @@ def update(actor, critic, opt_actor, opt_critic, batch: Batch, s: PPOSettings, g
     all minibatches) under CleanRL's TensorBoard tags."""
     n = len(batch)
     adv_all = normalize(batch.advantages) if s.normalize_advantages else batch.advantages
-    sums = dict.fromkeys(("policy_loss", "value_loss", "entropy", "approx_kl", "clipfrac"), 0.0)
+    sums = torch.zeros(len(STATS))
     count, epochs_run, first_ratio_dev = 0, 0, None
+    params = (list(actor.parameters()), list(critic.parameters()))
     for epoch in range(s.update_epochs):
         perm = torch.randperm(n, generator=generator)
-        epoch_kl = []
-        for k, idx in enumerate(torch.tensor_split(perm, min(s.num_minibatches, n))):
-            at = f"{where}, epoch {epoch}, minibatch {k}"
-            obs, adv = batch.obs[idx], adv_all[idx]
+        epoch_kl = torch.zeros(())
+        chunks = torch.tensor_split(perm, min(s.num_minibatches, n))
+        for k, idx in enumerate(chunks):
+            obs, adv, logp_old = batch.obs[idx], adv_all[idx], batch.logp[idx]
 
             # --- actor: clipped surrogate + entropy bonus (Algorithm 1, lines 21-25)
             dist = actor.dist(obs)
             logp = dist.log_prob(batch.actions[idx]).sum(-1)
             entropy = dist.entropy().sum(-1).mean()
-            pg_loss, ratio = clipped_surrogate(logp, batch.logp[idx], adv, s.clip_coef)
+            pg_loss, ratio = clipped_surrogate(logp, logp_old, adv, s.clip_coef)
             actor_loss = pg_loss - s.ent_coef * entropy if s.ent_coef else pg_loss
-            _check_finite("policy loss", actor_loss, at)
+
+            # --- critic: squared error to its targets (lines 23, 26)
+            v_loss = value_loss(critic(obs), batch.returns[idx], batch.values[idx], s.clip_value)
+            _check_finite({"policy loss": actor_loss, "value loss": v_loss}, f"{where}, epoch {epoch}, minibatch {k}")
             if first_ratio_dev is None:
                 first_ratio_dev = (ratio - 1.0).abs().max().item()
-            opt_actor.zero_grad(set_to_none=True)
-            actor_loss.backward()
-            if s.max_grad_norm:
-                nn.utils.clip_grad_norm_(actor.parameters(), s.max_grad_norm)
-            opt_actor.step()
 
-            # --- critic: squared error to the GAE returns (line 23, 26)
-            v_loss = value_loss(critic(obs), batch.returns[idx], batch.values[idx], s.clip_value)
-            _check_finite("value loss", v_loss, at)
+            # --- one backward pass: the two networks share no parameters, so each receives
+            # exactly the gradient of its own loss; separate clipping and Adam steps
+            opt_actor.zero_grad(set_to_none=True)
             opt_critic.zero_grad(set_to_none=True)
-            v_loss.backward()
+            (actor_loss + v_loss).backward()
             if s.max_grad_norm:
-                nn.utils.clip_grad_norm_(critic.parameters(), s.max_grad_norm)
+                for group in params:
+                    nn.utils.clip_grad_norm_(group, s.max_grad_norm)
+            opt_actor.step()
             opt_critic.step()
 
-            kl = approx_kl(logp.detach(), batch.logp[idx])
-            epoch_kl.append(kl.item())
-            for key, val in (("policy_loss", pg_loss.detach()), ("value_loss", v_loss.detach()), ("entropy", entropy.detach()), ("approx_kl", kl), ("clipfrac", clip_fraction(ratio.detach(), s.clip_coef))):
-                sums[key] += val.item()
+            with torch.no_grad():
+                kl = approx_kl(logp, logp_old)
+                epoch_kl += kl
+                sums += torch.stack((pg_loss, v_loss, entropy, kl, clip_fraction(ratio, s.clip_coef)))
             count += 1
         epochs_run += 1
-        if s.target_kl is not None and sum(epoch_kl) / len(epoch_kl) > s.target_kl:
+        if s.target_kl is not None and epoch_kl.item() / len(chunks) > s.target_kl:
             break
-    out = {f"losses/{k}": v / count for k, v in sums.items()}
+    out = {f"losses/{k}": v / count for k, v in zip(STATS, sums.tolist())}
     out["losses/explained_variance"] = float(explained_variance(batch.values, batch.returns))
     out["losses/epochs"] = epochs_run
     out["losses/first_ratio_dev"] = first_ratio_dev  # |ratio - 1| on the first minibatch: must be ~0
