@@ -20,6 +20,7 @@ resume: null                # a run directory: continue it from checkpoints/last
 checkpoint_every: 10        # iterations between checkpoints (and always at the end)
 torch_threads: 1            # intra-op threads; 1 is fastest for these 128-wide nets (make bench)
 progress: true              # tqdm bar: episodes, batch return, success rate
+onnx: false                 # also export policy.onnx at the end (needs the export extra)
 
 eval:                       # run at the end of training on the training env's scenario
   episodes: 100             # deterministic and stochastic policy, each over this many episodes

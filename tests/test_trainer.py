@@ -407,3 +407,15 @@ def test_launcher_configs_compose_when_their_plugins_are_installed():
         with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
             cfg = compose(config_name="config", overrides=[f"hydra/launcher={launcher}"], return_hydra_config=True)
         assert "_target_" in cfg.hydra.launcher
+
+
+def test_onnx_export_gives_the_checkpoint_actions(tmp_path):
+    pytest.importorskip("onnxscript")
+    ort = pytest.importorskip("onnxruntime")
+    train(smoke(tmp_path, "run", "onnx=true"))
+    actor, s = load_actor(tmp_path / "run")
+    path = tmp_path / "run" / "policy.onnx"
+    state = np.random.default_rng(1).uniform([-2.5, -0.3], [8.0, 0.3], size=(64, 2)).astype(np.float32)
+    (force,) = ort.InferenceSession(str(path)).run(None, {"state": state})
+    a, _ = actor.act(torch.from_numpy(state) / torch.tensor([s.env.reward.x_max, s.env.reward.v_max]), deterministic=True)
+    np.testing.assert_allclose(force, ((a[:, 0] + 1.0) * 0.5 * s.env.drive.force_max).numpy(), rtol=0, atol=1e-3)

@@ -46,6 +46,7 @@ TOP: Spec = {
     "checkpoint_every": (_int, _pos, ">= 1 (iterations)", False),
     "torch_threads": (_int, _pos, ">= 1", False),
     "progress": ((bool,), None, "", False),
+    "onnx": ((bool,), None, "", False),
 }
 ALGO: Spec = {
     "name": ((str,), None, "", False),

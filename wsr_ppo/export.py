@@ -42,3 +42,24 @@ def export_torchscript(actor, params: EnvParams, path: str | Path) -> Path:
     module.save(str(tmp))
     tmp.replace(path)
     return path
+
+
+def onnx_available() -> bool:
+    """True when the optional ``export`` extra (onnx, onnxscript) is installed."""
+    import importlib.util
+
+    return all(importlib.util.find_spec(m) is not None for m in ("onnx", "onnxscript"))
+
+
+def export_onnx(actor, params: EnvParams, path: str | Path) -> Path:
+    """The same DeployedPolicy as ONNX (input "state" (n, 2), output "force" (n,)); needs the
+    ``export`` extra (pip install -e '.[export]')."""
+    path = Path(path)
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    module = DeployedPolicy(actor, params).eval()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        torch.onnx.export(module, (torch.zeros(2, 2),), str(tmp), dynamo=True, input_names=["state"], output_names=["force"],
+                          dynamic_shapes={"state": {0: torch.export.Dim("batch")}}, verbose=False)
+    tmp.replace(path)
+    return path

@@ -8,7 +8,8 @@ Run directory (``run_dir``):
   checkpoints/last.pt  actor, critic, optimisers, RNG state, counters (atomic, every
                        ``checkpoint_every`` iterations and at the end)
   tb/, episodes.csv, iterations.csv   logs (wsr_ppo.logger)
-  policy.ts            the deterministic actor with observation scaling (TorchScript)
+  policy.ts            the deterministic actor with observation scaling (TorchScript), and
+                       policy.onnx with onnx=true (export extra)
   learning_curve.png, evaluation.png, evaluation.csv, summary.json   at the end
 
 Seeding: ``seed`` fixes the network initialisation, the action noise and minibatch order (one
@@ -32,7 +33,7 @@ from tqdm.auto import tqdm
 from wsr_ppo import checkpoint, plots
 from wsr_ppo.config import ConfigError, Settings, settings, to_container
 from wsr_ppo.evaluation import evaluate
-from wsr_ppo.export import export_torchscript
+from wsr_ppo.export import export_onnx, export_torchscript, onnx_available
 from wsr_ppo.logger import RunLogger
 from wsr_ppo.networks import Actor, Critic
 from wsr_ppo.ppo import make_batch, update
@@ -106,6 +107,8 @@ def train(cfg, stop_after_iterations: int | None = None) -> dict:
     c, state = _resolve_run(cfg)
     s = settings(c)
     top, p = s.top, s.env
+    if top["onnx"] and not onnx_available():
+        raise ConfigError("onnx: true needs the export extra (pip install -e '.[export]')")
     run_dir = Path(top["run_dir"] or Path("outputs") / "train" / time.strftime("%Y-%m-%d_%H-%M-%S"))
     _prepare_dir(run_dir, state is not None)
     if state is None:
@@ -198,6 +201,8 @@ def train(cfg, stop_after_iterations: int | None = None) -> dict:
     # --- the end: export, evaluate, plot, summarise
     try:
         export_torchscript(actor, p, run_dir / "policy.ts")
+        if top["onnx"]:
+            export_onnx(actor, p, run_dir / "policy.onnx")
         det, sto, traj = evaluate(actor, p, s.eval["episodes"], s.eval["seed"])
         for key, val in det.items():
             logger.tb.add_scalar(f"eval/{key}", val, episodes)
