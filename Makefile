@@ -22,10 +22,10 @@ $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
 	$(PY) -c "import torch" 2>/dev/null || $(PY) -m pip install -q "$(TORCH_SPEC)" $(TORCH_PIP_ARGS)
-	$(PY) -m pip install -q -e ".[dev,export]"
+	$(PY) -m pip install -q -e ".[dev,export,launchers]"
 	touch $(STAMP)
 
-install: $(STAMP) ## create .venv and install the project with its dev and export extras
+install: $(STAMP) ## create .venv and install the project with its dev, export and launchers extras
 
 run: $(STAMP) ## the main job: the paper's training run (Table 4, ~4 min on 2 cores), prints where its outputs are
 	$(PY) experiments/train.py experiment=paper

@@ -313,6 +313,7 @@ def test_resume_of_a_missing_run_names_the_file(tmp_path):
         train({"resume": str(tmp_path / "half")})
 
 
+@pytest.mark.filterwarnings("ignore:.*torch.jit.load.*:DeprecationWarning")
 def test_run_outputs_tensorboard_tags_csv_and_exported_policy(tmp_path):
     from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
