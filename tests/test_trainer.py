@@ -420,3 +420,35 @@ def test_onnx_export_gives_the_checkpoint_actions(tmp_path):
     (force,) = ort.InferenceSession(str(path)).run(None, {"state": state})
     a, _ = actor.act(torch.from_numpy(state) / torch.tensor([s.env.reward.x_max, s.env.reward.v_max]), deterministic=True)
     np.testing.assert_allclose(force, ((a[:, 0] + 1.0) * 0.5 * s.env.drive.force_max).numpy(), rtol=0, atol=1e-3)
+
+
+def test_killing_a_worker_stops_the_training_process_naming_it(tmp_path):
+    run = tmp_path / "run"
+    proc = subprocess.Popen([sys.executable, str(ROOT / "experiments" / "train.py"), "experiment=smoke", "progress=false",
+                             "rollout.num_workers=2", "total_episodes=4000", "checkpoint_every=1000", f"run_dir={run}"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+    try:
+        deadline = time.monotonic() + 60
+        while not (run / "iterations.csv").exists() and time.monotonic() < deadline:  # training has started
+            time.sleep(0.1)
+        workers = [int(d) for d in os.listdir("/proc") if d.isdigit() and _is_worker_of(int(d), proc.pid)]
+        assert len(workers) == 2
+        os.kill(workers[0], signal.SIGKILL)
+        t0 = time.monotonic()
+        _, err = proc.communicate(timeout=10)
+        assert time.monotonic() - t0 < 10.0
+    finally:
+        proc.kill()
+    assert proc.returncode != 0 and re.search(r"rollout worker [01] \(pid \d+\) failed", err), err[-2000:]
+    assert not any(_alive(pid) for pid in workers)
+
+
+def _is_worker_of(pid: int, parent: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            ppid = int(f.read().rsplit(")", 1)[1].split()[1])
+        with open(f"/proc/{pid}/cmdline", "rb") as f:
+            cmd = f.read()
+    except (OSError, ValueError):
+        return False
+    return ppid == parent and b"wsr_ppo.worker" in cmd
