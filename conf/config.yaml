@@ -18,7 +18,8 @@ total_episodes: 4200        # Table 4 (= 140 iterations of algo.batch_episodes =
 run_dir: null               # null: the Hydra run dir (experiments/train.py) or outputs/train/<time>
 resume: null                # a run directory: continue it from checkpoints/last.pt with its saved config
 checkpoint_every: 10        # iterations between checkpoints (and always at the end)
-torch_threads: 1            # intra-op threads; 1 is fastest for these 128-wide nets (make bench)
+torch_threads: 1            # intra-op threads. 2 made the update only ~7% faster here (small nets), and
+                            # they would compete with rollout workers for the 2 cores
 progress: true              # tqdm bar: episodes, batch return, success rate
 onnx: false                 # also export policy.onnx at the end (needs the export extra)
 
