@@ -35,3 +35,6 @@ hydra:
     subdir: ${hydra.job.num}_${algo.name}_seed${seed}
   job:
     chdir: false
+  callbacks:
+    report:                 # multirun_report.csv: every job's status, the failed ones named
+      _target_: wsr_ppo.sweep.MultirunReport

@@ -1,7 +1,9 @@
 """Train WSR-E-PPO (or an ablation): a thin Hydra entry point around wsr_ppo.train.train.
 
     python experiments/train.py [experiment=paper|smoke] [algo=...] [seed=...] [-m seed=0,1,2]
-See conf/config.yaml for every option.
+See conf/config.yaml for every option. A bad value or checkpoint stops the run before any work
+with a one-line error naming the key or file (exit code 2). In a multirun a failed job does not
+stop the others; multirun_report.csv in the sweep directory names it (wsr_ppo.sweep).
 """
 
 from __future__ import annotations
@@ -10,21 +12,27 @@ import sys
 
 import hydra
 from hydra.core.hydra_config import HydraConfig
+from hydra.types import RunMode
 from omegaconf import DictConfig, open_dict
 
+from wsr_ppo.checkpoint import CheckpointError
 from wsr_ppo.config import ConfigError
 from wsr_ppo.train import train
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="config")
 def main(cfg: DictConfig) -> dict:
+    hc = HydraConfig.get()
+    multirun = hc.mode == RunMode.MULTIRUN
     with open_dict(cfg):
         if cfg.run_dir is None:
-            cfg.run_dir = cfg.resume or HydraConfig.get().runtime.output_dir
+            cfg.run_dir = cfg.resume or hc.runtime.output_dir
     try:
         summary = train(cfg)
-    except ConfigError as exc:
-        print(f"config error: {exc}", file=sys.stderr)
+    except (ConfigError, CheckpointError) as exc:
+        if multirun:
+            raise  # the sweep records the failure and goes on with the other jobs
+        print(f"error: {exc}", file=sys.stderr)
         sys.exit(2)
     d = summary["eval_deterministic"]
     print(f"trained {summary['episodes']} episodes in {summary['train_time_s']:.0f} s; deterministic policy: "

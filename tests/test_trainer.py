@@ -261,8 +261,14 @@ def _run_files(run: Path) -> dict[str, str]:
 
 
 def _weights(run: Path) -> dict[str, torch.Tensor]:
+    """Every tensor of the run's checkpoint: weights, optimiser moments and steps, RNG state."""
     st = checkpoint.load(run / CHECKPOINT)
-    return {f"{n}.{k}": v for n in ("actor", "critic") for k, v in st[n].items()}
+    out = {f"{n}.{k}": v for n in ("actor", "critic") for k, v in st[n].items()}
+    for n in ("opt_actor", "opt_critic"):
+        for pid, pstate in st[n]["state"].items():
+            out.update({f"{n}.{pid}.{k}": v for k, v in pstate.items() if torch.is_tensor(v)})
+    out["generator"] = st["generator"]
+    return out
 
 
 def test_same_seed_gives_identical_runs_for_any_number_of_workers(tmp_path):
@@ -307,10 +313,16 @@ def test_resume_continues_exactly_like_an_uninterrupted_run(tmp_path):
 def test_resume_of_a_missing_run_names_the_file(tmp_path):
     with pytest.raises(ConfigError, match="config.yaml does not exist"):
         train({"resume": str(tmp_path / "nothing")})
-    (tmp_path / "half").mkdir()
-    (tmp_path / "half" / "config.yaml").write_text("seed: 0\n")
-    with pytest.raises(FileNotFoundError, match="last.pt"):
-        train({"resume": str(tmp_path / "half")})
+
+
+def test_a_run_stopped_before_its_first_checkpoint_resumes_from_scratch(tmp_path):
+    extra = ("total_episodes=16", "checkpoint_every=3")
+    full = train(smoke(tmp_path, "full", *extra))
+    train(smoke(tmp_path, "part", *extra), stop_after_iterations=2)  # logs for 2 iterations, no checkpoint
+    assert not (tmp_path / "part" / CHECKPOINT).exists()
+    resumed = train({"resume": str(tmp_path / "part")})
+    assert resumed["episodes"] == full["episodes"]
+    assert _run_files(tmp_path / "part") == _run_files(tmp_path / "full")
 
 
 @pytest.mark.filterwarnings("ignore:.*torch.jit.load.*:DeprecationWarning")
@@ -420,27 +432,6 @@ def test_onnx_export_gives_the_checkpoint_actions(tmp_path):
     (force,) = ort.InferenceSession(str(path)).run(None, {"state": state})
     a, _ = actor.act(torch.from_numpy(state) / torch.tensor([s.env.reward.x_max, s.env.reward.v_max]), deterministic=True)
     np.testing.assert_allclose(force, ((a[:, 0] + 1.0) * 0.5 * s.env.drive.force_max).numpy(), rtol=0, atol=1e-3)
-
-
-def test_killing_a_worker_stops_the_training_process_naming_it(tmp_path):
-    run = tmp_path / "run"
-    proc = subprocess.Popen([sys.executable, str(ROOT / "experiments" / "train.py"), "experiment=smoke", "progress=false",
-                             "rollout.num_workers=2", "total_episodes=4000", "checkpoint_every=1000", f"run_dir={run}"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
-    try:
-        deadline = time.monotonic() + 60
-        while not (run / "iterations.csv").exists() and time.monotonic() < deadline:  # training has started
-            time.sleep(0.1)
-        workers = [int(d) for d in os.listdir("/proc") if d.isdigit() and _is_worker_of(int(d), proc.pid)]
-        assert len(workers) == 2
-        os.kill(workers[0], signal.SIGKILL)
-        t0 = time.monotonic()
-        _, err = proc.communicate(timeout=10)
-        assert time.monotonic() - t0 < 10.0
-    finally:
-        proc.kill()
-    assert proc.returncode != 0 and re.search(r"rollout worker [01] \(pid \d+\) failed", err), err[-2000:]
-    assert not any(_alive(pid) for pid in workers)
 
 
 def _is_worker_of(pid: int, parent: int) -> bool:

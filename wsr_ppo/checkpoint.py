@@ -16,6 +16,10 @@ import torch
 FORMAT = 1  # bump when the checkpoint layout changes
 
 
+class CheckpointError(ValueError):
+    """A checkpoint is missing, unreadable, foreign, or does not fit the networks of its run."""
+
+
 def save(path: str | Path, state: dict) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -41,11 +45,11 @@ def load(path: str | Path) -> dict:
     """Load a checkpoint written by ``save``; a clear error for a missing or foreign file."""
     path = Path(path)
     if not path.is_file():
-        raise FileNotFoundError(f"checkpoint {path} does not exist")
+        raise CheckpointError(f"checkpoint {path} does not exist")
     try:
         state = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as exc:  # noqa: BLE001
-        raise ValueError(f"checkpoint {path} could not be read: {exc}") from exc
+        raise CheckpointError(f"checkpoint {path} could not be read: {exc}") from exc
     if not isinstance(state, dict) or state.get("format") != FORMAT:
-        raise ValueError(f"checkpoint {path} is not a wsr-ppo checkpoint of format {FORMAT}")
+        raise CheckpointError(f"checkpoint {path} is not a wsr-ppo checkpoint of format {FORMAT}")
     return state

@@ -74,7 +74,7 @@ def _describe_exit(code: int | None) -> str:
 class WorkerPool:
     """W worker processes, each stepping a contiguous slice of the B environments."""
 
-    def __init__(self, params: EnvParams, num_envs: int, num_workers: int, step_timeout_s: float = 10.0, startup_timeout_s: float = 120.0):
+    def __init__(self, params: EnvParams, num_envs: int, num_workers: int, step_timeout_s: float = 5.0, startup_timeout_s: float = 120.0):
         if not 1 <= num_workers <= num_envs:
             raise ValueError(f"rollout.num_workers must be in [1, {num_envs}] for a pool, got {num_workers}")
         self.num_workers, self.step_timeout_s = num_workers, float(step_timeout_s)
@@ -188,7 +188,7 @@ class WorkerPool:
             pass
 
 
-def make_backend(params: EnvParams, num_envs: int, num_workers: int, step_timeout_s: float = 10.0, startup_timeout_s: float = 120.0):
+def make_backend(params: EnvParams, num_envs: int, num_workers: int, step_timeout_s: float = 5.0, startup_timeout_s: float = 120.0):
     if num_workers == 0:
         return InProcess(params, num_envs)
     return WorkerPool(params, num_envs, num_workers, step_timeout_s, startup_timeout_s)

@@ -31,6 +31,7 @@ from omegaconf import OmegaConf
 from tqdm.auto import tqdm
 
 from wsr_ppo import checkpoint, plots
+from wsr_ppo.checkpoint import CheckpointError
 from wsr_ppo.config import ConfigError, Settings, settings, to_container
 from wsr_ppo.evaluation import evaluate
 from wsr_ppo.export import export_onnx, export_torchscript, onnx_available
@@ -56,8 +57,12 @@ def _resolve_run(cfg) -> tuple[dict, dict | None]:
     saved = run_dir / "config.yaml"
     if not saved.is_file():
         raise ConfigError(f"resume: {saved} does not exist (resume takes the directory of an earlier run)")
-    state = checkpoint.load(run_dir / CHECKPOINT)
-    c = OmegaConf.to_container(OmegaConf.load(saved))
+    # a run killed before its first checkpoint restarts from the beginning in the same directory
+    state = checkpoint.load(run_dir / CHECKPOINT) if (run_dir / CHECKPOINT).exists() else {"fresh": True}
+    try:
+        c = OmegaConf.to_container(OmegaConf.load(saved))
+    except Exception as exc:  # noqa: BLE001
+        raise ConfigError(f"resume: {saved} is not a readable config ({exc})") from exc
     c["resume"], c["run_dir"] = str(run_dir), str(run_dir)
     return c, state
 
@@ -72,6 +77,8 @@ def _prepare_dir(run_dir: Path, resuming: bool) -> None:
         raise ConfigError(f"run_dir: cannot write to {run_dir} ({exc.strerror or exc})") from exc
     if not resuming and (run_dir / CHECKPOINT).exists():
         raise ConfigError(f"run_dir: {run_dir} already holds a run; pass resume={run_dir} to continue it")
+    for stale in (run_dir / CHECKPOINT).parent.glob(f".{CHECKPOINT.name}.*.tmp"):  # a write cut by a kill
+        stale.unlink()
 
 
 def build(s: Settings) -> tuple[Actor, Critic, torch.optim.Adam, torch.optim.Adam]:
@@ -93,11 +100,15 @@ def load_actor(run_or_checkpoint: str | Path) -> tuple[Actor, Settings]:
     state = checkpoint.load(ckpt)
     s = settings(state["config"])
     actor = build(s)[0]
-    try:
-        actor.load_state_dict(state["actor"])
-    except RuntimeError as exc:
-        raise ValueError(f"checkpoint {ckpt} does not match the actor of its config: {exc}") from exc
+    _load(actor, state["actor"], f"checkpoint {ckpt} does not match the actor of its config")
     return actor.eval(), s
+
+
+def _load(module, state_dict, what: str) -> None:
+    try:
+        module.load_state_dict(state_dict)
+    except RuntimeError as exc:
+        raise CheckpointError(f"{what}: {str(exc).splitlines()[0]}") from exc
 
 
 def train(cfg, stop_after_iterations: int | None = None) -> dict:
@@ -121,12 +132,12 @@ def train(cfg, stop_after_iterations: int | None = None) -> dict:
     gen = torch.Generator().manual_seed(top["seed"])
     it0 = episodes = env_steps = 0
     elapsed = 0.0
-    if state is not None:
-        try:
-            actor.load_state_dict(state["actor"])
-            critic.load_state_dict(state["critic"])
-        except RuntimeError as exc:
-            raise ValueError(f"checkpoint {run_dir / CHECKPOINT} does not match the networks of {run_dir / 'config.yaml'}: {exc}") from exc
+    if state is not None and "fresh" in state:
+        state = {}  # resumed before any checkpoint: start over, the logs are truncated to nothing
+    if state:
+        what = f"checkpoint {run_dir / CHECKPOINT} does not match the networks of {run_dir / 'config.yaml'}"
+        _load(actor, state["actor"], what)
+        _load(critic, state["critic"], what)
         opt_a.load_state_dict(state["opt_actor"])
         opt_c.load_state_dict(state["opt_critic"])
         gen.set_state(state["generator"])
@@ -143,7 +154,8 @@ def train(cfg, stop_after_iterations: int | None = None) -> dict:
     B, dt = s.algo["batch_episodes"], p.episode.dt
     r = s.rollout
     backend = make_backend(p, B, r["num_workers"], r["step_timeout_s"], r["startup_timeout_s"])
-    logger = RunLogger(run_dir, s.cfg, resume_episodes=episodes if state else None, resume_iteration=it0 if state else None)
+    resuming = state is not None
+    logger = RunLogger(run_dir, s.cfg, resume_episodes=episodes if resuming else None, resume_iteration=it0 if resuming else None)
     bar = tqdm(total=top["total_episodes"], initial=episodes, unit="ep", disable=not top["progress"], dynamic_ncols=True)
     it = it0
     try:
