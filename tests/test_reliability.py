@@ -98,9 +98,9 @@ def test_a_run_killed_at_random_points_and_during_a_checkpoint_write_resumes_to_
 
 # ----------------------------------------------------------------------------- worker faults
 @pytest.mark.parametrize("fault,sig,cause", [
-    ("killed", signal.SIGKILL, r"it died during '(step|reset)' \[killed by signal SIGKILL\]"),
+    ("killed", signal.SIGKILL, r"it died.* \[killed by signal SIGKILL\]"),
     ("hanging", signal.SIGSTOP, r"no answer to '(step|reset)' within 5 s \(hung\?\)"),
-    ("raising", signal.SIGINT, r"it raised during '(step|reset)'(.|\n)*KeyboardInterrupt"),
+    ("raising", signal.SIGINT, r"it raised(.|\n)*KeyboardInterrupt"),
 ])
 def test_a_faulty_worker_stops_training_within_10_s_naming_it_keeping_the_checkpoint(tmp_path, fault, sig, cause):
     run = tmp_path / "run"

@@ -112,7 +112,7 @@ class WorkerPool:
         try:
             os.write(self.procs[w].stdin.fileno(), msg)
         except (BrokenPipeError, OSError):
-            self._fail(w, "its pipe closed")
+            self._fail(w, "it died (its command pipe is closed)")
 
     def _broadcast(self, msg: bytes) -> None:
         for w in range(self.num_workers):
@@ -123,7 +123,7 @@ class WorkerPool:
         while len(buf) < n:
             chunk = os.read(fd, n - len(buf))
             if not chunk:
-                self._fail(w, "it closed its pipe")
+                self._fail(w, "it died (it closed its answer pipe)")
             buf += chunk
         return buf
 
@@ -153,12 +153,28 @@ class WorkerPool:
                     self._fail(w, f"it died during '{what}'" if not tag else f"unexpected message {tag!r}")
         return answers
 
+    def _last_words(self, w: int) -> str:
+        """The traceback a worker sent before dying, if it is still unread in its pipe."""
+        fd, data = self.procs[w].stdout.fileno(), b""
+        while select.select([fd], [], [], 0)[0]:
+            chunk = os.read(fd, 1 << 16)
+            if not chunk:
+                break
+            data += chunk
+        data = data.lstrip(b".")  # acknowledgements before it
+        if data[:1] == b"E" and len(data) >= 5:
+            (n,) = struct.unpack("<I", data[1:5])
+            return data[5 : 5 + n].decode(errors="replace").rstrip()
+        return ""
+
     def _fail(self, w: int, cause: str):
         proc = self.procs[w]
         try:
             proc.wait(timeout=1.0)
         except subprocess.TimeoutExpired:
             pass
+        if "raised" not in cause and (words := self._last_words(w)):
+            cause = f"{cause}; it raised before:\n{words}"
         status = _describe_exit(proc.returncode)
         self.close()
         raise RolloutWorkerError(f"rollout worker {w} (pid {proc.pid}) failed: {cause} [{status}]")
@@ -171,7 +187,7 @@ class WorkerPool:
                     os.write(proc.stdin.fileno(), b"q")
                 except OSError:
                     pass
-        deadline = time.monotonic() + 2.0
+        deadline = time.monotonic() + 1.0  # healthy workers quit at once; the rest are killed
         for proc in procs:
             try:
                 proc.wait(timeout=max(0.01, deadline - time.monotonic()))
