@@ -100,17 +100,20 @@ def test_a_run_killed_at_random_points_and_during_a_checkpoint_write_resumes_to_
 @pytest.mark.parametrize("fault,sig,cause", [
     ("killed", signal.SIGKILL, r"it died.* \[killed by signal SIGKILL\]"),
     ("hanging", signal.SIGSTOP, r"no answer to '(step|reset)' within 5 s \(hung\?\)"),
-    ("raising", signal.SIGINT, r"it raised(.|\n)*KeyboardInterrupt"),
+    ("raising", None, r"it raised(.|\n)*RuntimeError: injected fault"),  # worker 1 raises on its 3000th step (~1 s later)
 ])
 def test_a_faulty_worker_stops_training_within_10_s_naming_it_keeping_the_checkpoint(tmp_path, fault, sig, cause):
     run = tmp_path / "run"
+    env = dict(os.environ, WSR_PPO_WORKER_FAULT="2:3000" if sig is None else "")  # worker 1 owns envs 2-3
     proc = subprocess.Popen([*TRAIN, "experiment=smoke", "progress=false", "rollout.num_workers=2", "total_episodes=4000",
-                             "checkpoint_every=1", f"run_dir={run}"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+                             "checkpoint_every=1", f"run_dir={run}"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            cwd=tmp_path, env=env)
     try:
         _wait_for(lambda: _rows(run / "iterations.csv") >= 2)
         workers = sorted(int(d) for d in os.listdir("/proc") if d.isdigit() and _is_worker_of(int(d), proc.pid))
         assert len(workers) == 2
-        os.kill(workers[1], sig)
+        if sig is not None:
+            os.kill(workers[1], sig)
         t0 = time.monotonic()
         _, err = proc.communicate(timeout=10)
         assert time.monotonic() - t0 < 10.0
