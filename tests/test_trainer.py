@@ -53,7 +53,7 @@ def read(path: Path) -> str:
 @pytest.mark.parametrize("algo", ALGOS)
 def test_every_experiment_and_algo_composes_and_validates(experiment, algo):
     s = settings(compose_cfg(f"experiment={experiment}", f"algo={algo}"))
-    assert s.algo["name"] == algo or experiment == "paper" and s.algo["name"] == "wsr_e_ppo"
+    assert s.algo["name"] == algo  # an experiment never overrides the algo chosen beside it
 
 
 def test_ablations_switch_exactly_their_terms():

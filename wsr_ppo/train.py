@@ -49,7 +49,8 @@ def iteration_seed(seed: int, iteration: int) -> int:
 
 
 def _resolve_run(cfg) -> tuple[dict, dict | None]:
-    """The config to run and, when resuming, the checkpoint state."""
+    """The config to run and the checkpoint state: None for a new run, {} for a resumed run that
+    has no checkpoint yet."""
     c = to_container(cfg)
     if not c.get("resume"):
         return c, None
@@ -58,7 +59,7 @@ def _resolve_run(cfg) -> tuple[dict, dict | None]:
     if not saved.is_file():
         raise ConfigError(f"resume: {saved} does not exist (resume takes the directory of an earlier run)")
     # a run killed before its first checkpoint restarts from the beginning in the same directory
-    state = checkpoint.load(run_dir / CHECKPOINT) if (run_dir / CHECKPOINT).exists() else {"fresh": True}
+    state = checkpoint.load(run_dir / CHECKPOINT) if (run_dir / CHECKPOINT).exists() else {}
     try:
         c = OmegaConf.to_container(OmegaConf.load(saved))
     except Exception as exc:  # noqa: BLE001
@@ -132,9 +133,7 @@ def train(cfg, stop_after_iterations: int | None = None) -> dict:
     gen = torch.Generator().manual_seed(top["seed"])
     it0 = episodes = env_steps = 0
     elapsed = 0.0
-    if state is not None and "fresh" in state:
-        state = {}  # resumed before any checkpoint: start over, the logs are truncated to nothing
-    if state:
+    if state:  # resumed from a checkpoint ({} resumes from scratch: the logs are truncated to nothing)
         what = f"checkpoint {run_dir / CHECKPOINT} does not match the networks of {run_dir / 'config.yaml'}"
         _load(actor, state["actor"], what)
         _load(critic, state["critic"], what)
