@@ -13,7 +13,7 @@ TORCH_PIP_ARGS ?=
 STAMP := $(VENV)/.installed
 
 .DEFAULT_GOAL := help
-.PHONY: help install run smoke test bench model-figures simulate clean
+.PHONY: help install run smoke test bench model-figures simulate tune compare clean
 
 help: ## list the targets
 	@grep -E '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | awk 'BEGIN {FS = ":.*## "}; {printf "  make %-14s %s\n", $$1, $$2}'
@@ -43,8 +43,22 @@ bench: $(STAMP) ## simulator and training throughput, the paper run's wall-clock
 	$(PY) -m pip install -q -e ".[dev,bench]"
 	$(PY) experiments/bench.py sim train sb3 $(BENCH_ARGS)
 
+tune: $(STAMP) ## grid search of the classical controllers on the nominal scenario -> docs/results/tuning/ (~15 s)
+	$(PY) experiments/tune.py out_dir=docs/results/tuning
+
+# Trained agents of the committed results live in RUNS/<algo>_seed<k> (ignored). Each is trained
+# once with the paper's settings (experiment=paper); a run cut short is resumed, a finished one reused.
+RUNS ?= outputs/runs
+TRAIN_ONCE = d=$(RUNS)/$${a}_seed$${s}; if [ -f $$d/summary.json ]; then echo "reusing $$d"; \
+	  elif [ -f $$d/config.yaml ]; then $(PY) experiments/train.py resume=$$d progress=false || exit 1; \
+	  else $(PY) experiments/train.py experiment=paper algo=$$a seed=$$s progress=false run_dir=$$d || exit 1; fi
+COMPARE_AGENTS := wsr_e_ppo vanilla_ppo sac
+compare: $(STAMP) ## the nominal comparison table of every controller and agent -> docs/results/compare/ (trains the 3 agents first if missing, ~20 min)
+	@s=0; for a in $(COMPARE_AGENTS); do $(TRAIN_ONCE); done
+	$(PY) experiments/compare.py out_dir=docs/results/compare $(foreach a,$(COMPARE_AGENTS),+policies.$(a)=$(RUNS)/$(a)_seed0)
+
 model-figures: $(STAMP) ## regenerate the open-loop figures of docs/model.md
 	$(PY) experiments/model_figures.py
 
-clean: ## remove generated outputs (keeps .venv)
+clean: ## remove generated outputs, trained runs included (keeps .venv)
 	rm -rf outputs multirun runs .pytest_cache

@@ -9,6 +9,7 @@
 defaults:
   - _self_
   - env: towing
+  - scenario: nominal       # per-episode draws of paper 5.3 (conf/scenario/), into env.scenario
   - algo: wsr_e_ppo
   - rollout: in_process
   - experiment: null
@@ -17,6 +18,9 @@ seed: 0                     # fixes init, action noise, minibatch order and scen
 total_episodes: 4200        # Table 4 (= 140 iterations of algo.batch_episodes = 30)
 run_dir: null               # null: the Hydra run dir (experiments/train.py) or outputs/train/<time>
 resume: null                # a run directory: continue it from checkpoints/last.pt with its saved config
+# When run_dir already holds a run: error (default), resume it (its saved config wins), or skip
+# it if it finished (summary.json) and resume it otherwise: re-entrant sweeps (make reproduce).
+if_exists: error
 checkpoint_every: 10        # iterations between checkpoints (and always at the end)
 torch_threads: 1            # intra-op threads. 2 made the update only ~7% faster here (small nets), and
                             # they would compete with rollout workers for the 2 cores

@@ -19,8 +19,9 @@ Reward: paper 4.2, see envs/reward.py; per-term breakdown in info.
 
 Starting state: x0 = 2.5 m, v0 = 0 (plus the scenario's draws), spool and pressure at rest.
 
-Episode end: terminated on success (|x| < 0.1 m and |v| < 0.01 m/s) or on leaving the safe
-    range (episode.safe_x_min/max, safe_v_max); truncated after max_steps (1000 x 0.1 s).
+Episode end: terminated on success (|x| < 0.1 m and |v| < 0.01 m/s; unless
+    episode.terminate_on_success is false) or on leaving the safe range (episode.safe_x_min/max,
+    safe_v_max); truncated after max_steps (1000 x 0.1 s).
 
 Vector API: ``ArrestingGearVectorEnv`` follows gymnasium.vector.VectorEnv with all N
     environments stepped in NumPy array operations (no Python loop over environments).
@@ -199,7 +200,7 @@ class ArrestingGearVectorEnv(VectorEnv):
         e = p.episode
         success = (np.abs(x) < e.success_x_tol) & (np.abs(v) < e.success_v_tol)
         unsafe = (x < e.safe_x_min) | (x > e.safe_x_max) | (np.abs(v) > e.safe_v_max)
-        terminated = success | unsafe
+        terminated = (success & e.terminate_on_success) | unsafe
         truncated = (self.steps >= e.max_steps) & ~terminated
         r_base, r_pbrs, r_final, rew, self._phi = reward.reward_terms(self._phi, x, v, success, terminated, p.reward)
         info = dict(out, x=x, v=v, force_cmd=force_cmd, success=success,

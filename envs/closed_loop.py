@@ -1,7 +1,8 @@
 """Run a force policy on the batched simulator: the one loop every evaluation uses.
 
 A policy maps the state arrays (x [m], v [m/s], each of shape (n,)) to command forces [N];
-controllers, trained actors (wsr_ppo.evaluation) and open-loop profiles all fit it.
+controllers, trained actors (wsr_ppo.evaluation) and open-loop profiles all fit it. A policy
+with a ``reset(n)`` method (a stateful controller) is reset before the first step.
 """
 
 from __future__ import annotations
@@ -23,6 +24,8 @@ def run(params: EnvParams, policy, n: int, steps: int | None = None, seed: int =
     env = ArrestingGearVectorEnv(n, params, autoreset_mode="disabled")
     env.reset(seed=seed, options={"state": state} if state else None)
     steps = steps or params.episode.max_steps
+    if hasattr(policy, "reset"):
+        policy.reset(n)
     fmax = params.drive.force_max
     done = np.zeros(n, dtype=bool)
     end = np.full(n, -1)

@@ -131,6 +131,7 @@ class EpisodeParams:
     safe_x_max: float
     safe_v_max: float
     substeps: int
+    terminate_on_success: bool = True  # False: run on after docking (to see whether it stays docked)
 
 
 @dataclass(frozen=True)

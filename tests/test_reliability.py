@@ -100,11 +100,11 @@ def test_a_run_killed_at_random_points_and_during_a_checkpoint_write_resumes_to_
 @pytest.mark.parametrize("fault,sig,cause", [
     ("killed", signal.SIGKILL, r"it died.* \[killed by signal SIGKILL\]"),
     ("hanging", signal.SIGSTOP, r"no answer to '(step|reset)' within 5 s \(hung\?\)"),
-    ("raising", None, r"it raised(.|\n)*RuntimeError: injected fault"),  # worker 1 raises on its 3000th step (~1 s later)
+    ("raising", None, r"it raised(.|\n)*RuntimeError: injected fault"),  # worker 1 raises on its 600th step (iteration 6, ~2 s later)
 ])
 def test_a_faulty_worker_stops_training_within_10_s_naming_it_keeping_the_checkpoint(tmp_path, fault, sig, cause):
     run = tmp_path / "run"
-    env = dict(os.environ, WSR_PPO_WORKER_FAULT="2:3000" if sig is None else "")  # worker 1 owns envs 2-3
+    env = dict(os.environ, WSR_PPO_WORKER_FAULT="2:600" if sig is None else "")  # worker 1 owns envs 2-3
     proc = subprocess.Popen([*TRAIN, "experiment=smoke", "progress=false", "rollout.num_workers=2", "total_episodes=4000",
                              "checkpoint_every=1", f"run_dir={run}"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             cwd=tmp_path, env=env)
@@ -211,7 +211,7 @@ def test_a_non_finite_loss_stops_training_naming_iteration_and_quantity_and_keep
         return loss * float("nan") if calls[0] == 2 * 2 * 4 + 3 else loss  # iteration 2 (2 epochs x 4 minibatches each)
 
     monkeypatch.setattr(ppo, "value_loss", poisoned)
-    c = smoke(tmp_path, "run", "total_episodes=16")
+    c = smoke(tmp_path, "run", "total_episodes=16", "algo.update_epochs=2", "algo.num_minibatches=4")
     with pytest.raises(FloatingPointError, match=r"non-finite value loss = nan at iteration 2, epoch 0, minibatch 2"):
         train(c)
     assert _checkpoint_is_whole(tmp_path / "run") == 2

@@ -443,3 +443,16 @@ def _is_worker_of(pid: int, parent: int) -> bool:
     except (OSError, ValueError):
         return False
     return ppid == parent and b"wsr_ppo.worker" in cmd
+
+
+def test_if_exists_makes_a_sweep_re_entrant(tmp_path):
+    extra = ("total_episodes=16", "checkpoint_every=2")
+    full = train(smoke(tmp_path, "full", *extra))
+    train(smoke(tmp_path, "part", *extra), stop_after_iterations=3)  # a job of a killed sweep
+    again = train(smoke(tmp_path, "part", *extra, "if_exists=skip"))  # unfinished: resumed
+    assert "skipped" not in again and _run_files(tmp_path / "part") == _run_files(tmp_path / "full")
+    before = (tmp_path / "part" / "summary.json").read_text()
+    skipped = train(smoke(tmp_path, "part", *extra, "if_exists=skip"))  # finished: left alone
+    assert skipped["skipped"] and (tmp_path / "part" / "summary.json").read_text() == before
+    with pytest.raises(ConfigError, match=r"if_exists: must be 'error', 'resume' or 'skip'"):
+        train(smoke(tmp_path, "other", "if_exists=overwrite"))

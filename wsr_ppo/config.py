@@ -9,13 +9,14 @@ command line.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Any, Callable, Mapping
 
 from omegaconf import DictConfig, OmegaConf
 
 from envs.params import ConfigError, EnvParams, from_dict
 from wsr_ppo.ppo import PPOSettings
+from wsr_ppo.sac import SACSettings
 
 __all__ = ["ConfigError", "Settings", "settings", "to_container"]
 
@@ -43,13 +44,16 @@ TOP: Spec = {
     "total_episodes": (_int, _pos, ">= 1", False),
     "run_dir": ((str,), None, "", True),
     "resume": ((str,), None, "", True),
+    "if_exists": ((str,), lambda v: v in ("error", "resume", "skip"), "'error', 'resume' or 'skip'", False),
     "checkpoint_every": (_int, _pos, ">= 1 (iterations)", False),
     "torch_threads": (_int, _pos, ">= 1", False),
     "progress": ((bool,), None, "", False),
     "onnx": ((bool,), None, "", False),
 }
-ALGO: Spec = {
+_layers = ((list,), lambda v: len(v) >= 1 and all(isinstance(n, int) and n >= 1 for n in v), "a list of layer widths >= 1", False)
+PPO_ALGO: Spec = {
     "name": ((str,), None, "", False),
+    "kind": ((str,), None, "", False),
     "batch_episodes": (_int, _pos, ">= 1", False),
     "gamma": (_num, _unit, "in (0, 1]", False),
     "gae_lambda": (_num, lambda v: 0 <= v <= 1, "in [0, 1]", False),
@@ -66,9 +70,29 @@ ALGO: Spec = {
     "target_kl": (_num, _pos, "> 0 or null", True),
     "value_target": ((str,), lambda v: v in ("gae", "td"), "'gae' or 'td'", False),
     "log_std_init": (_num, None, "", False),
-    "actor_hidden": ((list,), lambda v: len(v) >= 1 and all(isinstance(n, int) and n >= 1 for n in v), "a list of layer widths >= 1", False),
-    "critic_hidden": ((list,), lambda v: len(v) >= 1 and all(isinstance(n, int) and n >= 1 for n in v), "a list of layer widths >= 1", False),
+    "actor_hidden": _layers,
+    "critic_hidden": _layers,
 }
+SAC_ALGO: Spec = {
+    "name": ((str,), None, "", False),
+    "kind": ((str,), None, "", False),
+    "batch_episodes": (_int, _pos, ">= 1", False),
+    "gamma": (_num, _unit, "in (0, 1]", False),
+    "tau": (_num, _unit, "in (0, 1]", False),
+    "batch_size": (_int, _pos, ">= 1", False),
+    "buffer_size": (_int, _pos, ">= 1", False),
+    "learning_starts": (_int, _nonneg, ">= 0 (transitions)", False),
+    "updates_per_step": (_int, _nonneg, ">= 0", False),
+    "actor_lr": (_num, _pos, "> 0", False),
+    "critic_lr": (_num, _pos, "> 0", False),
+    "alpha_lr": (_num, _pos, "> 0", False),
+    "alpha_init": (_num, _pos, "> 0", False),
+    "autotune": ((bool,), None, "", False),
+    "target_entropy": (_num, None, "", True),
+    "max_grad_norm": (_num, _pos, "> 0 or null", True),
+    "hidden": _layers,
+}
+ALGO_KINDS = {"ppo": PPO_ALGO, "sac": SAC_ALGO}
 ROLLOUT: Spec = {
     "num_workers": (_int, _nonneg, ">= 0", False),
     "step_timeout_s": (_num, _pos, "> 0", False),
@@ -78,7 +102,7 @@ EVAL: Spec = {
     "episodes": (_int, _pos, ">= 1", False),
     "seed": (_int, _nonneg, ">= 0", False),
 }
-SECTIONS = {"algo": ALGO, "rollout": ROLLOUT, "eval": EVAL}
+SECTIONS = {"algo": PPO_ALGO, "rollout": ROLLOUT, "eval": EVAL}
 
 
 @dataclass(frozen=True)
@@ -88,7 +112,8 @@ class Settings:
     cfg: dict  # the resolved config as plain containers (what is saved beside the run)
     top: dict  # seed, total_episodes, run_dir, resume, checkpoint_every, torch_threads, progress
     env: EnvParams
-    ppo: PPOSettings
+    ppo: PPOSettings | None  # algo.kind = ppo
+    sac: SACSettings | None  # algo.kind = sac
     algo: dict
     rollout: dict
     eval: dict
@@ -133,12 +158,19 @@ def _check(section: str, values: Mapping, spec: Spec) -> dict:
 def settings(cfg: DictConfig | Mapping) -> Settings:
     """Validate a whole training config; raises ConfigError naming the first bad key."""
     c = to_container(cfg)
+    c.setdefault("if_exists", "error")  # runs saved before the key existed
     top = {k: v for k, v in c.items() if k not in ("env", *SECTIONS)}
     top = _check("", top, TOP)
     sec = {}
     for name, spec in SECTIONS.items():
         if not isinstance(c.get(name), Mapping):
             raise ConfigError(f"{name}: missing section")
+        if name == "algo":
+            c[name].setdefault("kind", "ppo")  # runs saved before SAC existed are all PPO
+            kind = c[name]["kind"]
+            if kind not in ALGO_KINDS:
+                raise ConfigError(f"algo.kind: must be one of {sorted(ALGO_KINDS)}, got {kind!r}")
+            spec = ALGO_KINDS[kind]
         sec[name] = _check(name, c[name], spec)
     if not isinstance(c.get("env"), Mapping):
         raise ConfigError("env: missing section")
@@ -151,5 +183,5 @@ def settings(cfg: DictConfig | Mapping) -> Settings:
     if env.reward.use_pbrs and env.reward.gamma != a["gamma"]:
         raise ConfigError(f"env.reward.gamma: the shaping discount ({env.reward.gamma}) must equal algo.gamma ({a['gamma']}) "
                           "for potential-based shaping to leave the optimal policy unchanged")
-    ppo = PPOSettings(**{k: a[k] for k in PPOSettings.__dataclass_fields__})
-    return Settings(cfg=c, top=top, env=env, ppo=ppo, algo=a, rollout=r, eval=sec["eval"], num_iterations=top["total_episodes"] // a["batch_episodes"])
+    pick = lambda cls: cls(**{f.name: a[f.name] for f in fields(cls)}) if a["kind"] == cls.KIND else None  # noqa: E731
+    return Settings(cfg=c, top=top, env=env, ppo=pick(PPOSettings), sac=pick(SACSettings), algo=a, rollout=r, eval=sec["eval"], num_iterations=top["total_episodes"] // a["batch_episodes"])

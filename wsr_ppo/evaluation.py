@@ -11,6 +11,7 @@ import torch
 
 from envs.closed_loop import envelope_violation, recovery_time, run
 from envs.params import EnvParams
+from envs.reward import velocity_limit
 
 
 def force_policy(actor, params: EnvParams, deterministic: bool = True, generator: torch.Generator | None = None):
@@ -48,3 +49,61 @@ def evaluate(actor, params: EnvParams, episodes: int, seed: int) -> tuple[dict, 
     gen = torch.Generator().manual_seed(seed)
     sto = run(params, force_policy(actor, params, False, gen), episodes, seed=seed)
     return summarize(det, params), summarize(sto, params), det
+
+
+#: the comparison's per-episode metrics (experiments/compare.py), in table order, with units
+METRICS = {
+    "success": "entered the success box (the paper's success; what ends a training episode)",
+    "docked": "in the box at the end of the 100 s and from the recovery time on",
+    "first_entry_s": "time of the first entry into the box [s]",
+    "recovery_time_s": "first entry into the box for good [s]",
+    "overshoot_m": "largest excursion past the dock, max(0, -min x) [m]",
+    "peak_speed_mps": "largest |v| [m/s]",
+    "envelope_time_share": "share of the steps with |v| above the velocity envelope [-]",
+    "envelope_excess_mps": "largest excess of |v| over the envelope (<= 0: inside) [m/s]",
+    "peak_force_N": "largest command force [N]",
+    "force_tv_N": "total variation of the command force, sum over steps of |F_t - F_t-1| [N]",
+    "force_max_step_N": "largest change of the command force between two steps [N]",
+    "hydraulic_energy_J": "work of the load pressure on both motors' displacement flow [J]",
+    "final_abs_x_m": "|x| at the end [m]",
+    "final_abs_v_mps": "|v| at the end [m/s]",
+    "return": "episode return under the env's reward, summed up to the first entry (as in training)",
+}
+
+
+def episode_metrics(out: dict, params: EnvParams) -> dict[str, np.ndarray]:
+    """Per-episode metrics (arrays (n,)) of a closed_loop.run result recorded over the whole
+    episode (``episode.terminate_on_success`` false, so what happens after docking is seen)."""
+    e, d, dt = params.episode, params.drive, params.episode.dt
+    x, v, force = out["x"], out["v"], out["force_cmd"]
+    T, n = x.shape
+    t = np.arange(1, T + 1) * dt
+    box = (np.abs(x) < e.success_x_tol) & (np.abs(v) < e.success_v_tol)
+    entered = box.any(0)
+    first = np.where(entered, np.argmax(box, 0), T)
+    # last step outside the box (-1: never outside); docked for good if in the box at the end
+    outside = ~box
+    last_out = np.where(outside.any(0), T - 1 - np.argmax(outside[::-1], 0), -1)
+    docked = box[-1] & entered
+    limit = velocity_limit(x, params.reward)
+    w = -x / np.sqrt(params.geometry.half_span**2 + x * x) * v  # cable speed [m/s] (nominal L)
+    power = 2.0 * np.maximum(out["load_pressure"] * d.D_m * w / d.drum_radius, 0.0)  # [W]
+    dF = np.abs(np.diff(force, axis=0)) if T > 1 else np.zeros((1, n))
+    upto = np.arange(T)[:, None] <= first[None, :]
+    return {
+        "success": entered,
+        "docked": docked,
+        "first_entry_s": np.where(entered, t[np.minimum(first, T - 1)], np.inf),
+        "recovery_time_s": np.where(docked, t[np.minimum(last_out + 1, T - 1)], np.inf),
+        "overshoot_m": np.maximum(0.0, -x.min(0)),
+        "peak_speed_mps": np.abs(v).max(0),
+        "envelope_time_share": (np.abs(v) > limit).mean(0),
+        "envelope_excess_mps": (np.abs(v) - limit).max(0),
+        "peak_force_N": force.max(0),
+        "force_tv_N": dF.sum(0),
+        "force_max_step_N": dF.max(0),
+        "hydraulic_energy_J": power.sum(0) * dt,
+        "final_abs_x_m": np.abs(x[-1]),
+        "final_abs_v_mps": np.abs(v[-1]),
+        "return": (out["reward"] * upto).sum(0),
+    }

@@ -7,6 +7,7 @@ separate actor and critic optimisers (Table 4) and GAE that bootstraps on trunca
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import torch
 from torch import nn
@@ -19,6 +20,8 @@ from wsr_ppo.rollout import Rollout
 @dataclass(frozen=True)
 class PPOSettings:
     """The update's hyperparameters (conf/algo/*.yaml documents each value and its source)."""
+
+    KIND: ClassVar[str] = "ppo"
 
     gamma: float = 0.98
     gae_lambda: float = 0.90

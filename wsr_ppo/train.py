@@ -1,12 +1,18 @@
-"""``train(cfg)``: the WSR-E-PPO training run (Algorithm 1), callable with or without Hydra.
+"""``train(cfg)``: a training run, callable with or without Hydra.
 
 One iteration = one batch of ``algo.batch_episodes`` complete episodes (one per environment
-slot, stepped by the rollout backend) -> GAE -> K epochs of PPO -> log -> maybe checkpoint.
+slot, stepped by the rollout backend) and the agent's learning on them -> log -> maybe checkpoint.
+The agent is chosen by ``algo.kind``:
+  ppo  WSR-E-PPO (Algorithm 1) and its ablations: collect, then GAE and K epochs of PPO;
+  sac  Soft Actor-Critic: gradient steps interleaved with the collection (wsr_ppo/sac.py).
+Both share everything else here: run directory, seeding, logs, checkpoints, resume, export,
+evaluation.
 
 Run directory (``run_dir``):
   config.yaml          the resolved config (the run is defined by it; ``resume`` reads it)
-  checkpoints/last.pt  actor, critic, optimisers, RNG state, counters (atomic, every
-                       ``checkpoint_every`` iterations and at the end)
+  checkpoints/last.pt  the agent (networks, optimisers; SAC also its temperature and replay
+                       buffer), RNG state, counters (atomic, every ``checkpoint_every``
+                       iterations and at the end)
   tb/, episodes.csv, iterations.csv   logs (wsr_ppo.logger)
   policy.ts            the deterministic actor with observation scaling (TorchScript), and
                        policy.onnx with onnx=true (export extra)
@@ -39,6 +45,7 @@ from wsr_ppo.logger import RunLogger
 from wsr_ppo.networks import Actor, Critic
 from wsr_ppo.ppo import make_batch, update
 from wsr_ppo.rollout import Collector, make_backend
+from wsr_ppo.sac import SAC
 
 CHECKPOINT = Path("checkpoints") / "last.pt"
 
@@ -52,6 +59,9 @@ def _resolve_run(cfg) -> tuple[dict, dict | None]:
     """The config to run and the checkpoint state: None for a new run, {} for a resumed run that
     has no checkpoint yet."""
     c = to_container(cfg)
+    run_dir = c.get("run_dir")
+    if not c.get("resume") and c.get("if_exists") in ("resume", "skip") and run_dir and (Path(run_dir) / "config.yaml").is_file():
+        c = {**c, "resume": run_dir}
     if not c.get("resume"):
         return c, None
     run_dir = Path(c["resume"])
@@ -94,13 +104,67 @@ def build(s: Settings) -> tuple[Actor, Critic, torch.optim.Adam, torch.optim.Ada
     return actor, critic, opt_a, opt_c
 
 
+class PPOAgent:
+    """WSR-E-PPO and its ablations (``algo.kind: ppo``) in the trainer's interface."""
+
+    def __init__(self, s: Settings):
+        self.s = s
+        self.actor, self.critic, self.opt_actor, self.opt_critic = build(s)
+        self.collector = None
+
+    def iteration(self, backend, seed: int, gen: torch.Generator, where: str):
+        """Phase 1: B complete episodes; phases 2-3: advantages, K epochs of PPO."""
+        if self.collector is None:
+            self.collector = Collector(backend, self.s.env.episode.max_steps)
+        t0 = time.perf_counter()
+        ro = self.collector.collect(self.actor, seed, gen)
+        t1 = time.perf_counter()
+        batch = make_batch(ro, self.actor, self.critic, self.s.ppo)
+        losses = update(self.actor, self.critic, self.opt_actor, self.opt_critic, batch, self.s.ppo, gen, where=where)
+        return ro, {**losses, "time/rollout_s": t1 - t0, "time/update_s": time.perf_counter() - t1}
+
+    def state_dict(self) -> dict:
+        return {"actor": self.actor.state_dict(), "critic": self.critic.state_dict(),
+                "opt_actor": self.opt_actor.state_dict(), "opt_critic": self.opt_critic.state_dict()}
+
+    def load_state_dict(self, state: dict, what: str) -> None:
+        _load(self.actor, state["actor"], what)
+        _load(self.critic, state["critic"], what)
+        self.opt_actor.load_state_dict(state["opt_actor"])
+        self.opt_critic.load_state_dict(state["opt_critic"])
+
+
+class SACAgent(SAC):
+    """Soft Actor-Critic (``algo.kind: sac``) in the trainer's interface."""
+
+    def __init__(self, s: Settings):
+        torch.manual_seed(s.top["seed"])
+        super().__init__(s.sac, hidden=tuple(s.algo["hidden"]))
+        self.max_steps = s.env.episode.max_steps
+
+    def iteration(self, backend, seed: int, gen: torch.Generator, where: str):
+        t0 = time.perf_counter()
+        episodes, losses = self.collect(backend, self.max_steps, seed, gen, where)
+        return episodes, {**losses, "time/rollout_s": time.perf_counter() - t0}
+
+    def load_state_dict(self, state: dict, what: str) -> None:
+        try:
+            super().load_state_dict(state)
+        except (RuntimeError, ValueError, KeyError) as exc:
+            raise CheckpointError(f"{what}: {str(exc).splitlines()[0]}") from exc
+
+
+def make_agent(s: Settings):
+    return SACAgent(s) if s.algo["kind"] == "sac" else PPOAgent(s)
+
+
 def load_actor(run_or_checkpoint: str | Path) -> tuple[Actor, Settings]:
     """The trained actor and settings of a run directory (or of a checkpoint file in one)."""
     path = Path(run_or_checkpoint)
     ckpt = path if path.is_file() else path / CHECKPOINT
     state = checkpoint.load(ckpt)
     s = settings(state["config"])
-    actor = build(s)[0]
+    actor = make_agent(s).actor
     _load(actor, state["actor"], f"checkpoint {ckpt} does not match the actor of its config")
     return actor.eval(), s
 
@@ -116,6 +180,11 @@ def train(cfg, stop_after_iterations: int | None = None) -> dict:
     """Train per ``cfg`` (a DictConfig or mapping of conf/config.yaml's shape). Returns the run
     summary. ``stop_after_iterations`` ends this call early without a final checkpoint, as a
     kill would; ``resume`` continues from the last checkpoint."""
+    asked = to_container(cfg)
+    if asked.get("if_exists") == "skip" and not asked.get("resume"):
+        done = Path(settings(asked).top["run_dir"] or "/nonexistent") / "summary.json"
+        if done.is_file():  # a finished run: nothing to do (a re-entered sweep)
+            return {**json.loads(done.read_text()), "skipped": True}
     c, state = _resolve_run(cfg)
     s = settings(c)
     top, p = s.top, s.env
@@ -129,24 +198,19 @@ def train(cfg, stop_after_iterations: int | None = None) -> dict:
         tmp.replace(run_dir / "config.yaml")
     torch.set_num_threads(top["torch_threads"])
 
-    actor, critic, opt_a, opt_c = build(s)
+    agent = make_agent(s)
+    actor = agent.actor
     gen = torch.Generator().manual_seed(top["seed"])
     it0 = episodes = env_steps = 0
     elapsed = 0.0
     if state:  # resumed from a checkpoint ({} resumes from scratch: the logs are truncated to nothing)
-        what = f"checkpoint {run_dir / CHECKPOINT} does not match the networks of {run_dir / 'config.yaml'}"
-        _load(actor, state["actor"], what)
-        _load(critic, state["critic"], what)
-        opt_a.load_state_dict(state["opt_actor"])
-        opt_c.load_state_dict(state["opt_critic"])
+        agent.load_state_dict(state, f"checkpoint {run_dir / CHECKPOINT} does not match the networks of {run_dir / 'config.yaml'}")
         gen.set_state(state["generator"])
         it0, episodes, env_steps, elapsed = state["iteration"], state["episodes"], state["env_steps"], state["elapsed_s"]
 
     def save_checkpoint() -> None:
         checkpoint.save(run_dir / CHECKPOINT, {
-            "actor": actor.state_dict(), "critic": critic.state_dict(),
-            "opt_actor": opt_a.state_dict(), "opt_critic": opt_c.state_dict(),
-            "generator": gen.get_state(), "iteration": it, "episodes": episodes,
+            **agent.state_dict(), "generator": gen.get_state(), "iteration": it, "episodes": episodes,
             "env_steps": env_steps, "elapsed_s": elapsed, "config": {**s.cfg, "run_dir": str(run_dir), "resume": None},
         })
 
@@ -158,15 +222,10 @@ def train(cfg, stop_after_iterations: int | None = None) -> dict:
     bar = tqdm(total=top["total_episodes"], initial=episodes, unit="ep", disable=not top["progress"], dynamic_ncols=True)
     it = it0
     try:
-        collector = Collector(backend, p.episode.max_steps)
         for it in range(it0, s.num_iterations):
-            # --- phase 1: B complete episodes
+            # --- B complete episodes and the agent's learning on them
             t0 = time.perf_counter()
-            ro = collector.collect(actor, iteration_seed(top["seed"], it), gen)
-            t1 = time.perf_counter()
-            # --- phases 2-3: advantages, K epochs of PPO
-            batch = make_batch(ro, actor, critic, s.ppo)
-            losses = update(actor, critic, opt_a, opt_c, batch, s.ppo, gen, where=f"iteration {it}")
+            ro, losses = agent.iteration(backend, iteration_seed(top["seed"], it), gen, where=f"iteration {it}")
             t2 = time.perf_counter()
 
             # --- bookkeeping and logs (step = episodes completed, the paper's x-axis)
@@ -186,7 +245,7 @@ def train(cfg, stop_after_iterations: int | None = None) -> dict:
                 "charts/recovery_time": float(rec.mean()) if rec.size else math.nan,
                 **{f"charts/return_{k[2:]}": float(v.mean()) for k, v in ro.parts.items()},
                 **losses,
-                "charts/SPS": steps / (t2 - t0), "time/rollout_s": t1 - t0, "time/update_s": t2 - t1, "time/elapsed_s": elapsed,
+                "charts/SPS": steps / (t2 - t0), "time/elapsed_s": elapsed,
             }
             logger.iteration(episodes, metrics)
             logger.episodes([

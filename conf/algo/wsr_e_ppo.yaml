@@ -1,5 +1,6 @@
 # WSR-E-PPO (paper 4.3, Algorithm 1, Tables 2 and 4): PBRS (env.reward.use_pbrs) + entropy bonus.
 name: wsr_e_ppo
+kind: ppo                   # ppo | sac: which trainer (and which keys below are valid)
 batch_episodes: 30          # Table 4 "batch episodes (update frequency)": complete episodes per iteration
 gamma: 0.98                 # Table 4 (must equal env.reward.gamma, the PBRS discount)
 gae_lambda: 0.90            # Table 4

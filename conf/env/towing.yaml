@@ -93,6 +93,9 @@ episode:
   safe_x_max: 8.0           # m
   safe_v_max: 0.5           # m/s, 10x the velocity envelope
   substeps: 1               # mechanical substeps per dt (hydraulics are exact per substep)
+  # The paper ends an episode at success. The comparison (experiments/compare.py) sets false to
+  # run all 100 s and measure whether a controller *stays* docked; info["success"] is the same.
+  terminate_on_success: true
 
 scenario:                   # nominal: no draws (paper 5.3 scenarios live in conf/scenario/)
   x0_range: 0.0             # m

@@ -1,0 +1,48 @@
+# experiments/compare.py: every controller and trained policy on the same scenarios and seeds
+# (paper 5.5, Figs 20-23), beside the time-optimal bound.
+#   python experiments/compare.py                                   # the classical controllers
+#   python experiments/compare.py +policies.wsr_e_ppo=outputs/train/wsr_e_ppo/<run> \
+#       +policies.sac=outputs/train/sac/<run>                       # ... and trained agents
+#   python experiments/compare.py env.scenario.x0_range=0.2 episodes=200   # a Monte Carlo
+#   make compare                                                    # the committed nominal table
+defaults:
+  - env: towing
+  - scenario: nominal       # per-episode draws of paper 5.3 (conf/scenario/), into env.scenario
+  - _self_
+
+episodes: 1                 # scenario draws; the nominal scenario has none (one episode says all)
+seed: 0                     # seed of the draws (identical for every controller)
+stochastic: false           # trained policies: false = deterministic action, true = sampled
+out_dir: null               # null: the Hydra run directory (outputs/compare/<time>)
+
+# The classical controllers (wsr_ppo/controllers). Each one's values come from the grid search
+# on the nominal scenario of `make tune` (experiments/tune.py, conf/tune.yaml), whose full
+# ranking is docs/results/tuning/<kind>.csv: docked first, inside the velocity envelope next,
+# then the shortest recovery (or, if nothing docks, the smallest final distance).
+controllers:
+  constant_tension:
+    kind: constant
+    # No constant force docks (the tension that carries the UUV in also carries it through).
+    # 650 N ends closest to the dock (|x| = 0.08 m, but at 0.022 m/s) of the 0-1800 N scan;
+    # the paper states no level.
+    force: 650.0
+  kedt_pid:
+    kind: kedt_pid
+    v_c: 0.04               # m/s cruise (best of 0.02-0.05; tied at 87.1 s with 0.045 and x_b = 2.0)
+    x_b: 1.5                # m braking distance (best of 0.25-2.5)
+    kp: 1.0e5               # N s/m
+    ki: 1.0e4               # N/m
+    kd: 1.0e5               # N s^2/m
+    tf: 0.5                 # s derivative filter (fixed)
+  envelope_tracking:
+    kind: envelope
+    margin: 1.0             # fraction of the time-optimal braking curve tracked (best of 0.8-1.0)
+    k: 2.0                  # 1/s speed-error feedback (best of 0-5, tied with 5; 0.5-5 within 0.1 s)
+
+policies: {}                # name: a run directory or checkpoint of experiments/train.py
+
+hydra:
+  run:
+    dir: outputs/compare/${now:%Y-%m-%d_%H-%M-%S}
+  job:
+    chdir: false

@@ -1,0 +1,66 @@
+"""Compare controllers and trained policies on the same scenarios (paper 5.5, Figs 21-23) beside
+the time-optimal bound. See conf/compare.yaml.
+
+    python experiments/compare.py +policies.wsr_e_ppo=outputs/train/wsr_e_ppo/<run>
+
+Writes compare.csv, compare.md, trajectories.csv and trajectories.png to out_dir.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import hydra
+import torch
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig, OmegaConf
+
+from envs import ConfigError, from_dict
+from wsr_ppo import compare, controllers
+from wsr_ppo.checkpoint import CheckpointError
+from wsr_ppo.evaluation import force_policy
+from wsr_ppo.train import load_actor
+
+
+def build_policies(cfg: dict, params):
+    """name -> policy(x, v) for every configured controller and trained policy."""
+    for key in ("episodes",):
+        if not isinstance(cfg[key], int) or isinstance(cfg[key], bool) or cfg[key] < 1:
+            raise ConfigError(f"{key}: must be an integer >= 1, got {cfg[key]!r}")
+    if not isinstance(cfg["seed"], int) or cfg["seed"] < 0:
+        raise ConfigError(f"seed: must be an integer >= 0, got {cfg['seed']!r}")
+    policies = {name: controllers.make(spec, params, f"controllers.{name}") for name, spec in (cfg["controllers"] or {}).items()}
+    for name, path in (cfg["policies"] or {}).items():
+        actor, _ = load_actor(path)
+        gen = torch.Generator().manual_seed(cfg["seed"])
+        policies[name] = force_policy(actor, params, deterministic=not cfg["stochastic"], generator=gen)
+    if not policies:
+        raise ConfigError("controllers: nothing to compare (no controllers and no policies)")
+    return policies
+
+
+@hydra.main(version_base="1.3", config_path="../conf", config_name="compare")
+def main(cfg: DictConfig) -> None:
+    c = OmegaConf.to_container(cfg, resolve=True)
+    try:
+        params = from_dict(c["env"])
+        policies = build_policies(c, params)
+    except (ConfigError, CheckpointError) as exc:
+        raise SystemExit(f"error: {exc}") from None
+    outdir = Path(c["out_dir"] or HydraConfig.get().runtime.output_dir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    rows, runs, sol = compare.compare(params, policies, c["episodes"], c["seed"])
+    what = f"{params.hydro.mode} preset, {c['episodes']} episode(s), seed {c['seed']}"
+    compare.write_csv(rows, outdir / "compare.csv")
+    compare.write_markdown(rows, outdir / "compare.md", f"Comparison: {what}")
+    compare.write_trajectories(runs, sol, params, outdir / "trajectories.csv", outdir / "trajectories.png", f"Comparison: {what}")
+    (outdir / "compare_config.json").write_text(json.dumps({k: c[k] for k in ("episodes", "seed", "stochastic", "controllers", "policies")}, indent=2))
+    for r in rows:
+        print(f"{r['controller']:<20} success {r['success']:>4.0%}  docked {r['docked']:>4.0%}  recovery {r['recovery_time_s']:6.1f} s "
+              f"(bound {r['bound_s']:.1f} s)  peak |v| {r['peak_speed_mps']:.3f} m/s  final |x| {r['final_abs_x_m']:.3f} m")
+    print(f"wrote {outdir}/compare.csv, compare.md, trajectories.csv, trajectories.png")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,41 @@
+"""Grid search of the classical controllers on the nominal scenario (conf/tune.yaml).
+
+    python experiments/tune.py                      # outputs/tune/<time>/<kind>.csv
+    python experiments/tune.py out_dir=docs/results/tuning
+
+Each CSV ranks every combination (best first, wsr_ppo.controllers.tuning.rank); the first row
+of each is what conf/compare.yaml uses.
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import hydra
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig, OmegaConf
+
+from envs import from_dict
+from wsr_ppo.controllers.tuning import grid_search
+
+
+@hydra.main(version_base="1.3", config_path="../conf", config_name="tune")
+def main(cfg: DictConfig) -> None:
+    params = from_dict(OmegaConf.to_container(cfg.env, resolve=True))
+    outdir = Path(cfg.out_dir or HydraConfig.get().runtime.output_dir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    for kind, grid in OmegaConf.to_container(cfg.grids, resolve=True).items():
+        rows = grid_search(kind, {k: [float(v) for v in vals] for k, vals in grid.items()}, params, seed=int(cfg.seed))
+        with open(outdir / f"{kind}.csv", "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=list(rows[0]))
+            w.writeheader()
+            w.writerows(rows)
+        best = rows[0]
+        print(f"{kind:<9} best of {len(rows):>4}: " + ", ".join(f"{k}={best[k]:g}" for k in grid)
+              + f"  -> docked={best['docked']}, t={best['recovery_time_s']:.1f} s, final |x|={best['final_abs_x_m']:.3f} m")
+    print(f"wrote {outdir}/<kind>.csv")
+
+
+if __name__ == "__main__":
+    main()

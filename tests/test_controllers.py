@@ -1,0 +1,215 @@
+"""Classical controllers, the time-optimal bound, the tuning search and the comparison harness."""
+
+from __future__ import annotations
+
+import csv
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from omegaconf import OmegaConf
+
+from envs import ArrestingGearVectorEnv, ConfigError, load_preset
+from envs.closed_loop import run
+from wsr_ppo import compare, controllers
+from wsr_ppo.controllers import time_optimal
+from wsr_ppo.controllers.kedt_pid import PID
+from wsr_ppo.controllers.model import PlantModel
+from wsr_ppo.controllers.tuning import grid_search, rank
+from wsr_ppo.evaluation import episode_metrics
+
+ROOT = Path(__file__).resolve().parent.parent
+COMPARE = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "compare.yaml"))
+TUNE = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "tune.yaml"))
+COMPOUND = {"scenario.x0_range": 0.2, "scenario.v0_range": 0.02,
+            "scenario.perturb": {k: 0.1 for k in ("friction.mu_s", "friction.mu_c", "friction.v_s", "hydro.drag_coeff",
+                                                  "hydro.thrust", "uuv.mass", "drive.K_q", "geometry.half_span")}}
+
+
+def _free_run(p):
+    return p.replace(**{"episode.terminate_on_success": False})
+
+
+# ----------------------------------------------------------------------------- controllers
+@pytest.mark.parametrize("scenario", ["nominal", "compound"])
+@pytest.mark.parametrize("name", sorted(COMPARE["controllers"]))
+def test_controllers_run_full_episodes_within_the_force_limits(name, scenario):
+    p = _free_run(load_preset("towing", **(COMPOUND if scenario == "compound" else {})))
+    out = run(p, controllers.make(COMPARE["controllers"][name], p, name), 8, seed=5)
+    for key in ("x", "v", "force_cmd", "drive_force", "exit_tension", "load_pressure"):
+        assert np.isfinite(out[key]).all(), key
+    assert out["x"].shape[0] == p.episode.max_steps  # nothing ended early (no unsafe state)
+    assert (out["force_cmd"] >= 0).all() and (out["force_cmd"] <= p.drive.force_max).all()
+
+
+def test_controller_config_errors_name_the_key(towing):
+    with pytest.raises(ConfigError, match=r"controllers\.pid\.kind"):
+        controllers.make({"kind": "lqr"}, towing, "controllers.pid")
+    with pytest.raises(ConfigError, match=r"controllers\.pid\.kp: must be >= 0"):
+        controllers.make({"kind": "kedt_pid", "kp": -1.0}, towing, "controllers.pid")
+    with pytest.raises(ConfigError, match=r"controllers\.c\.level: unknown parameter"):
+        controllers.make({"kind": "constant", "level": 3.0}, towing, "controllers.c")
+
+
+def test_pid_anti_windup_holds_the_integrator_under_saturation():
+    pid, free = PID(1.0, 10.0, 0.0, 0.1, 0.0, 1.0), PID(1.0, 10.0, 0.0, 0.1, -np.inf, np.inf)
+    pid.reset(1)
+    free.reset(1)
+    for _ in range(3):  # unsaturated: integrates (0.05 per step at error 0.05)
+        assert pid(np.array([0.05]), np.array([0.0]))[0] < 1.0
+        free(np.array([0.05]), np.array([0.0]))
+    held = pid.integral.copy()
+    np.testing.assert_allclose(held, [0.15])
+    for _ in range(100):  # saturated at u_max with the error pushing further: the integrator is held
+        assert pid(np.array([5.0]), np.array([0.0]))[0] == 1.0
+        free(np.array([5.0]), np.array([0.0]))
+    np.testing.assert_allclose(pid.integral, held)
+    assert free.integral[0] > 49.0  # without anti-windup: 0.15 + 100 * 10 * 5 * 0.1
+    # the error reverses: the held controller leaves saturation at once
+    assert pid(np.array([-0.5]), np.array([0.0]))[0] < 1.0
+    # integrating back out of saturation is allowed (error < 0 while saturated high)
+    pid.integral[:] = 2.0
+    pid(np.array([-0.1]), np.array([0.0]))
+    np.testing.assert_allclose(pid.integral, [2.0 - 10.0 * 0.1 * 0.1])
+
+
+def test_pid_is_a_pid_when_unsaturated():
+    pid = PID(2.0, 3.0, 0.5, 0.1, -100.0, 100.0, tf=1e-9)
+    pid.reset(1)
+    out1 = pid(np.array([1.0]), np.array([0.0]))  # first step: no derivative (no previous sample)
+    np.testing.assert_allclose(out1, [2.0 + 3.0 * 0.1])
+    out2 = pid(np.array([0.5]), np.array([0.2]))  # d(measurement)/dt = 2
+    np.testing.assert_allclose(out2, [2.0 * 0.5 + 3.0 * 0.1 * 1.5 - 0.5 * 2.0], rtol=1e-6)
+
+
+# ----------------------------------------------------------------------------- the bound
+def _constant_accel_plant(**extra):
+    """Ideal drive, no friction, no drag, constant outward thrust, a tiny box: constant accelerations."""
+    return load_preset("towing", **{"drive.model": "ideal", "friction.mu_s": 0.0, "friction.mu_c": 0.0, "hydro.mode": "literal",
+                                    "hydro.drag_coeff": 1e-9, "hydro.thrust": 1000.0, "hydro.bias": 0.0, "geometry.half_span": 1e-4,
+                                    "episode.success_x_tol": 1e-3, "episode.success_v_tol": 1e-3, **extra})
+
+
+@pytest.mark.parametrize("envelope", [False, True])
+def test_bound_equals_the_analytic_bang_bang_time(envelope):
+    """Pull at 2F - F_P, coast against F_P, cross the dock and brake at F_P + 2F to the box's far
+    edge; with the envelope a flat v_max (v_min = v_max) caps the speed: a trapezoid."""
+    p = _constant_accel_plant(**({"reward.v_min": 0.05} if envelope else {}))
+    F, FP, m, x0, xt, vt = 1800.0, 1000.0, 450000.0, 2.5, 1e-3, 1e-3
+    a1, a2, a3 = (2 * F - FP) / m, FP / m, (2 * F + FP) / m
+    u0 = math.sqrt(vt**2 + 2 * a3 * xt)  # speed at x = 0 that brakes to vt at x = -xt
+    if envelope:
+        v = 0.05
+        t = v / a1 + (v - u0) / a2 + (x0 - v * v / (2 * a1) - (v * v - u0 * u0) / (2 * a2)) / v
+    else:
+        up = math.sqrt((x0 + u0**2 / (2 * a2)) / (1 / (2 * a1) + 1 / (2 * a2)))
+        t = up / a1 + (up - u0) / a2
+    t += (u0 - vt) / a3
+    T = time_optimal.bound(PlantModel.nominal(p), x0, 0.0, p, envelope=envelope, grid=20000)[0]
+    assert T <= t and T == pytest.approx(t, rel=2e-4)
+
+
+def test_bound_is_below_every_controller_and_a_brute_force_search():
+    """On the nominal scenario and 12 compound draws: the bound (actuator limits alone) <= the
+    first entry of every controller that docks; with the envelope, <= every controller that kept
+    to it. A bang-coast family swept in the simulator gets close but never below."""
+    for over in ({}, COMPOUND):
+        p = _free_run(load_preset("towing", **over))
+        n = 12 if over else 1
+        env = ArrestingGearVectorEnv(n, p, autoreset_mode="disabled")
+        env.reset(seed=11)
+        model = PlantModel.of_env(env)
+        free = time_optimal.bound(model, env.x, env.v, p, envelope=False)
+        env_b = time_optimal.bound(model, env.x, env.v, p, envelope=True)
+        assert (free <= env_b).all()
+        docked_any = 0
+        for name, spec in COMPARE["controllers"].items():
+            m = episode_metrics(run(p, controllers.make(spec, p, name), n, seed=11), p)
+            ok = m["success"]
+            docked_any += ok.sum()
+            assert (free[ok] <= m["first_entry_s"][ok]).all(), name
+            inside = ok & (m["envelope_excess_mps"] <= 0)
+            assert (env_b[inside] <= m["first_entry_s"][inside]).all(), name
+        assert docked_any > 0
+    # brute force on the nominal plant: the bang-hold-coast family of experiments/simulate.py
+    # (full pull below v_cap, coast from x_s, creep at v_creep), 1755 members in one batch
+    sys.path.insert(0, str(ROOT / "experiments"))
+    from simulate import bang_hold_coast
+
+    p = _free_run(load_preset("towing"))
+    g = np.array(np.meshgrid(np.linspace(0.03, 0.1, 15), np.linspace(0.1, 2.0, 39), [0.005, 0.007, 0.009], indexing="ij")).reshape(3, -1)
+    m = episode_metrics(run(p, bang_hold_coast(g[0], g[1], g[2], p.drive.force_max), g.shape[1]), p)
+    model = PlantModel.nominal(p)
+    free, env_b = (time_optimal.bound(model, 2.5, 0.0, p, envelope=e)[0] for e in (False, True))
+    assert free <= m["first_entry_s"].min()
+    inside = np.where(m["envelope_excess_mps"] <= 0, m["first_entry_s"], np.inf).min()
+    assert env_b <= inside < env_b + 3.0  # measured: 78.1 s bound, 80.2 s best member
+
+
+def test_bound_says_when_docking_is_impossible(towing):
+    # a residual push toward the dock that no slack cable can hold back: it cannot stop in the box
+    p = towing.replace(**{"hydro.bias": -400.0})
+    assert time_optimal.bound(PlantModel.nominal(p), 2.5, 0.0, p)[0] == math.inf
+    # a drive too weak to break the cable away from stiction
+    q = towing.replace(**{"drive.force_max": 100.0})
+    assert time_optimal.bound(PlantModel.nominal(q), 2.5, 0.0, q)[0] == math.inf
+
+
+# ----------------------------------------------------------------------------- tuning
+def test_rank_orders_docked_then_inside_envelope_then_time_or_distance():
+    success = np.array([False, True, True, True, False])
+    excess = np.array([0.0, 0.01, -0.01, -0.02, -0.1])
+    time_s = np.array([np.inf, 50.0, 90.0, 80.0, np.inf])
+    final = np.array([0.5, 0.0, 0.0, 0.0, 0.2])
+    assert rank(success, excess, time_s, final).tolist() == [3, 2, 1, 4, 0]
+
+
+def test_configured_controllers_are_the_best_of_the_documented_search(towing):
+    for name, spec in COMPARE["controllers"].items():
+        kind = spec["kind"]
+        best = grid_search(kind, TUNE["grids"][kind], towing)[0]
+        for key, val in spec.items():
+            if key != "kind":
+                assert best[key] == pytest.approx(val), f"{name}.{key}: search says {best[key]}"
+
+
+# ----------------------------------------------------------------------------- harness
+def test_compare_cli_writes_one_deterministic_table_with_every_metric(tmp_path):
+    from tests.test_trainer import compose_cfg
+    from wsr_ppo.train import train
+
+    policy = train(OmegaConf.to_container(compose_cfg("experiment=smoke", "progress=false", f"run_dir={tmp_path / 'ppo'}"), resolve=True))
+    cmd = [sys.executable, str(ROOT / "experiments" / "compare.py"), "episodes=3", "env.scenario.x0_range=0.2",
+           f"+policies.ppo={policy['run_dir']}"]
+    for out in ("a", "b"):
+        p = subprocess.run([*cmd, f"out_dir={tmp_path / out}"], capture_output=True, text=True, timeout=300)
+        assert p.returncode == 0, p.stderr
+    a, b = ((tmp_path / d / "compare.csv").read_text() for d in ("a", "b"))
+    assert a == b
+    rows = list(csv.DictReader(a.splitlines()))
+    assert [r["controller"] for r in rows] == [*COMPARE["controllers"], "ppo"]
+    assert set(compare.COLUMNS) == set(rows[0])
+    env_track = rows[list(COMPARE["controllers"]).index("envelope_tracking")]
+    assert float(env_track["docked"]) == 1.0 and 1.0 <= float(env_track["recovery_over_bound"]) < 1.1
+    for name in ("compare.md", "trajectories.csv", "trajectories.png"):
+        assert (tmp_path / "a" / name).stat().st_size > 0
+    bad = subprocess.run([*cmd[:2], "+controllers.x.kind=lqr", f"out_dir={tmp_path / 'c'}"], capture_output=True, text=True, timeout=120)
+    assert bad.returncode != 0 and "controllers.x.kind" in bad.stderr
+
+
+def test_episode_metrics_by_hand():
+    p = _free_run(load_preset("towing"))
+    T = 5
+    out = {"x": np.array([[1.0], [0.5], [0.05], [-0.02], [0.03]]), "v": np.array([[-0.04], [-0.03], [-0.005], [-0.002], [0.001]]),
+           "force_cmd": np.array([[100.0], [300.0], [200.0], [200.0], [0.0]]), "load_pressure": np.zeros((T, 1)),
+           "reward": np.array([[-1.0], [-1.0], [150.0], [150.0], [150.0]])}
+    m = episode_metrics(out, p)
+    assert m["success"][0] and m["docked"][0]
+    assert m["first_entry_s"][0] == pytest.approx(0.3) and m["recovery_time_s"][0] == pytest.approx(0.3)
+    assert m["overshoot_m"][0] == pytest.approx(0.02)
+    assert m["force_tv_N"][0] == pytest.approx(200 + 100 + 0 + 200) and m["force_max_step_N"][0] == pytest.approx(200)
+    assert m["return"][0] == pytest.approx(148.0)  # up to the first entry, as a training episode
+    assert m["hydraulic_energy_J"][0] == 0.0

@@ -1,0 +1,159 @@
+"""The comparison harness (paper 5.5): any set of force policies on the same scenarios and seeds,
+beside the time-optimal bound. One table, one set of trajectories.
+
+Every policy (classical controller or trained actor) runs through envs.closed_loop.run on the
+same batch of scenario draws, for the whole episode (``episode.terminate_on_success`` off, so a
+controller that leaves the box again is seen), measured by wsr_ppo.evaluation.episode_metrics.
+Per policy the table gives rates for the yes/no metrics and, for the rest, the mean over the
+episodes (times over the episodes that docked; nan if none did).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+import numpy as np
+
+from envs.arresting_gear import ArrestingGearVectorEnv
+from envs.closed_loop import run
+from envs.params import EnvParams
+from wsr_ppo.controllers import time_optimal
+from wsr_ppo.controllers.model import PlantModel
+from wsr_ppo.evaluation import METRICS, episode_metrics
+
+#: table columns besides METRICS: the bound and the ratio to it
+BOUND_COLUMNS = {
+    "bound_s": "time-optimal bound inside the velocity envelope [s] (mean over the draws)",
+    "recovery_over_bound": "recovery time / bound, per docked episode, mean [-]",
+    "bound_free_s": "time-optimal bound under the actuator limits alone (no envelope) [s]",
+    "docking_possible": "share of the draws for which docking is physically possible at all (bound <= episode length)",
+}
+
+
+def bounds(params: EnvParams, episodes: int, seed: int) -> tuple[np.ndarray, np.ndarray, time_optimal.Solution]:
+    """(bound with envelope, bound without, solution) for each draw of the scenario, with each
+    draw's true constants and initial state (the same draws closed_loop.run makes)."""
+    env = ArrestingGearVectorEnv(episodes, params, autoreset_mode="disabled")
+    env.reset(seed=seed)
+    model = PlantModel.of_env(env)
+    sol = time_optimal.solve(model, env.x, env.v, params, envelope=True)
+    free = time_optimal.bound(model, env.x, env.v, params, envelope=False)
+    return sol.time, free, sol
+
+
+def compare(params: EnvParams, policies: dict, episodes: int = 1, seed: int = 0):
+    """Run every ``name: policy(x, v) -> force`` on the same draws. Returns (rows, runs, solution):
+    one table row per policy, {name: closed_loop.run result}, the bound's solution."""
+    params = params.replace(**{"episode.terminate_on_success": False})
+    bound, free, sol = bounds(params, episodes, seed)
+    rows, runs = [], {}
+    for name, policy in policies.items():
+        out = run(params, policy, episodes, seed=seed)
+        runs[name] = out
+        m = episode_metrics(out, params)
+        row = {"controller": name, "episodes": episodes}
+        for key in METRICS:
+            val = m[key]
+            if val.dtype == bool:
+                row[key] = float(val.mean())
+            elif key.endswith("_s"):
+                row[key] = float(val[np.isfinite(val)].mean()) if np.isfinite(val).any() else math.nan
+            else:
+                row[key] = float(val.mean())
+        ok = np.isfinite(m["recovery_time_s"]) & np.isfinite(bound)
+        row["bound_s"] = float(bound[np.isfinite(bound)].mean()) if np.isfinite(bound).any() else math.nan
+        row["recovery_over_bound"] = float((m["recovery_time_s"][ok] / bound[ok]).mean()) if ok.any() else math.nan
+        row["bound_free_s"] = float(free[np.isfinite(free)].mean()) if np.isfinite(free).any() else math.nan
+        row["docking_possible"] = float((bound <= params.episode.max_steps * params.episode.dt).mean())
+        rows.append(row)
+    return rows, runs, sol
+
+
+# ---------------------------------------------------------------------------- files
+COLUMNS = ("controller", "success", "docked", "first_entry_s", "recovery_time_s", "bound_s", "recovery_over_bound",
+           "bound_free_s", "overshoot_m", "peak_speed_mps", "envelope_time_share", "envelope_excess_mps", "peak_force_N",
+           "force_tv_N", "force_max_step_N", "hydraulic_energy_J", "final_abs_x_m", "final_abs_v_mps", "return",
+           "docking_possible", "episodes")
+
+
+def write_csv(rows: list[dict], path: str | Path) -> Path:
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(COLUMNS))
+        w.writeheader()
+        w.writerows({k: r[k] for k in COLUMNS} for r in rows)
+    return Path(path)
+
+
+def _fmt(key: str, v) -> str:
+    if isinstance(v, str):
+        return v
+    if isinstance(v, float) and math.isnan(v):
+        return "-"
+    if key in ("success", "docked", "envelope_time_share", "docking_possible"):
+        return f"{100 * v:.0f}%"
+    if key.endswith("_N") or key.endswith("_J") or key == "return":
+        return f"{v:.0f}"
+    if key.endswith("_s"):
+        return f"{v:.1f}"
+    if key == "recovery_over_bound":
+        return f"{v:.3f}"
+    if key == "episodes":
+        return f"{v:d}"
+    return f"{v:.3f}"
+
+
+def write_markdown(rows: list[dict], path: str | Path, title: str) -> Path:
+    """The table as Markdown, with a legend of every column."""
+    legend = {**METRICS, **BOUND_COLUMNS, "controller": "controller or trained policy", "episodes": "scenario draws"}
+    lines = [f"# {title}", "", "| " + " | ".join(COLUMNS) + " |", "|" + "---|" * len(COLUMNS)]
+    lines += ["| " + " | ".join(_fmt(k, r[k]) for k in COLUMNS) + " |" for r in rows]
+    lines += ["", "Columns:", ""] + [f"- `{k}`: {legend[k]}" for k in COLUMNS]
+    Path(path).write_text("\n".join(lines) + "\n")
+    return Path(path)
+
+
+def write_trajectories(runs: dict, sol: time_optimal.Solution, params: EnvParams, csv_path, png_path, title: str, index: int = 0):
+    """Position, velocity and command force of episode ``index`` of every policy (cf. Figs 21-23),
+    and the time-optimal motion (dashed)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    dt = params.episode.dt
+    T = max(out["x"].shape[0] for out in runs.values())
+    cols, data = ["t_s"], [np.arange(1, T + 1) * dt]
+    for name, out in runs.items():
+        for key in ("x", "v", "force_cmd"):
+            col = out[key][:, index]
+            cols.append(f"{name}.{key}")
+            data.append(np.pad(col, (0, T - col.size), mode="edge"))
+    tb, xb, vb = time_optimal.trajectory(sol, index)
+    if np.isfinite(tb[-1]):  # the time-optimal motion on the same clock (nan after it docks)
+        for key, series in (("x", xb), ("v", vb)):
+            cols.append(f"bound.{key}")
+            data.append(np.interp(data[0], tb, series, right=np.nan))
+    np.savetxt(csv_path, np.column_stack(data), delimiter=",", header=",".join(cols), comments="", fmt="%.8g")
+
+    fig, axes = plt.subplots(3, 1, figsize=(9, 10), sharex=True)
+    for name, out in runs.items():
+        t = np.arange(1, out["x"].shape[0] + 1) * dt
+        for ax, key in zip(axes, ("x", "v", "force_cmd")):
+            ax.plot(t, out[key][:, index], label=name, lw=1.2)
+    if np.isfinite(tb[-1]):
+        axes[0].plot(tb, xb, "k--", lw=1, label=f"time-optimal motion (bound {sol.time[index]:.1f} s)")
+        axes[1].plot(tb, vb, "k--", lw=1)
+    e = params.episode
+    axes[0].axhspan(-e.success_x_tol, e.success_x_tol, color="g", alpha=0.12)
+    axes[1].axhspan(-e.success_v_tol, e.success_v_tol, color="g", alpha=0.12)
+    for ax, label in zip(axes, ("position x [m]", "velocity v [m/s]", "command force [N]")):
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8)
+    axes[-1].set_xlabel("time [s]")
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(png_path, dpi=110)
+    plt.close(fig)

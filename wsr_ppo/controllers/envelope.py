@@ -1,0 +1,57 @@
+"""The strong classical reference: track the time-optimal braking curve with model feedforward.
+
+What a control engineer with the plant model would build (the paper's comparison lacks one):
+  * reference: margin x the braking curve of the time-optimal bound on the *nominal* model,
+    u_ref(x) = margin * min(B(x), envelope(x)) (wsr_ppo.controllers.time_optimal): the fastest
+    approach speed from which the box can still be entered, inside the velocity envelope. Before
+    the curve is reached the reference is above any reachable speed, so the drive saturates at
+    F_max: the bang phase of the time-optimal control comes out of the same law.
+  * feedforward: the exit tension that gives the reference's acceleration du_ref/dt =
+    (du_ref/dx) v with the nominal hydrodynamics and geometry, T = (H(v) + m a_d) / (2 g(x)),
+    divided by the capstan ratio at the measured slip speed (Stribeck mu, breakaway at mu_s) to
+    get the drive force: friction compensation.
+  * feedback: a_d = du_ref/dt + k (u_ref - u), k [1/s] the speed-error bandwidth.
+The controller knows only the nominal constants; perturbed plants see a mismatched model.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from envs.params import EnvParams
+from wsr_ppo.controllers import time_optimal
+from wsr_ppo.controllers.model import PlantModel
+
+
+class EnvelopeTracking:
+    PARAMS = {"margin": (lambda m: 0 < m <= 1, "in (0, 1]"), "k": (lambda k: k >= 0, ">= 0 [1/s]")}
+
+    def __init__(self, params: EnvParams, margin: float = 0.95, k: float = 0.5):
+        self.margin, self.k = np.asarray(margin, dtype=float), np.asarray(k, dtype=float)
+        self.fmax = params.drive.force_max
+        self.model = PlantModel.nominal(params, 1)
+        sol = time_optimal.solve(self.model, params.episode.x0, params.episode.v0, params, envelope=True)
+        ok = ~np.isnan(sol.braking[:, 0])
+        x, ub = sol.x[ok, 0][::-1], sol.braking[ok, 0][::-1]  # ascending x
+        self._x, self._u, self._du = x, ub, np.gradient(ub, x)
+
+    def reset(self, n: int) -> None:
+        pass
+
+    def reference(self, x):
+        """(u_ref [m/s], du_ref/dx [1/s]) at positions x [m] (0 past the curve's end)."""
+        u = np.interp(x, self._x, self._u, left=0.0, right=self._u[-1])
+        du = np.interp(x, self._x, self._du, left=0.0, right=0.0)
+        return self.margin * u, self.margin * du
+
+    def __call__(self, x, v):
+        x, v = np.asarray(x, dtype=float), np.asarray(v, dtype=float)
+        u = -v
+        u_ref, du_dx = self.reference(x)
+        a_d = du_dx * v + self.k * (u_ref - u)  # du_ref/dt = (du_ref/dx)(dx/dt), plus feedback
+        m = self.model
+        g = m.g(x)
+        tension = (m.hydro(v) + m.values["uuv.mass"] * a_d) / np.where(np.abs(g) < 1e-6, 1e-6, 2.0 * g)
+        w = -g * v
+        drive = np.maximum(tension, 0.0) / m.tension_ratio(w)
+        return np.clip(drive, 0.0, self.fmax)
