@@ -13,7 +13,7 @@ TORCH_PIP_ARGS ?=
 STAMP := $(VENV)/.installed
 
 .DEFAULT_GOAL := help
-.PHONY: help install run smoke test bench model-figures simulate tune compare clean
+.PHONY: help install run smoke test bench model-figures simulate tune compare figures reproduce clean
 
 help: ## list the targets
 	@grep -E '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | awk 'BEGIN {FS = ":.*## "}; {printf "  make %-14s %s\n", $$1, $$2}'
@@ -56,6 +56,20 @@ COMPARE_AGENTS := wsr_e_ppo vanilla_ppo sac
 compare: $(STAMP) ## the nominal comparison table of every controller and agent -> docs/results/compare/ (trains the 3 agents first if missing, ~20 min)
 	@s=0; for a in $(COMPARE_AGENTS); do $(TRAIN_ONCE); done
 	$(PY) experiments/compare.py out_dir=docs/results/compare $(foreach a,$(COMPARE_AGENTS),+policies.$(a)=$(RUNS)/$(a)_seed0)
+
+figures: $(STAMP) ## every results figure (docs/figures/fig*.png) from the committed results in docs/results/, no training (~1 min)
+	$(PY) experiments/figures.py
+
+# Everything behind docs/results/ from scratch, as Hydra multiruns two jobs at a time. Re-entrant
+# (if_exists=skip): run it again after an interruption and it continues where it stopped.
+SWEEP := $(PY) experiments/train.py -m hydra/launcher=local_parallel progress=false if_exists=skip
+reproduce: $(STAMP) ## retrain every agent (26 runs, ~2 h on 2 cores), compare, evaluate, tabulate and plot
+	$(SWEEP) experiment=paper algo=wsr_e_ppo,no_pbrs,no_entropy,vanilla_ppo seed=0,1,2,3,4 'run_dir=$(RUNS)/$${algo.name}_seed$${seed}'
+	$(SWEEP) experiment=paper algo=sac seed=0,1,2 'run_dir=$(RUNS)/$${algo.name}_seed$${seed}'
+	$(SWEEP) experiment=domain_randomization seed=0,1,2 'run_dir=$(RUNS)/dr_$${algo.name}_seed$${seed}'
+	$(MAKE) tune compare
+	$(PY) experiments/reproduce.py runs_dir=$(RUNS)
+	$(PY) experiments/figures.py
 
 model-figures: $(STAMP) ## regenerate the open-loop figures of docs/model.md
 	$(PY) experiments/model_figures.py

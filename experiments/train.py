@@ -35,6 +35,9 @@ def main(cfg: DictConfig) -> dict:
         print(f"error: {exc}", file=sys.stderr)
         sys.exit(2)
     d = summary["eval_deterministic"]
+    if summary.get("skipped"):
+        print(f"skipped {summary['run_dir']}: it holds a finished run (if_exists=skip)")
+        return summary
     print(f"trained {summary['episodes']} episodes in {summary['train_time_s']:.0f} s; deterministic policy: "
           f"success {d['success_rate']:.0%}, recovery {d['recovery_time_s']:.1f} s, peak |v| {d['peak_speed_mps']:.3f} m/s")
     run = summary["run_dir"]

@@ -1,0 +1,81 @@
+"""Issue 5: the statistics of the reported numbers, the scenario configs, the collection script
+on small runs, and `make figures` regenerating every figure from the committed results."""
+
+from __future__ import annotations
+
+import csv
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from omegaconf import OmegaConf
+
+from wsr_ppo.config import settings
+from wsr_ppo.stats import t_interval, wilson_interval
+from tests.test_trainer import compose_cfg
+
+ROOT = Path(__file__).resolve().parent.parent
+FIGURES = ["fig10_learning_curve.png", "fig11_14_wsr_e_ppo.png", "fig15_seeds.png", "fig16_robustness.png",
+           "fig17_no_pbrs.png", "fig18_no_entropy.png", "fig19_vanilla_ppo.png", "fig20_returns.png", "fig21_23_comparison.png",
+           "fig_domain_randomization.png"]
+
+
+def test_wilson_interval_known_values():
+    assert wilson_interval(0, 10) == (0.0, pytest.approx(0.2775, abs=1e-4))
+    lo, hi = wilson_interval(5, 10)
+    assert (lo, hi) == (pytest.approx(0.2366, abs=1e-4), pytest.approx(0.7634, abs=1e-4))
+    assert wilson_interval(10, 10) == (pytest.approx(0.7225, abs=1e-4), 1.0)
+
+
+def test_t_interval_by_hand():
+    m, lo, hi = t_interval([1.0, 2.0, 3.0])  # sd 1, t(0.975, 2) = 4.3027
+    assert m == 2.0 and hi - m == pytest.approx(4.302653 / math.sqrt(3), rel=1e-5) and m - lo == pytest.approx(hi - m)
+
+
+@pytest.mark.parametrize("name,x0,v0,n_perturbed,thrust", [
+    ("nominal", 0.0, 0.0, 0, "independent"), ("initial_position", 0.2, 0.0, 0, "independent"),
+    ("initial_velocity", 0.0, 0.02, 0, "independent"), ("compound", 0.0, 0.0, 13, "independent"),
+    ("compound_tied", 0.0, 0.0, 13, "tied")])
+def test_scenarios_of_section_5_3(name, x0, v0, n_perturbed, thrust):
+    sc = settings(compose_cfg(f"scenario={name}")).env.scenario
+    assert (sc.x0_range, sc.v0_range, len(sc.perturb), sc.thrust) == (x0, v0, n_perturbed, thrust)
+    assert all(r == 0.1 for r in sc.perturb.values())
+
+
+def test_domain_randomization_trains_on_the_compound_draws():
+    s = settings(compose_cfg("experiment=domain_randomization"))
+    assert s.env.scenario == settings(compose_cfg("scenario=compound")).env.scenario and s.num_iterations == 140
+
+
+def test_reproduce_collects_runs_into_the_result_files(tmp_path):
+    from wsr_ppo.train import train
+
+    runs = tmp_path / "runs"
+    for prefix, algo in (("wsr_e_ppo", "wsr_e_ppo"), ("sac", "sac")):
+        train(OmegaConf.to_container(compose_cfg("experiment=smoke", f"algo={algo}", "progress=false", f"run_dir={runs / (prefix + '_seed0')}"), resolve=True))
+    out = tmp_path / "out"
+    p = subprocess.run([sys.executable, str(ROOT / "experiments" / "reproduce.py"), f"runs_dir={runs}", f"out_dir={out}",
+                        "agents.no_pbrs=[]", "agents.no_entropy=[]", "agents.vanilla_ppo=[]", "agents.dr_wsr_e_ppo=[]",
+                        "agents.wsr_e_ppo=[0]", "agents.sac=[0]", "robustness.episodes=4", "robustness.scenarios=[compound]"],
+                       capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr[-3000:]
+    rob = list(csv.DictReader((out / "robustness.csv").open()))
+    assert {r["policy"] for r in rob} == {"constant_tension", "kedt_pid", "envelope_tracking", "wsr_e_ppo_seed0", "sac_seed0"}
+    for r in rob:
+        assert int(r["episodes"]) == 4 and float(r["wilson_lo"]) <= float(r["rate"]) <= float(r["wilson_hi"])
+    assert "Table 4" in (out / "tables.md").read_text()
+    runs_rows = list(csv.DictReader((out / "runs.csv").open()))
+    assert [(r["agent"], r["seed"]) for r in runs_rows] == [("wsr_e_ppo", "0"), ("sac", "0")]
+    missing = subprocess.run([sys.executable, str(ROOT / "experiments" / "reproduce.py"), f"runs_dir={runs}", f"out_dir={out}"],
+                             capture_output=True, text=True, timeout=300)
+    assert missing.returncode != 0 and "wsr_e_ppo_seed1 is missing or unfinished" in missing.stderr
+
+
+def test_make_figures_regenerates_every_figure_from_the_committed_results(tmp_path):
+    p = subprocess.run([sys.executable, str(ROOT / "experiments" / "figures.py"), "--out", str(tmp_path)],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr[-3000:]
+    assert sorted(f.name for f in tmp_path.glob("*.png")) == sorted(FIGURES)
+    assert all((tmp_path / f).stat().st_size > 10_000 for f in FIGURES)
