@@ -43,7 +43,7 @@ bench: $(STAMP) ## simulator and training throughput, the paper run's wall-clock
 	$(PY) -m pip install -q -e ".[dev,bench]"
 	$(PY) experiments/bench.py sim train sb3 $(BENCH_ARGS)
 
-tune: $(STAMP) ## grid search of the classical controllers on the nominal scenario -> docs/results/tuning/ (~15 s)
+tune: $(STAMP) ## grid search of the classical controllers on the nominal scenario -> docs/results/tuning/ (~10 s)
 	$(PY) experiments/tune.py out_dir=docs/results/tuning
 
 # Trained agents of the committed results live in RUNS/<algo>_seed<k> (ignored). Each is trained
@@ -57,13 +57,13 @@ compare: $(STAMP) ## the nominal comparison table of every controller and agent 
 	@s=0; for a in $(COMPARE_AGENTS); do $(TRAIN_ONCE); done
 	$(PY) experiments/compare.py out_dir=docs/results/compare $(foreach a,$(COMPARE_AGENTS),+policies.$(a)=$(RUNS)/$(a)_seed0)
 
-figures: $(STAMP) ## every results figure (docs/figures/fig*.png) from the committed results in docs/results/, no training (~1 min)
+figures: $(STAMP) ## every results figure (docs/figures/fig*.png) from the committed results in docs/results/, no training (seconds)
 	$(PY) experiments/figures.py
 
 # Everything behind docs/results/ from scratch, as Hydra multiruns two jobs at a time. Re-entrant
 # (if_exists=skip): run it again after an interruption and it continues where it stopped.
 SWEEP := $(PY) experiments/train.py -m hydra/launcher=local_parallel progress=false if_exists=skip
-reproduce: $(STAMP) ## retrain every agent (26 runs, ~2 h on 2 cores), compare, evaluate, tabulate and plot
+reproduce: $(STAMP) ## retrain every agent (26 runs, ~1.5 h on 2 cores), compare, evaluate, tabulate and plot
 	$(SWEEP) experiment=paper algo=wsr_e_ppo,no_pbrs,no_entropy,vanilla_ppo seed=0,1,2,3,4 'run_dir=$(RUNS)/$${algo.name}_seed$${seed}'
 	$(SWEEP) experiment=paper algo=sac seed=0,1,2 'run_dir=$(RUNS)/$${algo.name}_seed$${seed}'
 	$(SWEEP) experiment=domain_randomization seed=0,1,2 'run_dir=$(RUNS)/dr_$${algo.name}_seed$${seed}'
