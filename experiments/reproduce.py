@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import csv
 import json
-import math
 from pathlib import Path
 
 import hydra
@@ -146,7 +145,7 @@ def main(cfg: DictConfig) -> None:
     _write(out / "runs.csv", runs)
     _write(out / "learning_curves.csv", curves)
     compare_cfg = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "compare.yaml"))
-    classical = {name: spec for name, spec in compare_cfg["controllers"].items()}
+    classical = compare_cfg["controllers"]
 
     def policies(p, seed: int):
         pol = {name: controllers.make(spec, p, name) for name, spec in classical.items()}
