@@ -38,11 +38,20 @@ def _free_run(p):
 @pytest.mark.parametrize("name", sorted(COMPARE["controllers"]))
 def test_controllers_run_full_episodes_within_the_force_limits(name, scenario):
     p = _free_run(load_preset("towing", **(COMPOUND if scenario == "compound" else {})))
-    out = run(p, controllers.make(COMPARE["controllers"][name], p, name), 8, seed=5)
+    ctrl, raw = controllers.make(COMPARE["controllers"][name], p, name), []
+
+    def recorded(x, v):  # the controller's own output, before closed_loop's clip
+        raw.append(np.array(ctrl(x, v), dtype=float))
+        return raw[-1]
+
+    recorded.reset = ctrl.reset
+    out = run(p, recorded, 8, seed=5)
     for key in ("x", "v", "force_cmd", "drive_force", "exit_tension", "load_pressure"):
         assert np.isfinite(out[key]).all(), key
     assert out["x"].shape[0] == p.episode.max_steps  # nothing ended early (no unsafe state)
-    assert (out["force_cmd"] >= 0).all() and (out["force_cmd"] <= p.drive.force_max).all()
+    raw = np.array(raw)
+    assert raw.shape == (p.episode.max_steps, 8) and np.isfinite(raw).all()
+    assert (raw >= 0).all() and (raw <= p.drive.force_max).all()
 
 
 def test_controller_config_errors_name_the_key(towing):
