@@ -53,7 +53,7 @@ TRAIN_ONCE = d=$(RUNS)/$${a}_seed$${s}; if [ -f $$d/summary.json ]; then echo "r
 	  elif [ -f $$d/config.yaml ]; then $(PY) experiments/train.py resume=$$d progress=false || exit 1; \
 	  else $(PY) experiments/train.py experiment=paper algo=$$a seed=$$s progress=false run_dir=$$d || exit 1; fi
 COMPARE_AGENTS := wsr_e_ppo vanilla_ppo sac
-compare: $(STAMP) ## the nominal comparison table of every controller and agent -> docs/results/compare/ (trains the 3 agents first if missing, ~20 min)
+compare: $(STAMP) ## the nominal comparison table of every controller and agent -> docs/results/compare/ (trains the 3 agents first if missing, ~25 min)
 	@s=0; for a in $(COMPARE_AGENTS); do $(TRAIN_ONCE); done
 	$(PY) experiments/compare.py out_dir=docs/results/compare $(foreach a,$(COMPARE_AGENTS),+policies.$(a)=$(RUNS)/$(a)_seed0)
 

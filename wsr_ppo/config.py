@@ -110,7 +110,7 @@ class Settings:
     """A validated training config."""
 
     cfg: dict  # the resolved config as plain containers (what is saved beside the run)
-    top: dict  # seed, total_episodes, run_dir, resume, checkpoint_every, torch_threads, progress
+    top: dict  # seed, total_episodes, run_dir, resume, if_exists, checkpoint_every, torch_threads, progress, onnx
     env: EnvParams
     ppo: PPOSettings | None  # algo.kind = ppo
     sac: SACSettings | None  # algo.kind = sac

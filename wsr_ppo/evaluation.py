@@ -64,7 +64,7 @@ METRICS = {
     "peak_force_N": "largest command force [N]",
     "force_tv_N": "total variation of the command force, sum over steps of |F_t - F_t-1| [N]",
     "force_max_step_N": "largest change of the command force between two steps [N]",
-    "hydraulic_energy_J": "work of the load pressure on both motors' displacement flow [J]",
+    "hydraulic_energy_J": "work of the load pressure on both motors' displacement flow, 2 sum max(0, P_L D_m w / r_d) dt, with the nominal D_m, r_d, L [J]",
     "final_abs_x_m": "|x| at the end [m]",
     "final_abs_v_mps": "|v| at the end [m/s]",
     "return": "episode return under the env's reward, summed up to the first entry (as in training)",

@@ -45,7 +45,7 @@ from wsr_ppo.logger import RunLogger
 from wsr_ppo.networks import Actor, Critic
 from wsr_ppo.ppo import make_batch, update
 from wsr_ppo.rollout import Collector, make_backend
-from wsr_ppo.sac import SAC
+from wsr_ppo.sac import SAC, SquashedGaussianActor
 
 CHECKPOINT = Path("checkpoints") / "last.pt"
 
@@ -164,7 +164,9 @@ def load_actor(run_or_checkpoint: str | Path) -> tuple[Actor, Settings]:
     ckpt = path if path.is_file() else path / CHECKPOINT
     state = checkpoint.load(ckpt)
     s = settings(state["config"])
-    actor = make_agent(s).actor
+    a = s.algo
+    # only the actor: a whole SAC agent would allocate its replay buffer for nothing
+    actor = SquashedGaussianActor(hidden=tuple(a["hidden"])) if a["kind"] == "sac" else Actor(hidden=tuple(a["actor_hidden"]), log_std_init=a["log_std_init"])
     _load(actor, state["actor"], f"checkpoint {ckpt} does not match the actor of its config")
     return actor.eval(), s
 

@@ -23,5 +23,6 @@ target_entropy: null        # null: -dim(action) = -1
 max_grad_norm: null         # SAC as published clips nothing
 # Actor and each Q network (ReLU). The SAC paper uses 256 x 256; we use the WSR-E-PPO actor's
 # 128 x 128 (Table 2): the same capacity for both agents, and half the update cost on a CPU
-# (measured 4.6 vs 10.7 ms per gradient step, 1 thread: ~11 instead of ~25 min per run).
+# (measured 4.6 vs 10.7 ms per gradient step, 1 thread; a whole run took 17-25 min here with
+# other jobs sharing the 2 cores).
 hidden: [128, 128]
