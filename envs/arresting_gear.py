@@ -10,7 +10,8 @@ Description
 State (per environment): x [m], v [m/s], spool x_v [A], load pressure P_L [Pa].
     x > 0 on the run-out side, dock at x = 0; v > 0 moving away from the dock.
 
-Observation: Box(2,) float32, [x / x_max, v / v_max] (paper 5.1; x_max = 2.5 m, v_max = 0.05 m/s).
+Observation: Box(2,) float32, [x / x_max, v / v_max] (paper 5.1; x_max = 2.5 m, v_max = 0.05 m/s),
+    unbounded: the step that leaves the safe range reports the state reached past it.
 
 Action: Box(1,) in [-1, 1], the command force F_cmd = (a + 1) / 2 * F_max [N] (a cable cannot
     push, so -1 is zero force). Out-of-range actions are clipped; non-finite ones raise.
@@ -42,6 +43,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from envs import friction, geometry, hydraulics, hydrodynamics, reward, scenarios
+from envs.braking import CoastModel
 from envs.params import EnvParams, load_preset
 
 #: per-step info keys (arrays of shape (N,)); units in docs/model.md
@@ -94,8 +96,9 @@ class ArrestingGearVectorEnv(VectorEnv):
         p = self.params
         r, e = p.reward, p.episode
 
-        obs_high = np.array([max(abs(e.safe_x_min), e.safe_x_max) / r.x_max, e.safe_v_max / r.v_max], dtype=np.float32)
-        self.single_observation_space = spaces.Box(-obs_high, obs_high, dtype=np.float32)
+        # unbounded: the step that leaves the safe range reports the state past it (by up to one
+        # step's travel), and the observation is not clipped (docs/reproduction.md, row 10)
+        self.single_observation_space = spaces.Box(-np.inf, np.inf, shape=(2,), dtype=np.float32)
         self.single_action_space = spaces.Box(-1.0, 1.0, shape=(1,), dtype=np.float32)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
@@ -119,6 +122,8 @@ class ArrestingGearVectorEnv(VectorEnv):
         self._loop = dict(K_q=d.K_q, K_ce=d.K_c + d.C_tm, D_m=d.D_m, eta_m=d.eta_m, drum_radius=d.drum_radius, current_max=d.current_max)
         self._rngs = scenarios.env_generators(None, self._indices())
         self._needs_reset = True
+        reads_stop = "stop_point" in (r.penalty_position, r.pbrs_position)
+        self._coast = CoastModel.nominal(p) if reads_stop else None  # the reward's stop point (nominal plant)
 
     # ------------------------------------------------------------------ setup helpers
     def _indices(self) -> np.ndarray:
@@ -178,7 +183,9 @@ class ArrestingGearVectorEnv(VectorEnv):
         self.x_v[idx] = 0.0
         self.P[idx] = 0.0
         self.steps[idx] = 0
-        self._phi[idx] = reward.potential(self.x[idx], self.params.reward)
+        r = self.params.reward
+        x_pot = self._coast.stop_point(self.x[idx], self.v[idx]) if r.pbrs_position == "stop_point" else self.x[idx]
+        self._phi[idx] = reward.potential(x_pot, r)
 
     def _obs(self) -> np.ndarray:
         r = self.params.reward
@@ -202,7 +209,8 @@ class ArrestingGearVectorEnv(VectorEnv):
         unsafe = (x < e.safe_x_min) | (x > e.safe_x_max) | (np.abs(v) > e.safe_v_max)
         terminated = (success & e.terminate_on_success) | unsafe
         truncated = (self.steps >= e.max_steps) & ~terminated
-        r_base, r_pbrs, r_final, rew, self._phi = reward.reward_terms(self._phi, x, v, success, terminated, p.reward)
+        x_stop = self._coast.stop_point(x, v) if self._coast is not None else None
+        r_base, r_pbrs, r_final, rew, self._phi = reward.reward_terms(self._phi, x, v, success, terminated, p.reward, x_stop)
         info = dict(out, x=x, v=v, force_cmd=force_cmd, success=success,
                     r_base=r_base, r_pbrs=r_pbrs, r_final=r_final)
         self._check_finite(x_prev, a)
@@ -240,19 +248,21 @@ class ArrestingGearVectorEnv(VectorEnv):
         w = -g * v  # cable speed, reel-in positive [m/s]
         # the digital inner loop samples the cable speed once per control step (ZOH current)
         current = hydraulics.valve_current(force_cmd, w, **self._loop) if hydraulic else np.zeros_like(x)
+        f_arrest = 0.0
         for _ in range(p.episode.substeps):
             if hydraulic:
                 self.x_v, self.P, P_mean = self._zoh.step(self.x_v, self.P, current, w, p.drive.supply_pressure)
                 f_drive = np.maximum(self._F_gain * P_mean, 0.0)  # a cable cannot push: slack below 0
             else:
                 f_drive = force_cmd
-            x, v, tension, slip = self._mechanics(x, v, g, w, f_drive, self._h)
+            x, v, tension, slip, f_sub = self._mechanics(x, v, g, w, f_drive, self._h)
+            f_arrest = f_arrest + f_sub / p.episode.substeps
             g = geometry.direction_cosine(x, L)
             w = -g * v
         self.x, self.v = x, v
         fric = f_drive - tension
         return dict(
-            drive_force=f_drive, exit_tension=tension, arresting_force=2.0 * tension * g,
+            drive_force=f_drive, exit_tension=tension, arresting_force=f_arrest,
             friction_force=fric, friction_power=fric * slip, valve_current=current,
             load_pressure=self.P if hydraulic else f_drive / self._F_gain,
         )
@@ -260,7 +270,8 @@ class ArrestingGearVectorEnv(VectorEnv):
     def _mechanics(self, x, v, g, w, f_drive, h):
         """One step h of m dv/dt = H(v) - 2 g(x) T with capstan + Stribeck friction and true
         stiction; g = g(x), w = -g v the cable speed. The drive force [N] is held over the
-        step. Returns (x, v, exit tension [N], slip speed [m/s] the friction law used)."""
+        step. Returns (x, v, exit tension [N], slip speed [m/s] the friction law used, the
+        arresting force 2 g T [N] the step applied, its step mean)."""
         V = self.values
         m = V["uuv.mass"]
         H = hydrodynamics.net_hydro_force(v, V["hydro.thrust"], V["hydro.drag_coeff"], V["hydro.rel_water_speed"], V["hydro.bias"], self._towing)
@@ -275,6 +286,7 @@ class ArrestingGearVectorEnv(VectorEnv):
         H1 = hydrodynamics.net_hydro_force(v_pred, V["hydro.thrust"], V["hydro.drag_coeff"], V["hydro.rel_water_speed"], V["hydro.bias"], self._towing)
         t1 = self._exit_tension(np.copysign(g1 * v_pred, w), f_drive)  # slip speed at the predictor, direction held
         v_slide = v + 0.5 * h * (a0 + (H1 - 2.0 * g1 * t1) / m)
+        f_arrest = 0.5 * (two_g * t_slide + 2.0 * g1 * t1)  # what the trapezoid applied
         t_slide = 0.5 * (t_slide + t1)
         x_new = x + 0.5 * (v + v_slide) * h
         # slip speed the friction law was applied at (sign of the step's start: a dock crossing
@@ -282,7 +294,7 @@ class ArrestingGearVectorEnv(VectorEnv):
         slip = np.copysign(0.5 * (np.abs(w) + np.abs(g1 * v_slide)), w)
         rest = np.flatnonzero(v * v_slide <= 0.0)  # at rest, or came to rest inside the step
         if rest.size == 0:  # the common case: everything slides through the whole step
-            return x_new, v_slide, t_slide, slip
+            return x_new, v_slide, t_slide, slip, f_arrest
         # --- at rest (computed on those environments only): stick if the holding tension
         # T_req = H(0) / 2g lies in the band [F_d e^{-mu_s phi}, F_d e^{+mu_s phi}]
         vr, vs, gr, fd, k_s, H0 = v[rest], v_slide[rest], g[rest], f_drive[rest], self._k_s[rest], self._H0[rest]
@@ -301,7 +313,9 @@ class ArrestingGearVectorEnv(VectorEnv):
         tension = t_slide.copy()
         tension[rest] = np.where(stick, t_hold, np.where(reel_in, lo, hi))
         slip[rest] = -gr * v_rest
-        return x_new, v_new, tension, slip
+        f_arrest = f_arrest.copy()  # the sliding part of the step (tau h), then held or breaking away
+        f_arrest[rest] = tau * f_arrest[rest] + (1.0 - tau) * 2.0 * gr * tension[rest]
+        return x_new, v_new, tension, slip, f_arrest
 
     def _exit_tension(self, w, f_drive):
         """Exit tension [N] of a slipping cable at slip speed w [m/s] (capstan + Stribeck)."""

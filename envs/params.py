@@ -115,6 +115,12 @@ class RewardParams:
     use_pbrs: bool
     use_terminal: bool
     pbrs_terminal: str  # "state": Phi of the terminal state (paper); "zero": Phi = 0 there
+    # what position the |x| penalty and the potential read: "x" (paper) or "stop_point", the rest
+    # position if the cable went slack now (envs.braking, nominal constants; beyond the paper)
+    penalty_position: str = "x"
+    pbrs_position: str = "x"
+    # extra penalty per metre past the dock (< 0) of the position the k1 penalty reads (beyond the paper; 0 = off)
+    k_overshoot: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -325,7 +331,7 @@ def validate(p: EnvParams) -> None:
         ("hydro.thrust", p.hydro.thrust), ("friction.mu_c", p.friction.mu_c),
         ("friction.viscous", p.friction.viscous), ("drive.K_c", p.drive.K_c), ("drive.C_tm", p.drive.C_tm),
         ("reward.k1", p.reward.k1), ("reward.k2", p.reward.k2), ("reward.k3", p.reward.k3),
-        ("reward.k4", p.reward.k4), ("scenario.x0_range", p.scenario.x0_range),
+        ("reward.k4", p.reward.k4), ("reward.k_overshoot", p.reward.k_overshoot), ("scenario.x0_range", p.scenario.x0_range),
         ("scenario.v0_range", p.scenario.v0_range),
     ]
     for key, val in nonneg:
@@ -340,6 +346,10 @@ def validate(p: EnvParams) -> None:
     _require(0 < p.reward.gamma <= 1.0, "reward.gamma", f"must be in (0, 1], got {p.reward.gamma}")
     _require(p.reward.v_min <= p.reward.v_max, "reward.v_min", f"must be <= reward.v_max ({p.reward.v_max})")
     _require(p.reward.pbrs_terminal in ("state", "zero"), "reward.pbrs_terminal", f"must be 'state' or 'zero', got {p.reward.pbrs_terminal!r}")
+    for key in ("penalty_position", "pbrs_position"):
+        val = getattr(p.reward, key)
+        _require(val in ("x", "stop_point"), f"reward.{key}", f"must be 'x' or 'stop_point', got {val!r}")
+        _require(val == "x" or p.hydro.mode == "towing", f"reward.{key}", "stop_point needs hydro.mode: towing (the literal thrust never lets the UUV coast to rest)")
     e = p.episode
     _require(e.max_steps >= 1, "episode.max_steps", f"must be >= 1, got {e.max_steps}")
     _require(e.substeps >= 1, "episode.substeps", f"must be >= 1, got {e.substeps}")

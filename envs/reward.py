@@ -6,6 +6,12 @@
 
 Base and bonus are evaluated on the state reached by the step. The reward knows nothing of
 the simulator or the trainer; it is a pure function of states.
+
+Beyond the paper (off by default): ``penalty_position`` / ``pbrs_position: stop_point`` make the
+k1 |x| penalty / the potential read the stop point x_s (envs.braking: where the UUV would rest if
+the cable went slack now) instead of x. Coasting leaves x_s unchanged, pulling too hard moves it
+past the dock at once, so the consequence of a braking decision ~50 s before docking shows in the
+reward of the step that makes it. The envelope term and the bonus always read the true state.
 """
 
 from __future__ import annotations
@@ -25,20 +31,25 @@ def potential(x, p: RewardParams):
     return p.k3 * np.maximum(0.0, 1.0 - np.abs(x) / p.x_max)
 
 
-def base_penalty(x, v, p: RewardParams):
-    return -p.k1 * np.abs(x) - p.k2 * np.maximum(0.0, np.abs(v) - velocity_limit(x, p))
+def base_penalty(x, v, p: RewardParams, x_pen=None):
+    """-k1 |x_pen| - k_overshoot max(0, -x_pen) - k2 (|v| - v_limit(x))^+ [-]; x_pen is the position the
+    penalty reads (x itself unless given: the stop point of ``penalty_position``)."""
+    x_pen = x if x_pen is None else x_pen
+    over = p.k_overshoot * np.maximum(0.0, -x_pen) if p.k_overshoot else 0.0
+    return -p.k1 * np.abs(x_pen) - over - p.k2 * np.maximum(0.0, np.abs(v) - velocity_limit(x, p))
 
 
-def reward_terms(phi_prev, x, v, success, terminated, p: RewardParams):
+def reward_terms(phi_prev, x, v, success, terminated, p: RewardParams, x_stop=None):
     """Per-term rewards of one step (arrays): (base, pbrs, final, total, phi_new).
 
-    phi_prev is Phi of the state the step started from; x, v [m, m/s] the state reached.
-    Terms switched off in ``p`` are reported as zero and left out of the total.
+    phi_prev is Phi of the state the step started from; x, v [m, m/s] the state reached;
+    x_stop [m] its stop point (needed only where ``p`` reads it). Terms switched off in ``p``
+    are reported as zero and left out of the total.
     """
-    phi_new = potential(x, p)
+    phi_new = potential(x_stop if p.pbrs_position == "stop_point" else x, p)
     phi_next = np.where(terminated, 0.0, phi_new) if p.pbrs_terminal == "zero" else phi_new
     zero = np.zeros_like(x)
-    base = base_penalty(x, v, p) if p.use_base else zero
+    base = base_penalty(x, v, p, x_stop if p.penalty_position == "stop_point" else x) if p.use_base else zero
     pbrs = p.gamma * phi_next - phi_prev if p.use_pbrs else zero
     final = np.where(success, p.k4, 0.0) if p.use_terminal else zero
     return base, pbrs, final, base + pbrs + final, phi_new

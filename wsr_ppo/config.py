@@ -15,6 +15,7 @@ from typing import Any, Callable, Mapping
 from omegaconf import DictConfig, OmegaConf
 
 from envs.params import ConfigError, EnvParams, from_dict
+from wsr_ppo.features import FEATURES
 from wsr_ppo.ppo import PPOSettings
 from wsr_ppo.sac import SACSettings
 
@@ -72,7 +73,11 @@ PPO_ALGO: Spec = {
     "log_std_init": (_num, None, "", False),
     "actor_hidden": _layers,
     "critic_hidden": _layers,
+    "features": ((str,), lambda v: v in FEATURES, f"one of {list(FEATURES)} or null", True),
+    "anneal_lr": ((bool,), None, "", False),
 }
+#: PPO keys added after runs were saved, with the value those runs had
+PPO_LATER_KEYS = {"features": None, "anneal_lr": False}
 SAC_ALGO: Spec = {
     "name": ((str,), None, "", False),
     "kind": ((str,), None, "", False),
@@ -171,6 +176,9 @@ def settings(cfg: DictConfig | Mapping) -> Settings:
             if kind not in ALGO_KINDS:
                 raise ConfigError(f"algo.kind: must be one of {sorted(ALGO_KINDS)}, got {kind!r}")
             spec = ALGO_KINDS[kind]
+            if kind == "ppo":
+                for key, old in PPO_LATER_KEYS.items():
+                    c[name].setdefault(key, old)
         sec[name] = _check(name, c[name], spec)
     if not isinstance(c.get("env"), Mapping):
         raise ConfigError("env: missing section")
@@ -183,5 +191,7 @@ def settings(cfg: DictConfig | Mapping) -> Settings:
     if env.reward.use_pbrs and env.reward.gamma != a["gamma"]:
         raise ConfigError(f"env.reward.gamma: the shaping discount ({env.reward.gamma}) must equal algo.gamma ({a['gamma']}) "
                           "for potential-based shaping to leave the optimal policy unchanged")
+    if a.get("features") and env.hydro.mode != "towing":
+        raise ConfigError(f"algo.features: {a['features']} needs env.hydro.mode: towing (the literal thrust never lets the UUV coast to rest)")
     pick = lambda cls: cls(**{f.name: a[f.name] for f in fields(cls)}) if a["kind"] == cls.KIND else None  # noqa: E731
     return Settings(cfg=c, top=top, env=env, ppo=pick(PPOSettings), sac=pick(SACSettings), algo=a, rollout=r, eval=sec["eval"], num_iterations=top["total_episodes"] // a["batch_episodes"])

@@ -35,10 +35,17 @@ def mlp(sizes: list[int], out_gain: float) -> nn.Sequential:
     return nn.Sequential(*layers)
 
 
+def _with_features(features: nn.Module | None, net: nn.Sequential) -> nn.Sequential:
+    """``net`` behind a fixed feature layer (wsr_ppo.features), or ``net`` itself."""
+    return net if features is None else nn.Sequential(features, *net)
+
+
 class Actor(nn.Module):
-    def __init__(self, obs_dim: int = 2, act_dim: int = 1, hidden=(128, 128), log_std_init: float = 0.0):
+    """``features``: an optional fixed module in front of the MLP that adds ``extra`` inputs."""
+
+    def __init__(self, obs_dim: int = 2, act_dim: int = 1, hidden=(128, 128), log_std_init: float = 0.0, features: nn.Module | None = None, extra: int = 0):
         super().__init__()
-        self.mu = mlp([obs_dim, *hidden, act_dim], out_gain=0.01)
+        self.mu = _with_features(features, mlp([obs_dim + extra, *hidden, act_dim], out_gain=0.01))
         self.log_std = nn.Parameter(torch.full((act_dim,), float(log_std_init)))
 
     def dist(self, obs: torch.Tensor) -> Normal:
@@ -67,9 +74,9 @@ class Actor(nn.Module):
 
 
 class Critic(nn.Module):
-    def __init__(self, obs_dim: int = 2, hidden=(128, 64)):
+    def __init__(self, obs_dim: int = 2, hidden=(128, 64), features: nn.Module | None = None, extra: int = 0):
         super().__init__()
-        self.v = mlp([obs_dim, *hidden, 1], out_gain=1.0)
+        self.v = _with_features(features, mlp([obs_dim + extra, *hidden, 1], out_gain=1.0))
 
     def forward(self, obs):
         return self.v(obs).squeeze(-1)

@@ -27,3 +27,7 @@ target_kl: null             # not in the paper: no early stopping
 log_std_init: 0.0           # not in the paper; sigma = 1 on the normalised action
 actor_hidden: [128, 128]    # Table 2
 critic_hidden: [128, 64]    # Table 2
+# Beyond the paper, off here (conf/experiment/docking.yaml turns them on):
+features: null              # null | stop_point: append the nominal stop point x_s / x_max (envs/braking.py)
+                            # to the observation inside both networks (wsr_ppo/features.py)
+anneal_lr: false            # true: both learning rates fall linearly to 0 over the run (CleanRL's anneal_lr)

@@ -78,6 +78,14 @@ reward:                     # paper 4.2, Table 1
   # state reached ("state"). Ng et al.'s invariance needs Phi = 0 at terminal states ("zero"),
   # which would cost a successful episode k3 = 200 > k4 = 150; kept as the paper wrote it.
   pbrs_terminal: state
+  # Beyond the paper (conf/experiment/docking.yaml): what position the k1 penalty and the
+  # potential read. x: the paper. stop_point: where the UUV would come to rest if the cable went
+  # slack now (envs/braking.py, nominal constants), so a braking decision ~50 s before docking
+  # is paid for in the step that makes it.
+  penalty_position: x
+  pbrs_position: x
+  k_overshoot: 0.0          # beyond the paper: extra penalty per metre past the dock (< 0) of the position the
+                            # k1 penalty reads; under stop_point a predicted overshoot costs before it happens (0 = off)
 
 episode:
   dt: 0.1                   # s, Table 3 sampling time
