@@ -9,6 +9,7 @@ defaults:
   - env: towing
   - scenario: nominal       # per-episode draws of paper 5.3 (conf/scenario/), into env.scenario
   - _self_
+  - override hydra/job_logging: none
 
 episodes: 1                 # scenario draws; the nominal scenario has none (one episode says all)
 seed: 0                     # seed of the draws (identical for every controller)
@@ -41,8 +42,10 @@ controllers:
 
 policies: {}                # name: a run directory or checkpoint of experiments/train.py
 
+# out_dir= is where the results go: Hydra then makes no folder of its own (no .hydra/ among results)
 hydra:
   run:
-    dir: outputs/compare/${now:%Y-%m-%d_%H-%M-%S}
+    dir: ${wsr.first:${out_dir},outputs/compare/${now:%Y-%m-%d_%H-%M-%S}}
+  output_subdir: ${wsr.unless:${out_dir},.hydra}
   job:
     chdir: false

@@ -13,6 +13,7 @@ defaults:
   - algo: wsr_e_ppo
   - rollout: in_process
   - experiment: null
+  - override hydra/job_logging: none
 
 seed: 0                     # fixes init, action noise, minibatch order and scenario draws
 total_episodes: 4200        # Table 4 (= 140 iterations of algo.batch_episodes = 30)
@@ -31,12 +32,16 @@ eval:                       # run at the end of training on the training env's s
   episodes: 100             # deterministic and stochastic policy, each over this many episodes
   seed: 12345               # scenario draws and action noise of the evaluation (held out from training)
 
+# Hydra writes its .hydra/ (config, overrides) into the directory the run really uses: resume=,
+# else run_dir=, else the time-stamped default; a job of a multirun with its own run_dir= too
+# (resolvers in wsr_ppo/cli.py). No train.log: the console lines are the run's log (job_logging none).
 hydra:
   run:
-    dir: outputs/train/${algo.name}/${now:%Y-%m-%d_%H-%M-%S}_seed${seed}
+    dir: ${wsr.first:${resume},${run_dir},outputs/train/${algo.name}/${now:%Y-%m-%d_%H-%M-%S}_seed${seed}}
   sweep:
     dir: multirun/train/${now:%Y-%m-%d_%H-%M-%S}
-    subdir: ${hydra.job.num}_${algo.name}_seed${seed}
+    subdir: ${wsr.first:${wsr.abs:${resume}},${wsr.abs:${run_dir}},${hydra.job.num}_${algo.name}_seed${seed}}
+  output_subdir: ${wsr.first:${wsr.unless:${resume},.hydra},.hydra/resumed}
   job:
     chdir: false
   callbacks:

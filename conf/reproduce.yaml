@@ -4,6 +4,7 @@
 defaults:
   - env: towing
   - _self_
+  - override hydra/job_logging: none
 
 runs_dir: outputs/runs      # <algo>_seed<k>/ and dr_wsr_e_ppo_seed<k>/, as make reproduce names them
 out_dir: docs/results/reproduce
@@ -21,8 +22,10 @@ robustness:                 # Fig 16: Monte Carlo of paper 5.3 on held-out draws
   seed: 20261212            # draws no training iteration uses (training: SeedSequence([seed, i]))
   scenarios: [initial_position, initial_velocity, compound, compound_tied]   # conf/scenario/
 
+# the results go to out_dir (committed): Hydra writes nothing of its own there
 hydra:
   run:
-    dir: outputs/reproduce/${now:%Y-%m-%d_%H-%M-%S}
+    dir: ${out_dir}
+  output_subdir: null
   job:
     chdir: false

@@ -2,6 +2,7 @@
 defaults:
   - env: towing
   - _self_
+  - override hydra/job_logging: none
 
 forces: [800.0, 1200.0]   # N, constant command forces (cf. the constant-tension baseline)
 low_force: 100.0          # N, a low force like the failed ablations' (Figs 17-19: 27-102 N)

@@ -5,6 +5,7 @@
 defaults:
   - env: towing
   - _self_
+  - override hydra/job_logging: none
 
 seed: 0
 out_dir: null               # null: the Hydra run directory (outputs/tune/<time>)
@@ -24,8 +25,10 @@ grids:
     margin: [0.8, 0.85, 0.9, 0.93, 0.95, 0.97, 0.99, 1.0]
     k: [0.0, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0]
 
+# out_dir= is where the results go: Hydra then makes no folder of its own (no .hydra/ among results)
 hydra:
   run:
-    dir: outputs/tune/${now:%Y-%m-%d_%H-%M-%S}
+    dir: ${wsr.first:${out_dir},outputs/tune/${now:%Y-%m-%d_%H-%M-%S}}
+  output_subdir: ${wsr.unless:${out_dir},.hydra}
   job:
     chdir: false

@@ -48,6 +48,19 @@ def run(params: EnvParams, policy, n: int, steps: int | None = None, seed: int =
     return out
 
 
+def in_episode(out) -> np.ndarray:
+    """(T, n) bool: the steps each episode really took (``run`` repeats an ended episode's last
+    values until the whole batch has ended; those steps must not be summed)."""
+    T = out["x"].shape[0]
+    end = np.where(out["done_step"] < 0, T, out["done_step"])
+    return np.arange(T)[:, None] < end[None, :]
+
+
+def episode_returns(out) -> np.ndarray:
+    """Return of each episode [-], summed up to its own end."""
+    return (out["reward"] * in_episode(out)).sum(0)
+
+
 def recovery_time(out, dt: float) -> np.ndarray:
     """Time of success [s] per environment (inf where it never docked)."""
     return np.where(out["success"], out["done_step"] * dt, np.inf)

@@ -18,18 +18,14 @@ from omegaconf import DictConfig, OmegaConf
 
 from envs import ConfigError, from_dict
 from wsr_ppo import compare, controllers
-from wsr_ppo.checkpoint import CheckpointError
 from wsr_ppo.evaluation import force_policy
 from wsr_ppo.train import load_actor
+from wsr_ppo.cli import clean_errors, require_bool, require_int
 
 
 def build_policies(cfg: dict, params):
     """name -> policy(x, v) for every configured controller and trained policy."""
-    for key in ("episodes",):
-        if not isinstance(cfg[key], int) or isinstance(cfg[key], bool) or cfg[key] < 1:
-            raise ConfigError(f"{key}: must be an integer >= 1, got {cfg[key]!r}")
-    if not isinstance(cfg["seed"], int) or cfg["seed"] < 0:
-        raise ConfigError(f"seed: must be an integer >= 0, got {cfg['seed']!r}")
+    require_int(cfg, "episodes", 1), require_int(cfg, "seed"), require_bool(cfg, "stochastic")
     policies = {name: controllers.make(spec, params, f"controllers.{name}") for name, spec in (cfg["controllers"] or {}).items()}
     for name, path in (cfg["policies"] or {}).items():
         actor, _ = load_actor(path)
@@ -41,13 +37,11 @@ def build_policies(cfg: dict, params):
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="compare")
+@clean_errors
 def main(cfg: DictConfig) -> None:
     c = OmegaConf.to_container(cfg, resolve=True)
-    try:
-        params = from_dict(c["env"])
-        policies = build_policies(c, params)
-    except (ConfigError, CheckpointError) as exc:
-        raise SystemExit(f"error: {exc}") from None
+    params = from_dict(c["env"])
+    policies = build_policies(c, params)
     outdir = Path(c["out_dir"] or HydraConfig.get().runtime.output_dir)
     outdir.mkdir(parents=True, exist_ok=True)
     rows, runs, sol = compare.compare(params, policies, c["episodes"], c["seed"])

@@ -18,6 +18,8 @@ from envs.closed_loop import run
 from wsr_ppo import plots
 from wsr_ppo.evaluation import force_policy, summarize
 from wsr_ppo.train import load_actor
+from wsr_ppo.cli import clean_errors, require_bool, require_int
+from envs import ConfigError
 
 
 def evaluate_checkpoint(checkpoint: str | Path, outdir: str | Path, env_overrides: dict | None = None, episodes: int = 1,
@@ -36,10 +38,17 @@ def evaluate_checkpoint(checkpoint: str | Path, outdir: str | Path, env_override
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="evaluate")
+@clean_errors
 def main(cfg: DictConfig) -> None:
+    c = OmegaConf.to_container(cfg, resolve=True, throw_on_missing=True)
+    episodes, seed, deterministic = require_int(c, "episodes", 1), require_int(c, "seed"), require_bool(c, "deterministic")
+    overrides = c["env_overrides"]
+    if overrides is not None and not isinstance(overrides, dict):
+        raise ConfigError(f"env_overrides: must be a mapping of dotted env parameters, e.g. {{episode.x0: 2.3}}, got {overrides!r}")
+    if not (Path(c["checkpoint"]).is_file() or Path(c["checkpoint"]).is_dir()):
+        raise ConfigError(f"checkpoint: {c['checkpoint']} is neither a run directory nor a checkpoint file")
     outdir = Path(HydraConfig.get().runtime.output_dir)
-    overrides = OmegaConf.to_container(cfg.env_overrides, resolve=True) if cfg.env_overrides else None
-    s = evaluate_checkpoint(cfg.checkpoint, outdir, overrides, cfg.episodes, cfg.seed, cfg.deterministic)
+    s = evaluate_checkpoint(c["checkpoint"], outdir, overrides or None, episodes, seed, deterministic)
     t = s["recovery_time_s"]
     print(f"success {s['success_rate']:.0%}, recovery {t:.1f} s, peak |v| {s['peak_speed_mps']:.3f} m/s, final |x| {s['final_abs_x_m']:.3f} m")
     print(f"wrote {outdir}/trajectory.csv, trajectory.png, summary.json")

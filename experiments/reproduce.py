@@ -27,12 +27,13 @@ import numpy as np
 import torch
 from omegaconf import DictConfig, OmegaConf
 
-from envs import from_dict
+from envs import ConfigError, from_dict
 from envs.closed_loop import run
 from wsr_ppo import compare, controllers
 from wsr_ppo.evaluation import force_policy
 from wsr_ppo.stats import t_interval, wilson_interval
 from wsr_ppo.train import load_actor
+from wsr_ppo.cli import clean_errors
 
 ROOT = Path(__file__).resolve().parent.parent
 SERIES = ("x", "v", "force_cmd", "drive_force", "exit_tension", "valve_current", "load_pressure")
@@ -64,7 +65,7 @@ def collect_runs(runs_dir: Path, agents: dict) -> tuple[list[dict], list[dict], 
         for seed in seeds:
             d = runs_dir / f"{prefix}_seed{seed}"
             if not (d / "summary.json").is_file():
-                raise SystemExit(f"error: run {d} is missing or unfinished (no summary.json); `make reproduce` trains it")
+                raise ConfigError(f"runs_dir: run {d} is missing or unfinished (no summary.json); `make reproduce` trains it")
             summary = json.loads((d / "summary.json").read_text())
             it = _read(d / "iterations.csv")
             ret = np.array([float(r["charts/episodic_return"]) for r in it])
@@ -136,6 +137,7 @@ def summary_md(runs: list[dict], rob: list[dict], episodes: int) -> str:
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="reproduce")
+@clean_errors
 def main(cfg: DictConfig) -> None:
     c = OmegaConf.to_container(cfg, resolve=True)
     params = from_dict(c["env"])

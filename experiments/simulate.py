@@ -23,6 +23,7 @@ from omegaconf import DictConfig, OmegaConf
 from envs import EnvParams, from_dict
 from envs.closed_loop import envelope_violation, recovery_time
 from envs.closed_loop import run as rollout
+from wsr_ppo.cli import clean_errors
 
 
 def bang_hold_coast(v_cap, x_s, v_creep, fmax):
@@ -98,6 +99,7 @@ def run(params: EnvParams, forces: list[float], low_force: float, outdir: Path, 
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="simulate")
+@clean_errors
 def main(cfg: DictConfig) -> None:
     params = from_dict(OmegaConf.to_container(cfg.env, resolve=True))
     outdir = Path(hydra.core.hydra_config.HydraConfig.get().runtime.output_dir)

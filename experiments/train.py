@@ -16,6 +16,7 @@ from hydra.types import RunMode
 from omegaconf import DictConfig, open_dict
 
 from wsr_ppo.checkpoint import CheckpointError
+from wsr_ppo.cli import fail  # also registers the resolvers conf/config.yaml uses
 from wsr_ppo.config import ConfigError
 from wsr_ppo.train import train
 
@@ -27,13 +28,15 @@ def main(cfg: DictConfig) -> dict:
     with open_dict(cfg):
         if cfg.run_dir is None:
             cfg.run_dir = cfg.resume or hc.runtime.output_dir
+    # the keys set on the command line: on resume only some may change (wsr_ppo.train.RESUME_MAY_CHANGE)
+    explicit = [o.lstrip("+~").split("=", 1)[0] for o in hc.overrides.task]
+    explicit = [k for k in explicit if not k.startswith("hydra")]
     try:
-        summary = train(cfg)
+        summary = train(cfg, overrides=explicit)
     except (ConfigError, CheckpointError) as exc:
         if multirun:
             raise  # the sweep records the failure and goes on with the other jobs
-        print(f"error: {exc}", file=sys.stderr)
-        sys.exit(2)
+        fail(str(exc))
     d = summary["eval_deterministic"]
     if summary.get("skipped"):
         print(f"skipped {summary['run_dir']}: it holds a finished run (if_exists=skip)")

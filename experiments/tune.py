@@ -18,10 +18,13 @@ from omegaconf import DictConfig, OmegaConf
 
 from envs import from_dict
 from wsr_ppo.controllers.tuning import grid_search
+from wsr_ppo.cli import clean_errors, require_int
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="tune")
+@clean_errors
 def main(cfg: DictConfig) -> None:
+    require_int(OmegaConf.to_container(cfg, resolve=True), "seed")
     params = from_dict(OmegaConf.to_container(cfg.env, resolve=True))
     outdir = Path(cfg.out_dir or HydraConfig.get().runtime.output_dir)
     outdir.mkdir(parents=True, exist_ok=True)
@@ -34,7 +37,7 @@ def main(cfg: DictConfig) -> None:
         best = rows[0]
         print(f"{kind:<9} best of {len(rows):>4}: " + ", ".join(f"{k}={best[k]:g}" for k in grid)
               + f"  -> docked={best['docked']}, t={best['recovery_time_s']:.1f} s, final |x|={best['final_abs_x_m']:.3f} m")
-    print(f"wrote {outdir}/<kind>.csv")
+    print(f"wrote {', '.join(str(outdir / f'{kind}.csv') for kind in cfg.grids)}")
 
 
 if __name__ == "__main__":

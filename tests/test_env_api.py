@@ -159,3 +159,16 @@ def test_leaving_the_safe_range_terminates():
         if te[0]:
             break
     assert te[0] and not info["success"][0] and info["x"][0] > 8.0
+
+
+def test_the_step_that_leaves_the_safe_range_is_inside_the_observation_space():
+    """Literal preset at 0 N: the UUV drifts out past safe_x_max; the terminating step reports the
+    state past it (3.2045 > 8 / 2.5), which the space must contain."""
+    env = ArrestingGearEnv(load_preset("literal"))
+    obs, _ = env.reset(seed=0)
+    for _ in range(1000):
+        obs, _, term, trunc, info = env.step(np.array([-1.0], dtype=np.float32))
+        assert env.observation_space.contains(obs), obs
+        if term or trunc:
+            break
+    assert term and info["x"] > load_preset("literal").episode.safe_x_max

@@ -175,3 +175,19 @@ def test_literal_reading_cannot_dock_with_paper_sized_forces(run):
     """Under the literal reading the paper's force profile (peak 800 N) never moves the UUV in."""
     out = run(load_preset("literal"), np.concatenate([np.full(300, 800.0), np.full(700, 200.0)]))
     assert out["x"][:, 0].min() >= 2.5
+
+
+# ------------------------------------------------------------------ reported force
+def test_reported_arresting_force_is_the_force_the_integrator_applied(run):
+    """With the water force switched off (literal reading, no thrust, negligible drag) the only
+    force on the UUV is the cable's: m dv/dt over each step must equal -info["arresting_force"].
+    (The end-of-step direction cosine times the step-mean tension is off by up to ~10% near the dock.)"""
+    p = load_preset("literal", **{"drive.model": "ideal", "hydro.thrust": 0.0, "hydro.drag_coeff": 1e-12,
+                                   "episode.terminate_on_success": False})
+    out = run(p, np.concatenate([np.full(300, 1800.0), np.full(300, 600.0)]), x0=np.array([0.6]))
+    m, dt = p.uuv.mass, p.episode.dt
+    v = np.concatenate([[0.0], out["v"][:, 0]])
+    sliding = (v[:-1] != 0.0) & (v[1:] != 0.0) & (np.sign(v[:-1]) == np.sign(v[1:]))
+    implied = -m * np.diff(v) / dt
+    assert sliding.sum() > 400 and np.abs(out["x"][:, 0]).min() < 0.05  # the run crosses the dock region
+    np.testing.assert_allclose(out["arresting_force"][sliding, 0], implied[sliding], rtol=1e-9, atol=1e-6)

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from envs.closed_loop import envelope_violation, recovery_time, run
+from envs.closed_loop import envelope_violation, episode_returns, run
 from envs.params import EnvParams
 from envs.reward import velocity_limit
 
@@ -28,13 +28,14 @@ def force_policy(actor, params: EnvParams, deterministic: bool = True, generator
 
 def summarize(out: dict, params: EnvParams) -> dict[str, float]:
     """Per-batch statistics of a closed_loop.run result."""
-    t_rec = recovery_time(out, params.episode.dt)
-    ok = out["success"]
+    m = episode_metrics(out, params)  # first entry into the box: also where episodes run on after docking
+    ok, t_rec = m["success"], m["first_entry_s"]
     return {
         "episodes": int(ok.size),
         "success_rate": float(ok.mean()),
         "recovery_time_s": float(np.mean(t_rec[ok])) if ok.any() else float("nan"),
-        "return": float(out["reward"].sum(0).mean()),
+        "docked_rate": float(m["docked"].mean()),
+        "return": float(episode_returns(out).mean()),
         "peak_speed_mps": float(np.abs(out["v"]).max()),
         "peak_force_N": float(out["force_cmd"].max()),
         "envelope_excess_mps": float(max(0.0, envelope_violation(out, params).max())),

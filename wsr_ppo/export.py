@@ -5,12 +5,19 @@
 controller needs nothing but the exported file:
 
     policy = torch.jit.load("policy.ts")
-    force_N = policy(torch.tensor([[x_m, v_mps]]))     # shape (n,), newtons
+    force_N = policy(torch.tensor([x_m, v_mps]))       # one state -> shape (), newtons
+    forces_N = policy(torch.tensor([[x_m, v_mps]]))    # (n, 2) states -> shape (n,)
+
+The output carries no autograd graph (``.numpy()`` works). ``policy.onnx`` is one self-contained
+file (weights inside): input "state" (n, 2), output "force" (n,).
 """
 
 from __future__ import annotations
 
+import contextlib
 import copy
+import io
+import logging
 import warnings
 from pathlib import Path
 
@@ -28,9 +35,15 @@ class DeployedPolicy(nn.Module):
         self.force_max = float(params.drive.force_max)
 
     def forward(self, state: torch.Tensor) -> torch.Tensor:
-        """state: (n, 2) [x m, v m/s] -> command force (n,) [N]."""
-        a = self.mu(state.to(torch.float32) / self.obs_scale).clamp(-1.0, 1.0)[:, 0]
-        return (a + 1.0) * (0.5 * self.force_max)
+        """state: (2,) or (n, 2) [x m, v m/s] -> command force () or (n,) [N]."""
+        with torch.no_grad():
+            s = state.to(torch.float32)
+            single = s.dim() == 1
+            if single:
+                s = s.unsqueeze(0)
+            a = self.mu(s / self.obs_scale).clamp(-1.0, 1.0)[:, 0]
+            force = (a + 1.0) * (0.5 * self.force_max)
+            return force[0] if single else force
 
 
 def export_torchscript(actor, params: EnvParams, path: str | Path) -> Path:
@@ -57,9 +70,22 @@ def export_onnx(actor, params: EnvParams, path: str | Path) -> Path:
     path = Path(path)
     tmp = path.with_suffix(path.suffix + ".tmp")
     module = DeployedPolicy(actor, params).eval()
-    with warnings.catch_warnings():
+    with warnings.catch_warnings(), _quiet():
         warnings.simplefilter("ignore")
         torch.onnx.export(module, (torch.zeros(2, 2),), str(tmp), dynamo=True, input_names=["state"], output_names=["force"],
-                          dynamic_shapes={"state": {0: torch.export.Dim("batch")}}, verbose=False)
+                          dynamic_shapes={"state": {0: torch.export.Dim("batch")}}, verbose=False, external_data=False)
     tmp.replace(path)
     return path
+
+
+@contextlib.contextmanager
+def _quiet():
+    """The exporter's INFO and WARNING lines (onnxscript, onnx_ir, torch.export: "torchvision is not
+    installed") and progress prints silenced; errors still show."""
+    before = logging.root.manager.disable
+    logging.disable(logging.WARNING)  # torchvision-missing warnings too; errors still show
+    try:
+        with contextlib.redirect_stdout(io.StringIO()):
+            yield
+    finally:
+        logging.disable(before)

@@ -224,8 +224,9 @@ class Rollout:
     valid: torch.Tensor  # (T, B) bool
     lengths: np.ndarray  # (B,) steps
     returns: np.ndarray  # (B,) undiscounted episode return
-    success: np.ndarray  # (B,) bool
+    success: np.ndarray  # (B,) bool: entered the success box
     parts: dict[str, np.ndarray]  # (B,) undiscounted sums of r_base, r_pbrs, r_final
+    first_success: np.ndarray  # (B,) steps to the first entry into the box (0: never; = length when success ends episodes)
 
 
 class Collector:
@@ -272,5 +273,6 @@ class Collector:
             lengths=valid[:T].sum(0),
             returns=col("reward").sum(0),
             success=col("success").sum(0) > 0,
+            first_success=np.where(col("success").any(0), np.argmax(col("success") > 0, axis=0) + 1, 0),
             parts={k: col(k).sum(0) for k in ("r_base", "r_pbrs", "r_final")},
         )

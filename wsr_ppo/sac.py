@@ -132,6 +132,7 @@ class Episodes:
     returns: np.ndarray
     success: np.ndarray
     parts: dict[str, np.ndarray]
+    first_success: np.ndarray  # (B,) steps to the first entry into the success box (0: never)
 
 
 STATS = ("qf_loss", "qf1_values", "actor_loss", "alpha", "alpha_loss", "entropy")
@@ -213,7 +214,7 @@ class SAC:
         B = blk.shape[1]
         obs = torch.from_numpy(blk[ROW["obs_x"] : ROW["obs_v"] + 1].T.astype(np.float32))
         alive = np.ones(B, dtype=bool)
-        lengths, success = np.zeros(B, dtype=int), np.zeros(B, dtype=bool)
+        lengths, success, first = np.zeros(B, dtype=int), np.zeros(B, dtype=bool), np.zeros(B, dtype=int)
         returns = np.zeros(B)
         parts = {k: np.zeros(B) for k in ("r_base", "r_pbrs", "r_final")}
         sums, count = torch.zeros(len(STATS)), 0
@@ -232,7 +233,9 @@ class SAC:
             for k in parts:
                 parts[k][alive] += blk[ROW[k]][alive]
             lengths[alive] += 1
-            success |= alive & (blk[ROW["success"]] > 0)
+            entered = alive & (blk[ROW["success"]] > 0)
+            first[entered & ~success] = t + 1
+            success |= entered
             alive &= ~(term | trunc)
             obs = next_obs
             if len(self.buffer) >= max(self.s.learning_starts, self.s.batch_size):
@@ -246,7 +249,7 @@ class SAC:
         metrics = {f"losses/{k}": (v / count if count else math.nan) for k, v in zip(STATS, sums.tolist())}
         metrics["losses/gradient_steps"] = self.updates
         metrics["losses/buffer_size"] = len(self.buffer)
-        return Episodes(lengths, returns, success, parts), metrics
+        return Episodes(lengths, returns, success, parts, first), metrics
 
     # ---------------------------------------------------------------- checkpoints
     def state_dict(self) -> dict:

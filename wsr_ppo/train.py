@@ -40,6 +40,7 @@ from wsr_ppo import checkpoint, plots
 from wsr_ppo.checkpoint import CheckpointError
 from wsr_ppo.config import ConfigError, Settings, settings, to_container
 from wsr_ppo.evaluation import evaluate
+from wsr_ppo.features import feature_layer
 from wsr_ppo.export import export_onnx, export_torchscript, onnx_available
 from wsr_ppo.logger import RunLogger
 from wsr_ppo.networks import Actor, Critic
@@ -55,15 +56,64 @@ def iteration_seed(seed: int, iteration: int) -> int:
     return int(np.random.SeedSequence([seed, iteration]).generate_state(1, np.uint64)[0] >> np.uint64(1))
 
 
-def _resolve_run(cfg) -> tuple[dict, dict | None]:
+#: keys a resumed run may change (none of them changes what it computes, except total_episodes,
+#: which continues a run for more iterations); every other override is refused on resume
+RESUME_MAY_CHANGE = ("total_episodes", "progress", "onnx", "checkpoint_every", "rollout.num_workers",
+                     "rollout.step_timeout_s", "rollout.startup_timeout_s", "resume", "run_dir", "if_exists")
+
+
+def _get(c: dict, dotted: str, default=None):
+    for part in dotted.split("."):
+        if not isinstance(c, dict) or part not in c:
+            return default
+        c = c[part]
+    return c
+
+
+def _set(c: dict, dotted: str, value) -> None:
+    *parents, last = dotted.split(".")
+    for part in parents:
+        c = c.setdefault(part, {})
+    c[last] = value
+
+
+_MISSING = object()
+
+
+def _changed(asked: dict, saved: dict, key: str) -> str | None:
+    """The first dotted key under override ``key`` whose asked value differs from the saved run's
+    (an override that repeats the saved value, as a re-entered sweep does, is no change)."""
+    path = {"scenario": "env.scenario"}.get(key, key)
+    a, b = _get(asked, path, _MISSING), _get(saved, path, _MISSING)
+    if a is _MISSING and b is _MISSING:  # a group that sets keys all over (experiment=): compare them all
+        a, b, path = asked, saved, ""
+    return _first_difference(a, b, path)
+
+
+def _first_difference(a, b, path: str) -> str | None:
+    if isinstance(a, dict) and isinstance(b, dict):
+        for k in sorted(set(a) | set(b)):
+            sub = f"{path}.{k}" if path else k
+            if sub in RESUME_MAY_CHANGE:
+                continue
+            if (d := _first_difference(a.get(k, _MISSING), b.get(k, _MISSING), sub)) is not None:
+                return d
+        return None
+    return None if a == b else path
+
+
+def _resolve_run(cfg, overrides: list[str] | None = None) -> tuple[dict, dict | None]:
     """The config to run and the checkpoint state: None for a new run, {} for a resumed run that
-    has no checkpoint yet."""
+    has no checkpoint yet. ``overrides``: the keys the caller set explicitly (experiments/train.py:
+    the command line); on resume those of RESUME_MAY_CHANGE replace the saved values and any
+    other is refused."""
     c = to_container(cfg)
     run_dir = c.get("run_dir")
     if not c.get("resume") and c.get("if_exists") in ("resume", "skip") and run_dir and (Path(run_dir) / "config.yaml").is_file():
         c = {**c, "resume": run_dir}
     if not c.get("resume"):
         return c, None
+    c_asked = c
     run_dir = Path(c["resume"])
     saved = run_dir / "config.yaml"
     if not saved.is_file():
@@ -74,6 +124,18 @@ def _resolve_run(cfg) -> tuple[dict, dict | None]:
         c = OmegaConf.to_container(OmegaConf.load(saved))
     except Exception as exc:  # noqa: BLE001
         raise ConfigError(f"resume: {saved} is not a readable config ({exc})") from exc
+    asked = c_asked
+    for key in overrides or ():
+        if key in RESUME_MAY_CHANGE:
+            if key not in ("resume", "run_dir", "if_exists"):
+                _set(c, key, _get(asked, key))
+        elif (bad := _changed(asked, c, key)) is not None:
+            may = ", ".join(k for k in RESUME_MAY_CHANGE if k not in ("resume", "run_dir", "if_exists"))
+            raise ConfigError(f"{bad}: cannot be changed when resuming {run_dir} (its config.yaml defines the run: "
+                              f"{_get(c, bad)!r}, asked {_get(asked, bad)!r}); a resumed run may change only {may}")
+    done = state.get("episodes", 0) if state else 0
+    if c["total_episodes"] < done:
+        raise ConfigError(f"total_episodes: {run_dir} has already trained {done} episodes; resume can continue it, not shorten it (got {c['total_episodes']})")
     c["resume"], c["run_dir"] = str(run_dir), str(run_dir)
     return c, state
 
@@ -96,12 +158,23 @@ def build(s: Settings) -> tuple[Actor, Critic, torch.optim.Adam, torch.optim.Ada
     """Networks (Table 2) and their separate Adam optimisers (Table 4), seeded by ``seed``."""
     a = s.algo
     torch.manual_seed(s.top["seed"])
-    actor = Actor(hidden=tuple(a["actor_hidden"]), log_std_init=a["log_std_init"])
-    critic = Critic(hidden=tuple(a["critic_hidden"]))
+    actor = ppo_actor(s)
+    critic = Critic(hidden=tuple(a["critic_hidden"]), **_features(s))
     # fused: one kernel per step for all parameters (~25% faster updates on CPU, same maths)
     opt_a = torch.optim.Adam(actor.parameters(), lr=a["actor_lr"], eps=a["adam_eps"], fused=True)
     opt_c = torch.optim.Adam(critic.parameters(), lr=a["critic_lr"], eps=a["adam_eps"], fused=True)
     return actor, critic, opt_a, opt_c
+
+
+def _features(s: Settings) -> dict:
+    features, extra = feature_layer(s.algo.get("features"), s.env)
+    return {"features": features, "extra": extra}
+
+
+def ppo_actor(s: Settings) -> Actor:
+    """The PPO actor of a config (Table 2, with the fixed features of ``algo.features``)."""
+    a = s.algo
+    return Actor(hidden=tuple(a["actor_hidden"]), log_std_init=a["log_std_init"], **_features(s))
 
 
 class PPOAgent:
@@ -112,10 +185,15 @@ class PPOAgent:
         self.actor, self.critic, self.opt_actor, self.opt_critic = build(s)
         self.collector = None
 
-    def iteration(self, backend, seed: int, gen: torch.Generator, where: str):
+    def iteration(self, backend, seed: int, gen: torch.Generator, where: str, iteration: int = 0):
         """Phase 1: B complete episodes; phases 2-3: advantages, K epochs of PPO."""
         if self.collector is None:
             self.collector = Collector(backend, self.s.env.episode.max_steps)
+        if self.s.algo["anneal_lr"]:  # linearly to 0 over the run (CleanRL), from this iteration's index
+            frac = 1.0 - iteration / self.s.num_iterations
+            for opt, key in ((self.opt_actor, "actor_lr"), (self.opt_critic, "critic_lr")):
+                for group in opt.param_groups:
+                    group["lr"] = frac * self.s.algo[key]
         t0 = time.perf_counter()
         ro = self.collector.collect(self.actor, seed, gen)
         t1 = time.perf_counter()
@@ -142,7 +220,7 @@ class SACAgent(SAC):
         super().__init__(s.sac, hidden=tuple(s.algo["hidden"]))
         self.max_steps = s.env.episode.max_steps
 
-    def iteration(self, backend, seed: int, gen: torch.Generator, where: str):
+    def iteration(self, backend, seed: int, gen: torch.Generator, where: str, iteration: int = 0):
         t0 = time.perf_counter()
         episodes, losses = self.collect(backend, self.max_steps, seed, gen, where)
         return episodes, {**losses, "time/rollout_s": time.perf_counter() - t0}
@@ -166,7 +244,7 @@ def load_actor(run_or_checkpoint: str | Path) -> tuple[Actor, Settings]:
     s = settings(state["config"])
     a = s.algo
     # only the actor: a whole SAC agent would allocate its replay buffer for nothing
-    actor = SquashedGaussianActor(hidden=tuple(a["hidden"])) if a["kind"] == "sac" else Actor(hidden=tuple(a["actor_hidden"]), log_std_init=a["log_std_init"])
+    actor = SquashedGaussianActor(hidden=tuple(a["hidden"])) if a["kind"] == "sac" else ppo_actor(s)
     _load(actor, state["actor"], f"checkpoint {ckpt} does not match the actor of its config")
     return actor.eval(), s
 
@@ -178,16 +256,20 @@ def _load(module, state_dict, what: str) -> None:
         raise CheckpointError(f"{what}: {str(exc).splitlines()[0]}") from exc
 
 
-def train(cfg, stop_after_iterations: int | None = None) -> dict:
+def train(cfg, stop_after_iterations: int | None = None, overrides: list[str] | None = None) -> dict:
     """Train per ``cfg`` (a DictConfig or mapping of conf/config.yaml's shape). Returns the run
     summary. ``stop_after_iterations`` ends this call early without a final checkpoint, as a
-    kill would; ``resume`` continues from the last checkpoint."""
+    kill would; ``resume`` continues from the last checkpoint with the run's saved config, except
+    for the keys named in ``overrides`` (dotted; only RESUME_MAY_CHANGE may be: raising
+    ``total_episodes`` continues a finished run for more iterations, exactly as if it had been
+    started with that total, unless ``algo.anneal_lr``, whose schedule then follows the new total
+    from the resumed iteration on)."""
     asked = to_container(cfg)
     if asked.get("if_exists") == "skip" and not asked.get("resume"):
         done = Path(settings(asked).top["run_dir"] or "/nonexistent") / "summary.json"
         if done.is_file():  # a finished run: nothing to do (a re-entered sweep)
             return {**json.loads(done.read_text()), "skipped": True}
-    c, state = _resolve_run(cfg)
+    c, state = _resolve_run(cfg, overrides)
     s = settings(c)
     top, p = s.top, s.env
     if top["onnx"] and not onnx_available():
@@ -210,6 +292,11 @@ def train(cfg, stop_after_iterations: int | None = None) -> dict:
         gen.set_state(state["generator"])
         it0, episodes, env_steps, elapsed = state["iteration"], state["episodes"], state["env_steps"], state["elapsed_s"]
 
+    if state:
+        print(f"resuming {run_dir} from iteration {it0} / episode {episodes} of {top['total_episodes']}", flush=True)
+    else:
+        print(f"{'restarting' if state is not None else 'starting'} {run_dir}: {s.num_iterations} iterations of {s.algo['batch_episodes']} episodes", flush=True)
+
     def save_checkpoint() -> None:
         checkpoint.save(run_dir / CHECKPOINT, {
             **agent.state_dict(), "generator": gen.get_state(), "iteration": it, "episodes": episodes,
@@ -227,7 +314,7 @@ def train(cfg, stop_after_iterations: int | None = None) -> dict:
         for it in range(it0, s.num_iterations):
             # --- B complete episodes and the agent's learning on them
             t0 = time.perf_counter()
-            ro, losses = agent.iteration(backend, iteration_seed(top["seed"], it), gen, where=f"iteration {it}")
+            ro, losses = agent.iteration(backend, iteration_seed(top["seed"], it), gen, where=f"iteration {it}", iteration=it)
             t2 = time.perf_counter()
 
             # --- bookkeeping and logs (step = episodes completed, the paper's x-axis)
@@ -236,7 +323,7 @@ def train(cfg, stop_after_iterations: int | None = None) -> dict:
             steps = int(ro.lengths.sum())
             env_steps += steps
             elapsed += t2 - t0
-            rec = ro.lengths[ro.success] * dt
+            rec = ro.first_success[ro.success] * dt  # first entry into the box (ends the episode unless it runs on)
             metrics = {
                 "iteration": it, "episodes": episodes, "charts/env_steps": env_steps,
                 "charts/episodic_return": float(ro.returns.mean()),
@@ -252,7 +339,7 @@ def train(cfg, stop_after_iterations: int | None = None) -> dict:
             logger.iteration(episodes, metrics)
             logger.episodes([
                 {"episode": first + b, "iteration": it, "env": b, "return": float(ro.returns[b]), "length": int(ro.lengths[b]),
-                 "success": bool(ro.success[b]), "recovery_time": float(ro.lengths[b] * dt) if ro.success[b] else "",
+                 "success": bool(ro.success[b]), "recovery_time": float(ro.first_success[b] * dt) if ro.success[b] else "",
                  **{k: float(v[b]) for k, v in ro.parts.items()}}
                 for b in range(B)
             ])

@@ -1,0 +1,51 @@
+"""Resume says what it does: raising total_episodes continues a run exactly, every other change is
+refused naming the key, and the start line says whether a run starts or resumes."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import torch
+
+from envs import ConfigError
+from test_trainer import ROOT, _run_files, _weights, smoke
+from wsr_ppo.train import train
+
+TRAIN = [sys.executable, str(ROOT / "experiments" / "train.py")]
+
+
+def test_resume_to_more_episodes_equals_a_run_started_with_that_total(tmp_path):
+    full = train(smoke(tmp_path, "full", "total_episodes=16"))
+    train(smoke(tmp_path, "short", "total_episodes=8"))  # a finished 8-episode run
+    more = train({"resume": str(tmp_path / "short"), "total_episodes": 16}, overrides=["resume", "total_episodes"])
+    assert more["episodes"] == full["episodes"] == 16
+    assert _run_files(tmp_path / "short") == _run_files(tmp_path / "full")
+    wf, ws = _weights(tmp_path / "full"), _weights(tmp_path / "short")
+    assert all(torch.equal(wf[k], ws[k]) for k in wf)
+
+
+@pytest.mark.parametrize("override,key", [("seed=5", "seed"), ("algo.clip_coef=0.3", "algo.clip_coef"),
+                                          ("env.reward.k1=6", "env.reward.k1"), ("algo=no_pbrs", "algo.")])
+def test_resume_refuses_any_other_override_naming_it(tmp_path, override, key):
+    train(smoke(tmp_path, "run"))
+    p = subprocess.run([*TRAIN, f"resume={tmp_path / 'run'}", override], capture_output=True, text=True, cwd=tmp_path)
+    assert p.returncode == 2
+    assert p.stderr.startswith(f"error: {key}") and "cannot be changed when resuming" in p.stderr and len(p.stderr.splitlines()) == 1
+
+
+def test_resume_may_not_shorten_a_run(tmp_path):
+    train(smoke(tmp_path, "run", "total_episodes=16"))
+    with pytest.raises(ConfigError, match=r"total_episodes: .*already trained 16 episodes"):
+        train({"resume": str(tmp_path / "run"), "total_episodes": 8}, overrides=["total_episodes"])
+
+
+def test_the_first_line_says_starting_or_resuming(tmp_path):
+    run = tmp_path / "run"
+    p = subprocess.run([*TRAIN, "experiment=smoke", "progress=false", f"run_dir={run}"], capture_output=True, text=True, cwd=tmp_path)
+    assert p.stdout.splitlines()[0] == f"starting {run}: 2 iterations of 4 episodes"
+    p = subprocess.run([*TRAIN, f"resume={run}", "total_episodes=12", "progress=false"], capture_output=True, text=True, cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.splitlines()[0] == f"resuming {run} from iteration 2 / episode 8 of 12"

@@ -1,0 +1,74 @@
+"""What every entry point under experiments/ does with bad input: one line ``error: <key>: ...``
+on stderr and exit code 2, before any work starts (no traceback for a user's mistake)."""
+
+from __future__ import annotations
+
+import functools
+import os
+import sys
+
+from omegaconf import OmegaConf
+from omegaconf.errors import ConfigAttributeError, ConfigKeyError, MissingMandatoryValue
+
+from envs.params import ConfigError
+from wsr_ppo.checkpoint import CheckpointError
+
+EXIT_USAGE = 2
+
+
+def _first(*values):
+    """The first value that is set (not null): Hydra's run directory is the one the run uses."""
+    return next((v for v in values if v not in (None, "", "None", "null")), None)
+
+
+def _abs(path):
+    """An absolute path (a multirun job's own run_dir replaces the sweep's subdirectory)."""
+    return os.path.abspath(path) if path not in (None, "", "None", "null") else None
+
+
+def _unless(value, otherwise):
+    """``otherwise`` when value is not set, else null (no .hydra/ inside a results folder)."""
+    return otherwise if value in (None, "", "None", "null") else None
+
+
+# conf/*.yaml point Hydra's own output (.hydra/) at the directory a run really writes to
+for _name, _fn in (("wsr.first", _first), ("wsr.abs", _abs), ("wsr.unless", _unless)):
+    if not OmegaConf.has_resolver(_name):
+        OmegaConf.register_new_resolver(_name, _fn)
+
+
+def fail(message: str) -> None:
+    print(f"error: {message}", file=sys.stderr)
+    sys.exit(EXIT_USAGE)
+
+
+def clean_errors(fn):
+    """Wrap an entry point's main (inside ``@hydra.main``) so that config and checkpoint errors
+    end it with one line naming the key or file and exit code 2."""
+
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        try:
+            return fn(*args, **kwargs)
+        except (ConfigError, CheckpointError) as exc:
+            fail(str(exc))
+        except MissingMandatoryValue as exc:
+            fail(f"{exc.full_key}: missing (pass {exc.full_key}=...)")
+        except (ConfigKeyError, ConfigAttributeError) as exc:
+            fail(f"{exc.full_key}: unknown key")
+
+    return wrapper
+
+
+def require_int(c: dict, key: str, minimum: int = 0) -> int:
+    v = c.get(key)
+    if isinstance(v, bool) or not isinstance(v, int) or v < minimum:
+        raise ConfigError(f"{key}: must be an integer >= {minimum}, got {v!r}")
+    return v
+
+
+def require_bool(c: dict, key: str) -> bool:
+    v = c.get(key)
+    if not isinstance(v, bool):
+        raise ConfigError(f"{key}: must be true or false, got {v!r}")
+    return v
