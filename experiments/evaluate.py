@@ -16,7 +16,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from envs.closed_loop import run
 from wsr_ppo import plots
-from wsr_ppo.evaluation import force_policy, summarize
+from wsr_ppo.evaluation import fmt_time, force_policy, summarize
 from wsr_ppo.train import load_actor
 from wsr_ppo.cli import clean_errors, require_bool, require_int
 from envs import ConfigError
@@ -49,8 +49,7 @@ def main(cfg: DictConfig) -> None:
         raise ConfigError(f"checkpoint: {c['checkpoint']} is neither a run directory nor a checkpoint file")
     outdir = Path(HydraConfig.get().runtime.output_dir)
     s = evaluate_checkpoint(c["checkpoint"], outdir, overrides or None, episodes, seed, deterministic)
-    t = s["recovery_time_s"]
-    print(f"success {s['success_rate']:.0%}, recovery {t:.1f} s, peak |v| {s['peak_speed_mps']:.3f} m/s, final |x| {s['final_abs_x_m']:.3f} m")
+    print(f"success {s['success_rate']:.0%}, recovery {fmt_time(s['recovery_time_s'])}, peak |v| {s['peak_speed_mps']:.3f} m/s, final |x| {s['final_abs_x_m']:.3f} m")
     print(f"wrote {outdir}/trajectory.csv, trajectory.png, summary.json")
 
 

@@ -2,14 +2,18 @@
 
     python experiments/figures.py             # = make figures; reads docs/results/, writes docs/figures/
 
-Inputs (committed): docs/results/reproduce/*.csv (experiments/reproduce.py) and
-docs/results/compare/trajectories.csv (experiments/compare.py). Outputs: docs/figures/fig*.png.
+Inputs (committed): docs/results/reproduce/*.csv (experiments/reproduce.py),
+docs/results/compare/trajectories.csv (experiments/compare.py) and, where present,
+docs/results/docking/*.csv (experiments/ladder.py: the docking variant and its ladder).
+Outputs: docs/figures/fig*.png. The paper's reported values (PAPER below, quoted from its text)
+are drawn beside ours wherever the paper gives a number.
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import sys
 from collections import defaultdict
 from pathlib import Path
 
@@ -19,12 +23,20 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from envs import load_preset  # noqa: E402
+from envs.reward import velocity_limit  # noqa: E402
 from wsr_ppo.stats import wilson_interval  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 LABEL = {"wsr_e_ppo": "WSR-E-PPO", "no_pbrs": "w/o PBRS", "no_entropy": "w/o entropy", "vanilla_ppo": "vanilla PPO",
          "sac": "SAC", "dr_wsr_e_ppo": "WSR-E-PPO + domain rand.", "kedt_pid": "KEDT+PID", "constant_tension": "constant tension",
-         "envelope_tracking": "envelope tracking + FF"}
+         "envelope_tracking": "envelope tracking + FF", "docking": "docking variant (experiment=docking)"}
+#: the paper's own numbers (section 5, quoted in docs/reproduction.md)
+PAPER = {"start_return": -14000.0, "final_return": -8500.0, "converged_after": 3000, "recovery_s": 80.0, "peak_speed": 0.042,
+         "peak_force": 800.0, "current": (0.51, 0.85),
+         "robustness": {"initial_position": 1.0, "initial_velocity": 0.9, "compound": 0.9}}
+DOCKING_RUNG = "stop_point_feature"  # the top rung of conf/ladder.yaml = experiment=docking
+PAPER_STYLE = dict(color="k", marker="*", ms=11, ls="none", zorder=6)
 
 
 def read(path: Path) -> list[dict]:
@@ -37,16 +49,21 @@ def columns(path: Path) -> dict[str, np.ndarray]:
     return {name: data[name] for name in data.dtype.names}
 
 
-def curves(rows: list[dict]) -> dict[str, dict[int, tuple[np.ndarray, np.ndarray]]]:
+def curves(rows: list[dict], key: str = "agent") -> dict[str, dict[int, tuple[np.ndarray, np.ndarray]]]:
     """agent -> seed -> (episodes, mean return per iteration)."""
     out: dict = defaultdict(dict)
     by = defaultdict(list)
     for r in rows:
-        by[(r["agent"], int(r["seed"]))].append((int(r["episodes"]), float(r["return"])))
+        by[(r[key], int(r["seed"]))].append((int(r["episodes"]), float(r["return"])))
     for (agent, seed), pts in by.items():
         pts.sort()
         out[agent][seed] = (np.array([p[0] for p in pts]), np.array([p[1] for p in pts]))
     return out
+
+
+def batch_size(agent_curves: dict) -> int:
+    eps = next(iter(agent_curves.values()))[0]
+    return int(eps[1] - eps[0]) if eps.size > 1 else int(eps[0])
 
 
 def band(ax, agent_curves: dict, label: str, color=None):
@@ -58,6 +75,13 @@ def band(ax, agent_curves: dict, label: str, color=None):
     return line
 
 
+def paper_return(ax) -> None:
+    """The paper's Fig 10: starts near -14 000, converges to ~-8500 after episode 3000."""
+    ax.plot([0], [PAPER["start_return"]], **PAPER_STYLE, label="paper: starts at ~-14 000")
+    ax.hlines(PAPER["final_return"], PAPER["converged_after"], 4200, colors="k", linestyles="--", lw=1.5,
+              label="paper: converged at ~-8500 (episodes 3000-4200)")
+
+
 def save(fig, path: Path) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -65,52 +89,76 @@ def save(fig, path: Path) -> None:
     print(f"wrote {path}")
 
 
+def success_box(ax_x, ax_v, p) -> None:
+    e = p.episode
+    ax_x.axhspan(-e.success_x_tol, e.success_x_tol, color="g", alpha=0.12, label=f"success box |x| < {e.success_x_tol:g} m")
+    ax_v.axhspan(-e.success_v_tol, e.success_v_tol, color="g", alpha=0.12, label=f"|v| < {e.success_v_tol:g} m/s")
+
+
 def main(results: Path, out: Path) -> None:
     out.mkdir(parents=True, exist_ok=True)
     rep = results / "reproduce"
+    p = load_preset("towing")
     C = curves(read(rep / "learning_curves.csv"))
     T = columns(rep / "trajectories.csv")
     t = T["t_s"]
+    B = batch_size(C["wsr_e_ppo"])
 
     # --- Fig 10: learning curve of WSR-E-PPO, seed 0
-    fig, ax = plt.subplots(figsize=(8, 4))
+    fig, ax = plt.subplots(figsize=(8, 4.5))
     eps, ret = C["wsr_e_ppo"][0]
-    ax.plot(eps, ret, label="WSR-E-PPO, seed 0: mean return of each batch of 30 episodes")
+    ax.plot(eps, ret, label=f"ours, WSR-E-PPO seed 0: mean return of each batch of {B} episodes")
+    paper_return(ax)
     ax.set(xlabel="training episodes", ylabel="episodic return", title="Fig 10: learning curve")
     ax.grid(alpha=0.3)
-    ax.legend()
+    ax.legend(fontsize=8, loc="lower right")
     save(fig, out / "fig10_learning_curve.png")
 
     # --- Figs 11-14: the trained WSR-E-PPO policy (seed 0, deterministic, nominal scenario)
-    fig, axes = plt.subplots(4, 1, figsize=(8, 11), sharex=True)
-    p = "wsr_e_ppo."
-    axes[0].plot(t, T[p + "x"], label="x [m]")
+    fig, axes = plt.subplots(4, 1, figsize=(8, 12), sharex=True)
+    k = "wsr_e_ppo."
+    axes[0].plot(t, T[k + "x"], label="x [m]")
     ax_v = axes[0].twinx()
-    ax_v.plot(t, T[p + "v"], color="C1", label="v [m/s]")
+    ax_v.plot(t, T[k + "v"], color="C1", label="v [m/s]")
+    lim = velocity_limit(T[k + "x"], p.reward)
+    ax_v.plot(t, -lim, color="C1", ls=":", lw=1, label="velocity envelope -v_limit(x)")
+    axes[0].axhspan(-p.episode.success_x_tol, p.episode.success_x_tol, color="g", alpha=0.12, label="success box (x)")
+    axes[0].axvline(PAPER["recovery_s"], color="k", ls="--", lw=1, label="paper: docked at ~80 s")
+    ax_v.axhline(-PAPER["peak_speed"], color="C1", ls="--", lw=0.8, label="paper: peak -0.042 m/s")
     axes[0].set_ylabel("position x [m]")
     ax_v.set_ylabel("velocity v [m/s]", color="C1")
-    axes[0].set_title("Fig 11: kinematics")
-    axes[1].plot(t, T[p + "force_cmd"], label="command")
-    axes[1].plot(t, T[p + "drive_force"], label="drive output", lw=0.8)
-    axes[1].plot(t, T[p + "exit_tension"], label="exit tension", lw=0.8)
+    axes[0].set_title("Fig 11: kinematics (ours: no docking, overshoot past the dock)")
+    h1, l1 = axes[0].get_legend_handles_labels()
+    h2, l2 = ax_v.get_legend_handles_labels()
+    axes[0].legend(h1 + h2, l1 + l2, fontsize=7, loc="upper right")
+    axes[1].plot(t, T[k + "force_cmd"], label="command")
+    axes[1].plot(t, T[k + "drive_force"], label="drive output", lw=0.8)
+    axes[1].plot(t, T[k + "exit_tension"], label="exit tension", lw=0.8)
+    axes[1].plot([1.0], [PAPER["peak_force"]], **PAPER_STYLE, label="paper: peak ~800 N, then 150-200 N")
+    axes[1].hlines([150, 200], 30, 80, colors="k", linestyles=":", lw=1)
     axes[1].set(ylabel="force [N]", title="Fig 12: commanded force")
-    axes[1].legend(fontsize=8)
+    axes[1].legend(fontsize=7, loc="center right")
     with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = np.where(T[p + "drive_force"] > 1.0, T[p + "exit_tension"] / T[p + "drive_force"], np.nan)
-    axes[2].plot(t, ratio)
+        ratio = np.where(T[k + "drive_force"] > 1.0, T[k + "exit_tension"] / T[k + "drive_force"], np.nan)
+    axes[2].plot(t, ratio, label="ours")
+    axes[2].axhline(0.5, color="k", ls="--", lw=1, label="paper: friction takes ~50% (calibrated)")
     axes[2].set(ylabel="exit tension / drive output [-]", title="Fig 13: force transmission ratio")
-    axes[3].plot(t, T[p + "valve_current"])
+    axes[2].legend(fontsize=7)
+    axes[3].plot(t, T[k + "valve_current"], label="ours")
+    axes[3].axhspan(*PAPER["current"], color="k", alpha=0.1, label="paper: 0.51 -> 0.85 A")
     axes[3].set(ylabel="valve current [A]", xlabel="time [s]", title="Fig 14: valve current")
+    axes[3].legend(fontsize=7)
     for ax in axes:
         ax.grid(alpha=0.3)
     save(fig, out / "fig11_14_wsr_e_ppo.png")
 
     # --- Fig 15: WSR-E-PPO over the seeds, mean +- 1 std
-    fig, ax = plt.subplots(figsize=(8, 4))
-    band(ax, C["wsr_e_ppo"], "WSR-E-PPO")
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    band(ax, C["wsr_e_ppo"], f"ours, WSR-E-PPO, batches of {B}")
+    paper_return(ax)
     ax.set(xlabel="training episodes", ylabel="episodic return", title="Fig 15: learning curve over seeds (+-1 std)")
     ax.grid(alpha=0.3)
-    ax.legend()
+    ax.legend(fontsize=8, loc="lower right")
     save(fig, out / "fig15_seeds.png")
 
     # --- Figs 17-19: the ablations
@@ -121,7 +169,7 @@ def main(results: Path, out: Path) -> None:
         fig, axes = plt.subplots(2, 2, figsize=(11, 7))
         band(axes[0, 0], C["wsr_e_ppo"], "WSR-E-PPO", color="0.5")
         band(axes[0, 0], C[agent], LABEL[agent], color="C3")
-        axes[0, 0].set(xlabel="training episodes", ylabel="episodic return", title="(a) episodic return")
+        axes[0, 0].set(xlabel="training episodes", ylabel=f"episodic return (batch mean, {B} episodes)", title="(a) episodic return")
         axes[0, 0].legend(fontsize=8)
         for ax, key, ylabel, title in ((axes[0, 1], "x", "x [m]", "(b) position"), (axes[1, 0], "v", "v [m/s]", "(c) velocity"),
                                        (axes[1, 1], "force_cmd", "command force [N]", "(d) control force")):
@@ -135,64 +183,96 @@ def main(results: Path, out: Path) -> None:
         save(fig, out / f"fig{num}_{agent}.png")
 
     # --- Fig 20: training returns of the learned agents
-    fig, ax = plt.subplots(figsize=(8, 4))
+    fig, ax = plt.subplots(figsize=(8, 4.5))
     for agent in (a for a in ("wsr_e_ppo", "vanilla_ppo", "sac") if a in C):
         band(ax, C[agent], LABEL[agent])
-    ax.set(xlabel="training episodes", ylabel="episodic return", title="Fig 20: training returns (+-1 std over seeds)")
+    paper_return(ax)
+    ax.set(xlabel="training episodes", ylabel=f"episodic return (mean of each batch of {B})", title="Fig 20: training returns (+-1 std over seeds)")
     ax.grid(alpha=0.3)
-    ax.legend()
+    ax.legend(fontsize=8, loc="lower right")
     save(fig, out / "fig20_returns.png")
 
-    # --- Figs 21-23: displacement, velocity, force of every controller (docs/results/compare)
+    dock = results / "docking"
+    has_docking = (dock / "variants.csv").is_file()
+
+    # --- Figs 21-23: displacement, velocity, force of every controller (docs/results/compare), the
+    # docking variant (docs/results/docking, seed 0) and the time-optimal motion
     K = columns(results / "compare" / "trajectories.csv")
-    names = list(dict.fromkeys(k.rsplit(".", 1)[0] for k in K if "." in k and not k.startswith("bound.")))
-    fig, axes = plt.subplots(3, 1, figsize=(9, 10), sharex=True)
-    for name in names:
-        for ax, key in zip(axes, ("x", "v", "force_cmd")):
-            ax.plot(K["t_s"], K[f"{name}.{key}"], label=LABEL.get(name, name), lw=1.2)
+    series = {n: (K["t_s"], K[f"{n}.x"], K[f"{n}.v"], K[f"{n}.force_cmd"])
+              for n in dict.fromkeys(k.rsplit(".", 1)[0] for k in K if "." in k and not k.startswith("bound."))}
+    if has_docking:
+        D = columns(dock / "trajectories.csv")
+        series["docking"] = (D["t_s"], D[f"{DOCKING_RUNG}.x"], D[f"{DOCKING_RUNG}.v"], D[f"{DOCKING_RUNG}.force_cmd"])
+    fig, axes = plt.subplots(4, 1, figsize=(9, 14))
+    for name, (tt, x, v, f) in series.items():
+        lw, z = (2.2, 5) if name == "docking" else (1.1, 3)
+        axes[0].plot(tt, x, label=LABEL.get(name, name), lw=lw, zorder=z)
+        axes[1].plot(tt, v, lw=lw, zorder=z)
+        axes[2].plot(tt, f, lw=lw, zorder=z)
+        axes[3].plot(x, np.abs(v), lw=lw, zorder=z)
     if "bound.x" in K:
-        axes[0].plot(K["t_s"], K["bound.x"], "k--", lw=1, label="time-optimal motion")
-        axes[1].plot(K["t_s"], K["bound.v"], "k--", lw=1)
-    for ax, ylabel, title in zip(axes, ("x [m]", "v [m/s]", "command force [N]"),
-                                 ("Fig 21: displacement", "Fig 22: velocity", "Fig 23: commanded force")):
+        axes[0].plot(K["t_s"], K["bound.x"], "k--", lw=1.6, zorder=6, label="time-optimal motion (the bound)")
+        axes[1].plot(K["t_s"], K["bound.v"], "k--", lw=1.6, zorder=6)
+        axes[3].plot(K["bound.x"], np.abs(K["bound.v"]), "k--", lw=1.6, zorder=6)
+    success_box(axes[0], axes[1], p)
+    axes[0].axvline(PAPER["recovery_s"], color="k", ls=":", lw=1.2, label="paper: WSR-E-PPO docked at ~80 s")
+    xs = np.linspace(-0.5, 2.6, 600)
+    axes[3].plot(xs, velocity_limit(xs, p.reward), color="r", lw=1, ls="-.", label="velocity envelope v_limit(x) (Table 1)")
+    axes[3].axhline(PAPER["peak_speed"], color="k", ls=":", lw=1, label="paper: WSR-E-PPO peak 0.042 m/s")
+    axes[3].add_patch(plt.Rectangle((-p.episode.success_x_tol, 0), 2 * p.episode.success_x_tol, p.episode.success_v_tol, color="g", alpha=0.25))
+    for ax, ylabel, title in zip(axes, ("x [m]", "v [m/s]", "command force [N]", "|v| [m/s]"),
+                                 ("Fig 21: displacement", "Fig 22: velocity", "Fig 23: commanded force",
+                                  "phase plane: speed against position, with the velocity envelope and the success box")):
         ax.set(ylabel=ylabel, title=title)
         ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=8)
-    axes[-1].set_xlabel("time [s]")
+    for ax in axes[:3]:
+        ax.set_xlabel("time [s]")
+    axes[1].set_ylim(-0.08, 0.06)
+    axes[3].set(xlabel="x [m]", xlim=(-0.5, 2.6), ylim=(0, 0.07))
+    axes[0].legend(fontsize=7, loc="upper right", ncol=2)
+    axes[1].legend(fontsize=7, loc="lower right")
+    axes[3].legend(fontsize=7, loc="upper right")
     save(fig, out / "fig21_23_comparison.png")
 
     # --- Fig 16 (and domain randomisation): robustness Monte Carlo
     rob = [r for r in read(rep / "robustness.csv") if r["measure"] == "success"]
+    if has_docking:
+        rob += [{**r, "policy": r["policy"].replace(DOCKING_RUNG, "docking")} for r in read(dock / "robustness.csv")
+                if r["measure"] == "success" and r["variant"] == DOCKING_RUNG]
     scenarios = list(dict.fromkeys(r["scenario"] for r in rob))
-    groups = ["wsr_e_ppo", "dr_wsr_e_ppo", "sac", "vanilla_ppo", "kedt_pid", "envelope_tracking", "constant_tension"]
+    groups = ["wsr_e_ppo", "dr_wsr_e_ppo", "no_entropy", "vanilla_ppo", "sac", "docking", "kedt_pid", "envelope_tracking", "constant_tension"]
 
     def pooled(scen: str, group: str):
         rows = [r for r in rob if r["scenario"] == scen and (r["policy"] == group or r["policy"].startswith(group + "_seed"))]
         k, n = sum(int(r["count"]) for r in rows), sum(int(r["episodes"]) for r in rows)
         return (k / n, *wilson_interval(k, n), len(rows)) if n else None
 
-    fig, ax = plt.subplots(figsize=(11, 5.5))
-    width = 0.8 / len(groups)
-    for j, group in enumerate(groups):
-        vals = [pooled(s, group) for s in scenarios]
-        if not any(vals):
-            continue
-        x = np.arange(len(scenarios)) + (j - len(groups) / 2 + 0.5) * width
-        rate = np.array([v[0] if v else np.nan for v in vals])
-        err = np.array([[v[0] - v[1], v[2] - v[0]] if v else [0, 0] for v in vals]).T
-        seeds = max(v[3] for v in vals if v)
-        ax.bar(x, 100 * rate, width, yerr=100 * err, capsize=2, label=LABEL.get(group, group) + (f" ({seeds} seeds pooled)" if seeds > 1 else ""))
-    possible = [float(next(r for r in rob if r["scenario"] == s)["docking_possible"]) for s in scenarios]
-    ax.scatter(np.arange(len(scenarios)), 100 * np.array(possible), marker="_", s=2000, color="k", zorder=5,
-               label="docking physically possible (time-optimal bound <= 100 s)")
-    ax.set_xticks(np.arange(len(scenarios)), scenarios)
-    ax.set(ylabel="success rate [%] (Wilson 95%)", ylim=(0, 105), title="Fig 16: robustness Monte Carlo on held-out draws")
-    ax.legend(fontsize=7, ncol=4, loc="upper center", bbox_to_anchor=(0.5, -0.08))
-    ax.grid(alpha=0.3, axis="y")
+    groups = [g for g in groups if any(pooled(s, g) for s in scenarios)]
+    fig, axes = plt.subplots(2, 2, figsize=(12, 9), sharex=True, sharey=True)
+    for ax, scen in zip(axes.flat, scenarios):
+        y = np.arange(len(groups))[::-1]
+        for yi, g in zip(y, groups):
+            v = pooled(scen, g)
+            color = "C3" if g == "docking" else ("C0" if g in ("wsr_e_ppo", "dr_wsr_e_ppo", "no_entropy", "vanilla_ppo", "sac") else "C7")
+            ax.barh(yi, 100 * v[0], 0.7, xerr=[[100 * (v[0] - v[1])], [100 * (v[2] - v[0])]], color=color, capsize=2)
+            ax.text(min(100 * v[2] + 1.5, 101), yi, f"{100 * v[0]:.1f}%", va="center", fontsize=8,
+                    bbox=dict(facecolor="white", edgecolor="none", pad=0.5, alpha=0.85), zorder=7)
+        possible = float(next(r for r in rob if r["scenario"] == scen)["docking_possible"])
+        ax.axvline(100 * possible, color="k", ls="--", lw=1.2)
+        ax.text(100 * possible - 1, y[-1] - 0.75, f"docking physically possible: {100 * possible:.1f}%", ha="right", fontsize=8)
+        if scen in PAPER["robustness"]:
+            ax.plot([100 * PAPER["robustness"][scen]], [y[0]], **PAPER_STYLE)
+            ax.text(100 * PAPER["robustness"][scen] - 2, y[0] + 0.45, f"paper: {100 * PAPER['robustness'][scen]:.0f}%", ha="right", fontsize=8)
+        seeds = {g: pooled(scen, g)[3] for g in groups}
+        ax.set_yticks(y, [LABEL.get(g, g) + (f" ({seeds[g]} seeds)" if seeds[g] > 1 else "") for g in groups], fontsize=8)
+        ax.set(xlim=(0, 118), ylim=(y[-1] - 1.2, y[0] + 0.9), title=scen)
+        ax.grid(alpha=0.3, axis="x")
+    fig.supxlabel("success rate on held-out draws [%] (Wilson 95%); star: the paper's WSR-E-PPO; dashed: the time-optimal bound's share", fontsize=10)
+    fig.suptitle("Fig 16: robustness Monte Carlo, 200 held-out draws per scenario and policy (agents: seeds pooled)")
     save(fig, out / "fig16_robustness.png")
 
     # --- beyond the paper: domain randomisation, per seed, on the same held-out compound draws
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
     for ax, scen in zip(axes, [s for s in ("compound", "compound_tied") if s in scenarios]):
         for j, group in enumerate(("wsr_e_ppo", "dr_wsr_e_ppo")):
             if group not in C:
@@ -204,12 +284,79 @@ def main(results: Path, out: Path) -> None:
             ax.bar(x, 100 * rate, 0.38, yerr=100 * err, capsize=3, label=LABEL[group])
             for xi, r in zip(x, rows):
                 ax.text(xi, 2, r["policy"].rsplit("_seed", 1)[1], ha="center", fontsize=7)
-        ax.axhline(100 * possible[scenarios.index(scen)], color="k", lw=1, ls="--", label="docking physically possible")
-        ax.set(title=f"{scen}: success per training seed (Wilson 95%)", xlabel="training seed (numbers in the bars)", xticks=[])
+        possible = float(next(r for r in rob if r["scenario"] == scen)["docking_possible"])
+        ax.axhline(100 * possible, color="k", lw=1, ls="--", label="docking physically possible")
+        ax.set(title=f"{scen}: success per training seed (Wilson 95%)", xlabel="training seed (numbers in the bars)", xticks=[], ylim=(0, 110))
         ax.grid(alpha=0.3, axis="y")
     axes[0].set_ylabel("success rate [%]")
-    axes[0].legend(fontsize=8)
+    axes[0].legend(fontsize=8, loc="upper left")
     save(fig, out / "fig_domain_randomization.png")
+
+    if has_docking:
+        ladder_figures(dock, out, p)
+
+
+def ladder_figures(dock: Path, out: Path, p) -> None:
+    """The docking ladder (conf/ladder.yaml): what each change does, and the variant's learning."""
+    rows = [r for r in read(dock / "variants.csv") if r["kind"] == "rung"]
+    rob = [r for r in read(dock / "robustness.csv") if r["measure"] == "docked" and r["scenario"] == "compound"]
+    rungs = list(dict.fromkeys(r["variant"] for r in rows))
+    fig, axes = plt.subplots(1, 4, figsize=(16, 5.2), sharey=True)
+    y = np.arange(len(rungs))[::-1]
+    for yi, name in zip(y, rungs):
+        rr = [r for r in rows if r["variant"] == name]
+        k = sum(r["docked"] == "True" for r in rr)
+        axes[0].barh(yi, k, 0.7, color="C2" if k == len(rr) else "C1" if k else "C3")
+        axes[0].text(k + 0.1, yi, f"{k}/{len(rr)}", va="center", fontsize=9)
+        ratios = [float(r["recovery_over_bound"]) for r in rr if r["docked"] == "True"]
+        axes[1].plot(ratios, [yi] * len(ratios), "o", color="C0", alpha=0.8)
+        if len(ratios) < len(rr):
+            axes[1].text(1.005, yi - 0.3, f"{len(rr) - len(ratios)} not docked", fontsize=7, color="C3")
+        q = [r for r in rob if r["variant"] == name]
+        kk, n = sum(int(r["count"]) for r in q), sum(int(r["episodes"]) for r in q)
+        lo, hi = wilson_interval(kk, n)
+        axes[2].barh(yi, 100 * kk / n, 0.7, xerr=[[100 * (kk / n - lo)], [100 * (hi - kk / n)]], color="C0", capsize=3)
+        axes[2].text(100 * hi + 1, yi, f"{100 * kk / n:.1f}%", va="center", fontsize=8)
+        axes[3].plot([float(r["policy_std"]) for r in rr], [yi] * len(rr), "s", color="C4", alpha=0.8)
+    axes[0].set(xlim=(0, 5.9), xlabel="seeds that dock for good (nominal, deterministic)", title="(a) nominal docking")
+    axes[1].axvline(1.10, color="C3", ls="--", lw=1, label="target 1.10")
+    axes[1].axvline(1.05, color="C2", ls=":", lw=1, label="goal 1.05")
+    axes[1].axvline(1.0, color="k", lw=1, label="time-optimal bound")
+    axes[1].set(xlim=(0.98, 1.3), xlabel="recovery time / time-optimal bound (each docked seed)", title="(b) recovery")
+    axes[1].legend(fontsize=7, loc="lower right")
+    possible = float(next(r for r in read(dock / "robustness.csv") if r["scenario"] == "compound")["docking_possible"])
+    axes[2].axvline(100 * possible, color="k", ls="--", lw=1, label=f"physically possible {100 * possible:.1f}%")
+    axes[2].axvline(85, color="C3", ls=":", lw=1, label="target 85%")
+    axes[2].set(xlim=(0, 105), xlabel="docked on held-out compound draws [%] (seeds pooled, Wilson 95%)", title="(c) compound +-10%")
+    axes[2].legend(fontsize=7, loc="lower right")
+    axes[3].set(xlabel="policy std at the end (normalised action)", title="(d) exploration left")
+    axes[0].set_yticks(y, [f"{i}. {n}" for i, n in enumerate(rungs)], fontsize=9)
+    for ax in axes:
+        ax.grid(alpha=0.3, axis="x")
+    fig.suptitle("The docking ladder: from Table 4 (top) to experiment=docking (bottom), one change per rung, 5 seeds each")
+    save(fig, out / "fig_ladder.png")
+
+    # learning curves: the docking variant against the paper's configuration at the same budget
+    C = curves(read(dock / "learning_curves.csv"), key="variant")
+    S = defaultdict(dict)
+    for r in read(dock / "learning_curves.csv"):
+        S[(r["variant"], int(r["seed"]))][int(r["episodes"])] = (float(r["success_rate"]), float(r["policy_std"]))
+    fig, axes = plt.subplots(3, 1, figsize=(8, 10), sharex=True)
+    for name, color in ((rungs[0], "0.5"), (DOCKING_RUNG, "C3")):
+        band(axes[0], C[name], f"{name} (batches of {batch_size(C[name])})", color=color)
+        seeds = sorted(s for (v, s) in S if v == name)
+        eps = sorted(S[(name, seeds[0])])
+        for j, ax in ((0, axes[1]), (1, axes[2])):
+            vals = np.array([[S[(name, s)][e][j] for e in eps] for s in seeds])
+            ax.plot(eps, vals.mean(0), color=color, label=f"{name} (mean of {len(seeds)} seeds)")
+            ax.fill_between(eps, vals.min(0), vals.max(0), color=color, alpha=0.2)
+    axes[0].set(ylabel="episodic return (own reward: not comparable across rungs)", title="docking variant: learning")
+    axes[1].set(ylabel="training success rate (band: min-max over seeds)")
+    axes[2].set(ylabel="policy std", xlabel="training episodes")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    save(fig, out / "fig_docking_learning.png")
 
 
 if __name__ == "__main__":
@@ -217,4 +364,8 @@ if __name__ == "__main__":
     ap.add_argument("--results", type=Path, default=ROOT / "docs" / "results")
     ap.add_argument("--out", type=Path, default=ROOT / "docs" / "figures")
     a = ap.parse_args()
+    for need in ("reproduce/learning_curves.csv", "reproduce/trajectories.csv", "reproduce/robustness.csv", "compare/trajectories.csv"):
+        if not (a.results / need).is_file():
+            print(f"error: --results: {a.results / need} does not exist (experiments/reproduce.py and compare.py write it)", file=sys.stderr)
+            sys.exit(2)
     main(a.results, a.out)

@@ -25,6 +25,7 @@ from simulate import bang_hold_coast, rollout, run, search_bang_hold_coast  # no
 
 from envs import friction, load_preset  # noqa: E402
 from envs.geometry import direction_cosine  # noqa: E402
+from wsr_ppo.evaluation import fmt_time  # noqa: E402
 
 FIG = Path(__file__).resolve().parent.parent / "docs" / "figures"
 
@@ -76,7 +77,7 @@ def main() -> None:
     for name, p in (("towing", tow), ("literal", lit)):
         rows = run(p, [800.0, 1200.0, 1800.0], 100.0, FIG, stem=f"open_loop_{name}")
         for r in rows:
-            print(f"[{name}] {r['controller']:<58} success={r['success']!s:<5} t={r['recovery_time_s']:>6.1f} s  "
+            print(f"[{name}] {r['controller']:<58} success={r['success']!s:<5} recovery {fmt_time(r['recovery_time_s']):>8}  "
                   f"final x={r['final_x_m']:+.3f} m")
     txt = literal_breakaway(lit)
     (FIG / "literal_breakaway.txt").write_text(txt)
@@ -88,4 +89,7 @@ def main() -> None:
 
 
 if __name__ == "__main__":
+    import argparse
+
+    argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args()  # --help; no options
     main()

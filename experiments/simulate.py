@@ -24,6 +24,7 @@ from envs import EnvParams, from_dict
 from envs.closed_loop import envelope_violation, recovery_time
 from envs.closed_loop import run as rollout
 from wsr_ppo.cli import clean_errors
+from wsr_ppo.evaluation import fmt_time
 
 
 def bang_hold_coast(v_cap, x_s, v_creep, fmax):
@@ -63,7 +64,7 @@ def run(params: EnvParams, forces: list[float], low_force: float, outdir: Path, 
     rows = []
     for label, out, i in curves:
         rows.append(dict(controller=label, success=bool(out["success"][i]),
-                         recovery_time_s=float(recovery_time(out, dt)[i]),
+                         recovery_time_s=float(np.where(np.isfinite(t := recovery_time(out, dt)[i]), t, np.nan)),
                          final_x_m=float(out["x"][-1, i]), peak_speed_mps=float(np.abs(out["v"][:, i]).max()),
                          peak_force_N=float(out["force_cmd"][:, i].max())))
     outdir.mkdir(parents=True, exist_ok=True)
@@ -105,7 +106,7 @@ def main(cfg: DictConfig) -> None:
     outdir = Path(hydra.core.hydra_config.HydraConfig.get().runtime.output_dir)
     rows = run(params, list(cfg.forces), float(cfg.low_force), outdir)
     for r in rows:
-        print(f"{r['controller']:<58} success={r['success']!s:<5} t={r['recovery_time_s']:>6.1f} s  "
+        print(f"{r['controller']:<58} success={r['success']!s:<5} recovery {fmt_time(r['recovery_time_s']):>8}  "
               f"final x={r['final_x_m']:+.3f} m  peak |v|={r['peak_speed_mps']:.3f} m/s")
     print(f"wrote {outdir}/trajectories.png, trajectories.csv, trajectories_summary.csv")
 

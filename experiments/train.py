@@ -8,7 +8,9 @@ stop the others; multirun_report.csv in the sweep directory names it (wsr_ppo.sw
 
 from __future__ import annotations
 
+import math
 import sys
+from pathlib import Path
 
 import hydra
 from hydra.core.hydra_config import HydraConfig
@@ -18,7 +20,8 @@ from omegaconf import DictConfig, open_dict
 from wsr_ppo.checkpoint import CheckpointError
 from wsr_ppo.cli import fail  # also registers the resolvers conf/config.yaml uses
 from wsr_ppo.config import ConfigError
-from wsr_ppo.train import train
+from wsr_ppo.evaluation import NO_RECOVERY
+from wsr_ppo.train import CHECKPOINT, train
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="config")
@@ -41,11 +44,12 @@ def main(cfg: DictConfig) -> dict:
     if summary.get("skipped"):
         print(f"skipped {summary['run_dir']}: it holds a finished run (if_exists=skip)")
         return summary
+    t = d["recovery_time_s"]
     print(f"trained {summary['episodes']} episodes in {summary['train_time_s']:.0f} s; deterministic policy: "
-          f"success {d['success_rate']:.0%}, recovery {d['recovery_time_s']:.1f} s, peak |v| {d['peak_speed_mps']:.3f} m/s")
-    run = summary["run_dir"]
-    print(f"outputs in {run}/: policy.ts (TorchScript), checkpoints/last.pt, learning_curve.png, evaluation.png, "
-          f"episodes.csv, summary.json; TensorBoard: tensorboard --logdir {run}/tb")
+          f"success {d['success_rate']:.0%}, recovery {NO_RECOVERY if math.isnan(t) else f'{t:.1f} s'}, peak |v| {d['peak_speed_mps']:.3f} m/s")
+    run = Path(summary["run_dir"])
+    files = sorted(p.name for p in run.iterdir() if p.is_file()) + [f"{CHECKPOINT}"]
+    print(f"outputs in {run}/: {', '.join(files)}; TensorBoard: tensorboard --logdir {run}/tb")
     return summary
 
 

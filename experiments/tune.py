@@ -10,6 +10,7 @@ of each is what conf/compare.yaml uses.
 from __future__ import annotations
 
 import csv
+import math
 from pathlib import Path
 
 import hydra
@@ -19,6 +20,7 @@ from omegaconf import DictConfig, OmegaConf
 from envs import from_dict
 from wsr_ppo.controllers.tuning import grid_search
 from wsr_ppo.cli import clean_errors, require_int
+from wsr_ppo.evaluation import fmt_time
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="tune")
@@ -33,10 +35,11 @@ def main(cfg: DictConfig) -> None:
         with open(outdir / f"{kind}.csv", "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=list(rows[0]))
             w.writeheader()
-            w.writerows(rows)
+            # a run that never docked has no recovery time: nan, as in every other CSV
+            w.writerows({k: (math.nan if isinstance(v, float) and math.isinf(v) else v) for k, v in r.items()} for r in rows)
         best = rows[0]
         print(f"{kind:<9} best of {len(rows):>4}: " + ", ".join(f"{k}={best[k]:g}" for k in grid)
-              + f"  -> docked={best['docked']}, t={best['recovery_time_s']:.1f} s, final |x|={best['final_abs_x_m']:.3f} m")
+              + f"  -> docked={best['docked']}, recovery {fmt_time(best['recovery_time_s'])}, final |x|={best['final_abs_x_m']:.3f} m")
     print(f"wrote {', '.join(str(outdir / f'{kind}.csv') for kind in cfg.grids)}")
 
 

@@ -21,7 +21,7 @@ from envs.closed_loop import run
 from envs.params import EnvParams
 from wsr_ppo.controllers import time_optimal
 from wsr_ppo.controllers.model import PlantModel
-from wsr_ppo.evaluation import METRICS, episode_metrics
+from wsr_ppo.evaluation import METRICS, NO_RECOVERY, episode_metrics
 
 #: table columns besides METRICS: the bound and the ratio to it
 BOUND_COLUMNS = {
@@ -90,7 +90,7 @@ def _fmt(key: str, v) -> str:
     if isinstance(v, str):
         return v
     if isinstance(v, float) and math.isnan(v):
-        return "-"
+        return NO_RECOVERY if key in ("first_entry_s", "recovery_time_s", "recovery_over_bound") else "-"
     if key in ("success", "docked", "envelope_time_share", "docking_possible"):
         return f"{100 * v:.0f}%"
     if key.endswith("_N") or key.endswith("_J") or key == "return":

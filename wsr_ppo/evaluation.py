@@ -14,6 +14,15 @@ from envs.params import EnvParams
 from envs.reward import velocity_limit
 
 
+#: how text says that an episode never docked (its time is nan in CSV and JSON files)
+NO_RECOVERY = "none"
+
+
+def fmt_time(t: float) -> str:
+    """A recovery time [s] for text: '81.4 s', or NO_RECOVERY."""
+    return NO_RECOVERY if t is None or not np.isfinite(t) else f"{t:.1f} s"
+
+
 def force_policy(actor, params: EnvParams, deterministic: bool = True, generator: torch.Generator | None = None):
     """policy(x, v) -> command force [N] from the actor (observation scaling as in the env)."""
     r, fmax = params.reward, params.drive.force_max

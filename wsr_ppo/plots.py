@@ -35,17 +35,19 @@ def moving_average(y: np.ndarray, window: int) -> np.ndarray:
     return out
 
 
-def learning_curve(episodes_csv: str | Path, out_png: str | Path, title: str = "", window: int = 30) -> Path:
-    """Episodic return (each episode, and its moving mean over ``window``) and success rate."""
+def learning_curve(episodes_csv: str | Path, out_png: str | Path, title: str = "", window: int | None = None) -> Path:
+    """Episodic return (each episode, and its moving mean over ``window`` episodes: by default the
+    run's own batch, the episodes of one iteration) and success rate."""
     e = read_episodes(episodes_csv)
+    window = window or max(1, int(np.sum(e["iteration"] == e["iteration"][0]))) if e else 1
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True, height_ratios=(2, 1))
-    ax1.plot(e["episode"], e["return"], ".", ms=2, alpha=0.35, label="episode")
-    ax1.plot(e["episode"], moving_average(e["return"], window), lw=2, label=f"mean of {window}")
+    ax1.plot(e["episode"], e["return"], ".", ms=2, alpha=0.35, label="one episode")
+    ax1.plot(e["episode"], moving_average(e["return"], window), lw=2, label=f"moving mean over {window} episodes (one batch)")
     ax1.set_ylabel("episodic return")
-    ax1.legend()
+    ax1.legend(fontsize=8)
     ax2.plot(e["episode"], moving_average(e["success"].astype(float), window), lw=2, color="C2")
     ax2.set_ylim(-0.05, 1.05)
-    ax2.set_ylabel(f"success rate ({window})")
+    ax2.set_ylabel(f"success rate\n(moving, {window} episodes)")
     ax2.set_xlabel("training episode")
     for ax in (ax1, ax2):
         ax.grid(alpha=0.3)

@@ -1,6 +1,7 @@
 """Hydra callback for multiruns: every job, as it ends, appends its status to
-``<sweep dir>/multirun_report.csv`` (job number, COMPLETED or FAILED, overrides, error) and a
-failed job is announced on stderr. Hydra's sweepers run the remaining jobs after a failure and
+``<sweep dir>/multirun_report.csv`` (job number, COMPLETED, SKIPPED (a finished run left alone by
+if_exists=skip) or FAILED, its run directory, the deterministic evaluation's success rate and
+return, the overrides as typed, the error) and a failed job is announced on stderr. Hydra's sweepers run the remaining jobs after a failure and
 exit non-zero at the end; the report says which jobs failed and why.
 Registered in conf/config.yaml (hydra.callbacks.report).
 """
@@ -9,6 +10,7 @@ from __future__ import annotations
 
 import csv
 import fcntl
+import re
 import sys
 from pathlib import Path
 
@@ -17,7 +19,7 @@ from hydra.experimental.callback import Callback
 from hydra.types import RunMode
 from omegaconf import DictConfig
 
-FIELDS = ("job", "status", "overrides", "error")
+FIELDS = ("job", "status", "run_dir", "eval_success_rate", "eval_return", "overrides", "error")
 
 
 class MultirunReport(Callback):
@@ -27,7 +29,12 @@ class MultirunReport(Callback):
             return
         failed = job_return.status != JobStatus.COMPLETED
         error = getattr(job_return, "_return_value", None) if failed else None
-        row = {"job": hc.job.num, "status": job_return.status.name, "overrides": " ".join(hc.overrides.task),
+        summary = job_return.return_value if not failed and isinstance(job_return.return_value, dict) else {}
+        det = summary.get("eval_deterministic") or {}
+        status = "SKIPPED" if summary.get("skipped") else job_return.status.name
+        row = {"job": hc.job.num, "status": status, "run_dir": summary.get("run_dir", ""),
+               "eval_success_rate": det.get("success_rate", ""), "eval_return": det.get("return", ""),
+               "overrides": " ".join(re.sub(r"\\(.)", r"\1", o) for o in hc.overrides.task),  # as typed: Hydra escapes $ { } etc.
                "error": f"{type(error).__name__}: {error}".splitlines()[0] if error is not None else ""}
         path = Path(hc.sweep.dir) / "multirun_report.csv"
         path.parent.mkdir(parents=True, exist_ok=True)

@@ -1,0 +1,90 @@
+"""Every entry point under experiments/ meets bad input the same way: one line ``error: <key>: ...``
+on stderr, exit code 2, no traceback, no work; and no entry point leaves a folder it did not use."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _run(script: str, *args: str, cwd: Path):
+    return subprocess.run([sys.executable, str(ROOT / "experiments" / f"{script}.py"), *args], capture_output=True, text=True,
+                          cwd=cwd, timeout=300)
+
+
+def _cases(tmp: Path):
+    return [
+        ("evaluate", [], r"checkpoint: missing"),
+        ("evaluate", [f"checkpoint={tmp / 'nowhere'}"], r"checkpoint: .*nowhere"),
+        ("evaluate", [f"checkpoint={tmp}", "episodes=0"], r"episodes: must be an integer >= 1"),
+        ("evaluate", [f"checkpoint={tmp}", "deterministic=maybe"], r"deterministic: must be true or false"),
+        ("compare", ["episodes=0"], r"episodes: must be an integer >= 1"),
+        ("compare", [f"+policies.x={tmp / 'nowhere'}"], r"checkpoint .*nowhere.* does not exist"),
+        ("compare", ["env.uuv.mass=-1"], r"env\.uuv\.mass"),
+        ("tune", ["seed=-1"], r"seed: must be an integer >= 0"),
+        ("simulate", ["env.friction.mu_s=0.1"], r"env\.friction\.mu_s"),
+        ("reproduce", [f"runs_dir={tmp / 'nowhere'}", f"out_dir={tmp / 'rep'}"], r"runs_dir: run .*nowhere"),
+        ("ladder", ["stage=fly", f"out_dir={tmp / 'lad'}"], r"stage: must be"),
+        ("ladder", ["stage=evaluate", f"runs_dir={tmp / 'nowhere'}", f"out_dir={tmp / 'lad'}"], r"runs_dir: run .*nowhere"),
+        ("figures", ["--results", str(tmp / "nowhere")], r"--results: .*nowhere"),
+    ]
+
+
+def test_every_entry_point_reports_bad_input_in_one_line_with_exit_code_2(tmp_path):
+    cases = _cases(tmp_path)
+    with ThreadPoolExecutor(2) as pool:
+        procs = list(pool.map(lambda c: _run(c[0], *c[1], cwd=tmp_path), cases))
+    import re
+
+    bad = []
+    for (script, args, pattern), p in zip(cases, procs):
+        lines = p.stderr.strip().splitlines()
+        if p.returncode != 2 or len(lines) != 1 or not lines[0].startswith("error: ") or not re.search(pattern, lines[0]):
+            bad.append(f"{script} {' '.join(args)}: exit {p.returncode}, stderr {p.stderr.strip()[-300:]!r}")
+    assert not bad, "\n".join(bad)
+
+
+def test_runs_with_run_dir_or_resume_make_no_other_folder(tmp_path):
+    run = tmp_path / "runs" / "a"
+    assert _run("train", "experiment=smoke", "progress=false", f"run_dir={run}", cwd=tmp_path).returncode == 0
+    assert _run("train", f"resume={run}", "total_episodes=12", "progress=false", cwd=tmp_path).returncode == 0
+    assert not (tmp_path / "outputs").exists()  # no phantom outputs/train/<algo>/<time>/
+    assert (run / ".hydra" / "overrides.yaml").is_file() and (run / ".hydra" / "resumed" / "overrides.yaml").is_file()
+    assert not list(tmp_path.rglob("*.log"))  # no empty train.log
+    out = tmp_path / "tuned"
+    assert _run("tune", f"out_dir={out}", "grids.constant.force=[600.0,650.0]", "~grids.kedt_pid", "~grids.envelope", cwd=tmp_path).returncode == 0
+    assert sorted(p.name for p in out.iterdir()) == ["constant.csv"] and not (tmp_path / "outputs").exists()
+
+
+def test_a_multirun_job_with_its_own_run_dir_writes_hydra_files_there(tmp_path):
+    p = _run("train", "-m", "experiment=smoke", "progress=false", "seed=0,1", f"run_dir={tmp_path}/r" + "${seed}",
+             f"hydra.sweep.dir={tmp_path / 'sweep'}", cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    for s in (0, 1):
+        assert (tmp_path / f"r{s}" / ".hydra" / "config.yaml").is_file() and (tmp_path / f"r{s}" / "policy.ts").is_file()
+    assert sorted(x.name for x in (tmp_path / "sweep").iterdir()) == ["multirun.yaml", "multirun_report.csv"]
+    import csv
+
+    rows = list(csv.DictReader(open(tmp_path / "sweep" / "multirun_report.csv")))
+    assert [r["status"] for r in rows] == ["COMPLETED", "COMPLETED"]
+    assert {r["run_dir"] for r in rows} == {str(tmp_path / "r0"), str(tmp_path / "r1")}
+    assert all(r["overrides"].startswith("experiment=smoke") and "run_dir=" + str(tmp_path) + "/r${seed}" in r["overrides"] for r in rows)
+    assert all(r["eval_success_rate"] != "" for r in rows)
+    again = _run("train", "-m", "experiment=smoke", "progress=false", "seed=0", f"run_dir={tmp_path}/r" + "${seed}", "if_exists=skip",
+                 f"hydra.sweep.dir={tmp_path / 'sweep2'}", cwd=tmp_path)
+    assert again.returncode == 0
+    assert [r["status"] for r in csv.DictReader(open(tmp_path / "sweep2" / "multirun_report.csv"))] == ["SKIPPED"]
+
+
+@pytest.mark.parametrize("script", ["train", "evaluate", "compare", "tune", "simulate", "reproduce", "ladder", "figures", "bench", "model_figures"])
+def test_every_entry_point_has_help(script, tmp_path):
+    args = ["--help"]
+    p = _run(script, *args, cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.strip()
