@@ -13,7 +13,7 @@ TORCH_PIP_ARGS ?=
 STAMP := $(VENV)/.installed
 
 .DEFAULT_GOAL := help
-.PHONY: help install run smoke test bench model-figures simulate tune compare figures reproduce clean
+.PHONY: help install run smoke test bench model-figures simulate tune compare figures ladder reproduce clean
 
 help: ## list the targets
 	@grep -E '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | awk 'BEGIN {FS = ":.*## "}; {printf "  make %-14s %s\n", $$1, $$2}'
@@ -39,7 +39,7 @@ simulate: $(STAMP) ## open-loop simulator demo (constant tensions, bang-hold-coa
 test: $(STAMP) ## create .venv if missing, install, run the test suite
 	$(PY) -m pytest
 
-bench: $(STAMP) ## simulator and training throughput, the paper run's wall-clock, ours vs Stable-Baselines3 (~15 min)
+bench: $(STAMP) ## simulator and training throughput, the paper run's wall-clock, ours vs Stable-Baselines3 (~25 min)
 	$(PY) -m pip install -q -e ".[dev,bench]"
 	$(PY) experiments/bench.py sim train sb3 $(BENCH_ARGS)
 
@@ -63,12 +63,22 @@ figures: $(STAMP) ## every results figure (docs/figures/fig*.png) from the commi
 # Everything behind docs/results/ from scratch, as Hydra multiruns two jobs at a time. Re-entrant
 # (if_exists=skip): run it again after an interruption and it continues where it stopped.
 SWEEP := $(PY) experiments/train.py -m hydra/launcher=local_parallel progress=false if_exists=skip
-reproduce: $(STAMP) ## retrain every agent (26 runs, ~1.5 h on 2 cores), compare, evaluate, tabulate and plot
+reproduce: $(STAMP) ## retrain every agent (26 runs, ~1.5 h on 2 cores) and the docking ladder (~1.5 h), compare, evaluate, tabulate, plot
 	$(SWEEP) experiment=paper algo=wsr_e_ppo,no_pbrs,no_entropy,vanilla_ppo seed=0,1,2,3,4 'run_dir=$(RUNS)/$${algo.name}_seed$${seed}'
 	$(SWEEP) experiment=paper algo=sac seed=0,1,2 'run_dir=$(RUNS)/$${algo.name}_seed$${seed}'
 	$(SWEEP) experiment=domain_randomization seed=0,1,2 'run_dir=$(RUNS)/dr_$${algo.name}_seed$${seed}'
 	$(MAKE) tune compare
 	$(PY) experiments/reproduce.py runs_dir=$(RUNS)
+	$(MAKE) ladder
+
+# The docking ladder (conf/ladder.yaml): 8 rungs x 5 seeds and the probes, 2 trainings at a time,
+# into LADDER_RUNS (re-entrant: finished runs are skipped), then evaluated into docs/results/docking/,
+# the top rung (= experiment=docking) compared beside the classical controllers, and the figures.
+LADDER_RUNS ?= outputs/ladder
+DOCKING_SEEDS := 0 1 2 3 4
+ladder: $(STAMP) ## the docking ladder: train (~90 min on 2 cores, re-entrant), evaluate, compare, plot -> docs/results/docking/
+	$(PY) experiments/ladder.py runs_dir=$(LADDER_RUNS)
+	$(PY) experiments/compare.py out_dir=docs/results/docking/compare $(foreach s,$(DOCKING_SEEDS),+policies.docking_seed$(s)=$(LADDER_RUNS)/stop_point_feature_seed$(s))
 	$(PY) experiments/figures.py
 
 model-figures: $(STAMP) ## regenerate the open-loop figures of docs/model.md

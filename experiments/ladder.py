@@ -155,8 +155,8 @@ def ladder_md(rows: list[dict], rob: list[dict], c: dict) -> str:
              "docked for good at 100 s, pooled over the seeds, Wilson 95%. Recovery / bound over the seeds that docked "
              "(a seed that did not dock counts as a failure, never dropped).", "",
              "| rung | change | nominal docked | recovery / bound, median (worst) | overshoot median (worst) [m] | stochastic docked | "
-             + " | ".join(f"{s} docked" for s in scen) + " | policy std | train time [s] |",
-             "|---|---|---|---|---|---|" + "---|" * len(scen) + "---|---|"]
+             + " | ".join(f"{s} docked" for s in scen) + " | peak force / force TV / largest step, worst [N] | policy std | train time [s] |",
+             "|---|---|---|---|---|---|" + "---|" * len(scen) + "---|---|---|"]
     for group in dict.fromkeys(r["variant"] for r in rows):
         rr = [r for r in rows if r["variant"] == group]
         k = sum(r["docked"] for r in rr)
@@ -171,6 +171,7 @@ def ladder_md(rows: list[dict], rob: list[dict], c: dict) -> str:
             cells.append(_fmt_interval(sum(x["count"] for x in q), sum(x["episodes"] for x in q)))
         lines.append(f"| {group} | {rr[0]['change']} | {k}/{len(rr)} | {rat} | {np.median(over):.3f} ({over.max():.3f}) | "
                      f"{np.mean([r['stochastic_docked'] for r in rr]):.0%} | " + " | ".join(cells)
+                     + f" | {max(r['peak_force_N'] for r in rr):.0f} / {max(r['force_tv_N'] for r in rr):.0f} / {max(r['force_max_step_N'] for r in rr):.0f}"
                      + f" | {np.mean([r['policy_std'] for r in rr]):.2f} | {np.mean([r['train_time_s'] for r in rr]):.0f} |")
     return "\n".join(lines) + "\n"
 

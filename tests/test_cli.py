@@ -88,3 +88,16 @@ def test_every_entry_point_has_help(script, tmp_path):
     p = _run(script, *args, cwd=tmp_path)
     assert p.returncode == 0, p.stderr
     assert p.stdout.strip()
+
+
+def test_compare_names_the_plant_keys_a_policy_was_not_trained_on():
+    sys.path.insert(0, str(ROOT / "experiments"))
+    from compare import env_differences
+
+    from envs import load_preset
+
+    here = load_preset("towing")
+    trained = here.replace(**{"episode.max_steps": 500, "hydro.bias": 50.0, "reward.k1": 1.0, "scenario.x0_range": 0.2,
+                              "episode.terminate_on_success": False})
+    assert env_differences(trained, here) == [("hydro.bias", 50.0, 100.0), ("episode.max_steps", 500, 1000)]
+    assert env_differences(here, here) == []

@@ -49,3 +49,20 @@ def test_summary_counts_first_entry_when_episodes_run_on_after_docking():
     s = summarize(out, p)
     assert s["success_rate"] == 1.0 and s["recovery_time_s"] == pytest.approx(0.1)  # in the box from the first step
     assert s["docked_rate"] == float(episode_metrics(out, p)["docked"][0])
+
+
+def test_episode_metrics_stop_at_an_unsafe_exit():
+    """An episode that leaves the safe range is frozen after its end; its return, energy and
+    envelope share count only the steps it took."""
+    p = P.replace(**{"episode.terminate_on_success": False, "episode.safe_x_max": 2.6})
+    policy = lambda x, v: np.where(x > 0, 0.0, 0.0)  # noqa: E731  slack: env 0 drifts out past 2.6 m
+    out = run(p, policy, 2, state={"x": np.array([2.55, 1.0]), "v": np.array([0.0, 0.0])})
+    assert 0 < out["done_step"][0] < 1000 and out["done_step"][1] == 1000
+    m = episode_metrics(out, p)
+    true = _true_returns(p, policy, {"x": [2.55, 1.0], "v": [0.0, 0.0]})
+    np.testing.assert_allclose(m["return"], true, rtol=1e-12)
+    from envs.reward import velocity_limit
+
+    k = out["done_step"][0]
+    x, v = out["x"][:k, 0], out["v"][:k, 0]
+    assert m["envelope_time_share"][0] == pytest.approx(float((np.abs(v) > velocity_limit(x, p.reward)).mean()))

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from envs.closed_loop import envelope_violation, episode_returns, run
+from envs.closed_loop import envelope_violation, episode_returns, in_episode, run
 from envs.params import EnvParams
 from envs.reward import velocity_limit
 
@@ -99,7 +99,8 @@ def episode_metrics(out: dict, params: EnvParams) -> dict[str, np.ndarray]:
     w = -x / np.sqrt(params.geometry.half_span**2 + x * x) * v  # cable speed [m/s] (nominal L)
     power = 2.0 * np.maximum(out["load_pressure"] * d.D_m * w / d.drum_radius, 0.0)  # [W]
     dF = np.abs(np.diff(force, axis=0)) if T > 1 else np.zeros((1, n))
-    upto = np.arange(T)[:, None] <= first[None, :]
+    own = in_episode(out)  # an episode that left the safe range is frozen after its end: not counted
+    upto = (np.arange(T)[:, None] <= first[None, :]) & own
     return {
         "success": entered,
         "docked": docked,
@@ -107,12 +108,12 @@ def episode_metrics(out: dict, params: EnvParams) -> dict[str, np.ndarray]:
         "recovery_time_s": np.where(docked, t[np.minimum(last_out + 1, T - 1)], np.inf),
         "overshoot_m": np.maximum(0.0, -x.min(0)),
         "peak_speed_mps": np.abs(v).max(0),
-        "envelope_time_share": (np.abs(v) > limit).mean(0),
+        "envelope_time_share": ((np.abs(v) > limit) & own).sum(0) / own.sum(0),
         "envelope_excess_mps": (np.abs(v) - limit).max(0),
         "peak_force_N": force.max(0),
         "force_tv_N": dF.sum(0),
         "force_max_step_N": dF.max(0),
-        "hydraulic_energy_J": power.sum(0) * dt,
+        "hydraulic_energy_J": (power * own).sum(0) * dt,
         "final_abs_x_m": np.abs(x[-1]),
         "final_abs_v_mps": np.abs(v[-1]),
         "return": (out["reward"] * upto).sum(0),
