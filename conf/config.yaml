@@ -37,10 +37,10 @@ eval:                       # run at the end of training on the training env's s
 # (resolvers in wsr_ppo/cli.py). No train.log: the console lines are the run's log (job_logging none).
 hydra:
   run:
-    dir: ${wsr.first:${resume},${run_dir},outputs/train/${algo.name}/${now:%Y-%m-%d_%H-%M-%S}_seed${seed}}
+    dir: ${wsr.usable:${wsr.first:${resume},${run_dir},outputs/train/${algo.name}/${now:%Y-%m-%d_%H-%M-%S}_seed${seed}}}
   sweep:
     dir: multirun/train/${now:%Y-%m-%d_%H-%M-%S}
-    subdir: ${wsr.first:${wsr.abs:${resume}},${wsr.abs:${run_dir}},${hydra.job.num}_${algo.name}_seed${seed}}
+    subdir: ${wsr.usable:${wsr.first:${wsr.abs:${resume}},${wsr.abs:${run_dir}},${hydra.job.num}_${algo.name}_seed${seed}}}
   output_subdir: ${wsr.first:${wsr.unless:${resume},.hydra},.hydra/resumed}
   job:
     chdir: false

@@ -51,8 +51,9 @@ def run(params: EnvParams, policy, n: int, steps: int | None = None, seed: int =
 def in_episode(out) -> np.ndarray:
     """(T, n) bool: the steps each episode really took (``run`` repeats an ended episode's last
     values until the whole batch has ended; those steps must not be summed)."""
-    T = out["x"].shape[0]
-    end = np.where(out["done_step"] < 0, T, out["done_step"])
+    T, n = out["x"].shape
+    done = out.get("done_step", np.full(n, -1))  # a series without it: every step counts
+    end = np.where(done < 0, T, done)
     return np.arange(T)[:, None] < end[None, :]
 
 

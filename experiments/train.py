@@ -15,13 +15,43 @@ from pathlib import Path
 import hydra
 from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
-from omegaconf import DictConfig, open_dict
+from omegaconf import DictConfig, OmegaConf, open_dict
 
 from wsr_ppo.checkpoint import CheckpointError
 from wsr_ppo.cli import fail  # also registers the resolvers conf/config.yaml uses
 from wsr_ppo.config import ConfigError
 from wsr_ppo.evaluation import NO_RECOVERY
 from wsr_ppo.train import CHECKPOINT, train
+
+
+CONF = Path(__file__).resolve().parent.parent / "conf"
+
+
+def explicit_keys(task_overrides: list[str]) -> list[str]:
+    """The config keys the command line sets: each override's key, and for ``experiment=<name>``
+    the keys that conf/experiment/<name>.yaml sets (its group overrides as whole sections)."""
+    keys = []
+    for o in task_overrides:
+        key, _, value = o.lstrip("+~").partition("=")
+        if key.startswith("hydra"):
+            continue
+        path = CONF / "experiment" / f"{value}.yaml"
+        if key == "experiment" and path.is_file():
+            c = OmegaConf.to_container(OmegaConf.load(path)) or {}
+            for d in c.pop("defaults", []) or []:
+                if isinstance(d, dict):
+                    keys += [k.split("/")[-1] for k in d]  # "override /scenario" -> scenario
+            keys += _leaves(c)
+        else:
+            keys.append(key)
+    return keys
+
+
+def _leaves(c: dict, prefix: str = "") -> list[str]:
+    out = []
+    for k, v in c.items():
+        out += _leaves(v, f"{prefix}{k}.") if isinstance(v, dict) and v else [f"{prefix}{k}"]
+    return out
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="config")
@@ -32,8 +62,7 @@ def main(cfg: DictConfig) -> dict:
         if cfg.run_dir is None:
             cfg.run_dir = cfg.resume or hc.runtime.output_dir
     # the keys set on the command line: on resume only some may change (wsr_ppo.train.RESUME_MAY_CHANGE)
-    explicit = [o.lstrip("+~").split("=", 1)[0] for o in hc.overrides.task]
-    explicit = [k for k in explicit if not k.startswith("hydra")]
+    explicit = explicit_keys(hc.overrides.task)
     try:
         summary = train(cfg, overrides=explicit)
     except (ConfigError, CheckpointError) as exc:

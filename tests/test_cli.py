@@ -60,6 +60,10 @@ def test_runs_with_run_dir_or_resume_make_no_other_folder(tmp_path):
     out = tmp_path / "tuned"
     assert _run("tune", f"out_dir={out}", "grids.constant.force=[600.0,650.0]", "~grids.kedt_pid", "~grids.envelope", cwd=tmp_path).returncode == 0
     assert sorted(p.name for p in out.iterdir()) == ["constant.csv"] and not (tmp_path / "outputs").exists()
+    cmp_out = tmp_path / "compared"
+    assert _run("compare", f"out_dir={cmp_out}", "~controllers.kedt_pid", "~controllers.envelope_tracking", cwd=tmp_path).returncode == 0
+    assert sorted(p.name for p in cmp_out.iterdir()) == ["compare.csv", "compare.md", "compare_config.json", "trajectories.csv", "trajectories.png"]
+    assert not (tmp_path / "outputs").exists()
 
 
 def test_a_multirun_job_with_its_own_run_dir_writes_hydra_files_there(tmp_path):

@@ -136,7 +136,7 @@ def test_the_ladder_ends_at_experiment_docking():
     overrides = [o for r in ladder["rungs"] for o in r["overrides"]]
     a, b = _compose(*overrides), _compose("experiment=docking")
     a.pop("hydra", None), b.pop("hydra", None)
-    assert b["algo"].pop("name") == "wsr_e_ppo_docking"
+    assert b["algo"].pop("name") == "docking"
     a["algo"].pop("name")
     assert a == b
     # and the paper run is untouched by it

@@ -6,6 +6,7 @@ from __future__ import annotations
 import functools
 import os
 import sys
+import tempfile
 
 from omegaconf import OmegaConf
 from omegaconf.errors import ConfigAttributeError, ConfigKeyError, MissingMandatoryValue
@@ -26,13 +27,25 @@ def _abs(path):
     return os.path.abspath(path) if path not in (None, "", "None", "null") else None
 
 
+def _usable(path):
+    """``path`` if it is or can become a writable directory; otherwise a scratch directory, so that
+    Hydra does not fail before the entry point can name the bad key (train.py: ``run_dir: cannot write ...``)."""
+    p = os.path.abspath(path)
+    probe = p
+    while not os.path.exists(probe):
+        probe = os.path.dirname(probe)
+    if os.path.isdir(probe) and os.access(probe, os.W_OK | os.X_OK) and (probe == p or not os.path.exists(p) or os.path.isdir(p)):
+        return path
+    return os.path.join(tempfile.gettempdir(), "wsr-ppo-unusable-run-dir")
+
+
 def _unless(value, otherwise):
     """``otherwise`` when value is not set, else null (no .hydra/ inside a results folder)."""
     return otherwise if value in (None, "", "None", "null") else None
 
 
 # conf/*.yaml point Hydra's own output (.hydra/) at the directory a run really writes to
-for _name, _fn in (("wsr.first", _first), ("wsr.abs", _abs), ("wsr.unless", _unless)):
+for _name, _fn in (("wsr.first", _first), ("wsr.abs", _abs), ("wsr.unless", _unless), ("wsr.usable", _usable)):
     if not OmegaConf.has_resolver(_name):
         OmegaConf.register_new_resolver(_name, _fn)
 

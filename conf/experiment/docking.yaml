@@ -1,18 +1,13 @@
 # @package _global_
 # Beyond the paper: a learned controller that docks (docs/reproduction.md, "The docking ladder";
-# experiments/ladder.py measures each change below on its own, 5 seeds each). Same PPO, networks
+# experiments/ladder.py measures the changes below one rung at a time). Same PPO, networks
 # (Table 2) and hyperparameters (Table 4) as the paper run; what changes is what the agent is told:
 #   python experiments/train.py experiment=docking seed=0      # ~3 min on 2 cores
 defaults:
   - override /scenario: compound   # domain randomisation: every training episode draws the compound
                                    # +-10% plant of paper 5.3 (conf/scenario/compound.yaml)
+  - override /algo: docking        # no entropy bonus, the stop-point network input (conf/algo/docking.yaml)
 total_episodes: 3000        # 100 iterations of 30 (the paper's 4200 are not needed: docs/results/docking)
-algo:
-  name: wsr_e_ppo_docking
-  ent_coef: 0.0             # no entropy bonus: with the Gaussian clipped by the env, the bonus keeps
-                            # sigma near 1 (+-900 N of noise), which hides the precise late braking
-  features: stop_point      # the stop point x_s / x_max as a third input of both networks
-                            # (wsr_ppo/features.py; nominal constants, fixed, not learned)
 env:
   reward:
     # The braking decision comes ~50 s before docking (the coast from 0.05 m/s to rest takes
