@@ -176,7 +176,10 @@ def main(results: Path, out: Path) -> None:
             ax.plot(t, T[f"wsr_e_ppo.{key}"], color="0.5", label="WSR-E-PPO")
             ax.plot(t, T[f"{agent}.{key}"], color="C3", label=LABEL[agent])
             ax.set(xlabel="time [s]", ylabel=ylabel, title=title + " (seed 0, deterministic)")
-            ax.legend(fontsize=8)
+        success_box(axes[0, 1], axes[1, 0], p)
+        axes[1, 0].plot(t, -velocity_limit(T[f"{agent}.x"], p.reward), color="C3", ls=":", lw=1, label="envelope -v_limit(x)")
+        for ax in (axes[0, 1], axes[1, 0], axes[1, 1]):
+            ax.legend(fontsize=7)
         for ax in axes.flat:
             ax.grid(alpha=0.3)
         fig.suptitle(f"Fig {num}: {LABEL[agent]}")
