@@ -32,7 +32,7 @@ rungs:
     overrides: [experiment=paper, total_episodes=3000]
     seeds: [0, 1, 2]
   - name: stop_penalty
-    change: "k1 penalty on the stop point |x_s| instead of |x| (env.reward.penalty_position)"
+    change: "k1 penalty on the stop point, k1 abs(x_s) instead of k1 abs(x) (env.reward.penalty_position)"
     overrides: [env.reward.penalty_position=stop_point]
     seeds: [0, 1, 2]
   - name: stop_potential

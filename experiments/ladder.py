@@ -150,8 +150,8 @@ def ladder_md(rows: list[dict], rob: list[dict], c: dict) -> str:
     R = c["robustness"]
     scen = R["scenarios"]
     lines = ["# The docking ladder (experiments/ladder.py, conf/ladder.yaml)", "",
-             f"Cumulative: each rung adds one change to the rung above. Nominal scenario, deterministic policy, one episode per seed "
-             f"({len(c['seeds'])} seeds); held-out robustness: {R['episodes']} draws per scenario and seed (seed {R['seed']}), "
+             "Cumulative: each rung adds one change to the rung above. Nominal scenario, deterministic policy, one episode per seed "
+             f"(the seeds of a rung: n in 'nominal docked k/n'); held-out robustness: {R['episodes']} draws per scenario and seed (seed {R['seed']}), "
              "docked for good at 100 s, pooled over the seeds, Wilson 95%. Recovery / bound over the seeds that docked "
              "(a seed that did not dock counts as a failure, never dropped).", "",
              "| rung | change | nominal docked | recovery / bound, median (worst) | overshoot median (worst) [m] | stochastic docked | "
@@ -169,7 +169,7 @@ def ladder_md(rows: list[dict], rob: list[dict], c: dict) -> str:
         for s in scen:
             q = [x for x in rob if x["variant"] == group and x["scenario"] == s and x["measure"] == "docked"]
             cells.append(_fmt_interval(sum(x["count"] for x in q), sum(x["episodes"] for x in q)))
-        lines.append(f"| {group} | {rr[0]['change']} | {k}/{len(rr)} | {rat} | {np.median(over):.3f} ({over.max():.3f}) | "
+        lines.append(f"| {group} | {rr[0]['change'].replace('|', '')} | {k}/{len(rr)} | {rat} | {np.median(over):.3f} ({over.max():.3f}) | "
                      f"{np.mean([r['stochastic_docked'] for r in rr]):.0%} | " + " | ".join(cells)
                      + f" | {max(r['peak_force_N'] for r in rr):.0f} / {max(r['force_tv_N'] for r in rr):.0f} / {max(r['force_max_step_N'] for r in rr):.0f}"
                      + f" | {np.mean([r['policy_std'] for r in rr]):.2f} | {np.mean([r['train_time_s'] for r in rr]):.0f} |")
@@ -211,7 +211,8 @@ def evaluate(c: dict, runs_dir: Path, out: Path) -> None:
     _write(out / "robustness.csv", [{**r, "rate": r["count"] / r["episodes"], "wilson_lo": wilson_interval(r["count"], r["episodes"])[0],
                                      "wilson_hi": wilson_interval(r["count"], r["episodes"])[1]} for r in rob])
     _write(out / "learning_curves.csv", curves)
-    first = {n: t for n, t in traj.items() if info[n]["seed"] == min(v["seeds"] for v in variants(c) if v["name"] == info[n]["variant"])}
+    lowest = {v["name"]: min(v["seeds"]) for v in variants(c)}
+    first = {n: t for n, t in traj.items() if info[n]["seed"] == lowest[info[n]["variant"]]}  # each variant's lowest seed
     T = params.episode.max_steps
     cols = {"t_s": np.arange(1, T + 1) * params.episode.dt}
     for n, t in first.items():

@@ -2,7 +2,7 @@
 # Beyond the paper: a learned controller that docks (docs/reproduction.md, "The docking ladder";
 # experiments/ladder.py measures the changes below one rung at a time). Same PPO, networks
 # (Table 2) and hyperparameters (Table 4) as the paper run; what changes is what the agent is told:
-#   python experiments/train.py experiment=docking seed=0      # ~3 min on 2 cores
+#   python experiments/train.py experiment=docking seed=0      # 3.6 min alone on 2 cores
 defaults:
   - override /scenario: compound   # domain randomisation: every training episode draws the compound
                                    # +-10% plant of paper 5.3 (conf/scenario/compound.yaml)
