@@ -71,7 +71,7 @@ reproduce: $(STAMP) ## retrain every agent (26 runs, ~1.5 h on 2 cores) and the 
 	$(PY) experiments/reproduce.py runs_dir=$(RUNS)
 	$(MAKE) ladder
 
-# The docking ladder (conf/ladder.yaml): 8 rungs x 5 seeds and the probes, 2 trainings at a time,
+# The docking ladder (conf/ladder.yaml): 8 rungs (3-5 seeds each) and the probes, 2 trainings at a time,
 # into LADDER_RUNS (re-entrant: finished runs are skipped), then evaluated into docs/results/docking/,
 # the top rung (= experiment=docking) compared beside the classical controllers, and the figures.
 LADDER_RUNS ?= outputs/ladder

@@ -10,9 +10,12 @@ env_overrides: null         # dotted env parameters changed from the run's own e
 episodes: 1                 # episodes (scenario draws); the trajectory files show the first
 seed: 0                     # seed of the scenario draws
 deterministic: true         # false: sample the Gaussian policy instead of clip(mu)
+out_dir: null               # where the files go; null: outputs/evaluate/<time>, made only once the input is valid
 
+# Hydra's own folder is a scratch one: a refused input leaves no empty outputs/evaluate/<time>/
 hydra:
   run:
-    dir: outputs/evaluate/${now:%Y-%m-%d_%H-%M-%S}
+    dir: ${wsr.scratch:evaluate}
+  output_subdir: null
   job:
     chdir: false

@@ -1,17 +1,17 @@
 """Evaluate a trained policy: trajectory (x, v, command force, tension, current, pressure,
 friction, reward) as CSV and a plot, plus summary statistics. See conf/evaluate.yaml.
 
-    python experiments/evaluate.py checkpoint=outputs/train/wsr_e_ppo/<run>
+    python experiments/evaluate.py checkpoint=outputs/train/wsr_e_ppo/<run> [out_dir=<folder>]
 """
 
 from __future__ import annotations
 
 import json
+import time
 from pathlib import Path
 
 import hydra
 import torch
-from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
 from envs.closed_loop import run
@@ -47,7 +47,7 @@ def main(cfg: DictConfig) -> None:
         raise ConfigError(f"env_overrides: must be a mapping of dotted env parameters, e.g. {{episode.x0: 2.3}}, got {overrides!r}")
     if not (Path(c["checkpoint"]).is_file() or Path(c["checkpoint"]).is_dir()):
         raise ConfigError(f"checkpoint: {c['checkpoint']} is neither a run directory nor a checkpoint file")
-    outdir = Path(HydraConfig.get().runtime.output_dir)
+    outdir = Path(c["out_dir"] or Path("outputs") / "evaluate" / time.strftime("%Y-%m-%d_%H-%M-%S"))
     s = evaluate_checkpoint(c["checkpoint"], outdir, overrides or None, episodes, seed, deterministic)
     print(f"success {s['success_rate']:.0%}, recovery {fmt_time(s['recovery_time_s'])}, peak |v| {s['peak_speed_mps']:.3f} m/s, final |x| {s['final_abs_x_m']:.3f} m")
     print(f"wrote {outdir}/trajectory.csv, trajectory.png, summary.json")

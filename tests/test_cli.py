@@ -42,6 +42,7 @@ def test_every_entry_point_reports_bad_input_in_one_line_with_exit_code_2(tmp_pa
         procs = list(pool.map(lambda c: _run(c[0], *c[1], cwd=tmp_path), cases))
     import re
 
+    assert not (tmp_path / "outputs" / "evaluate").exists()  # a refused evaluation leaves no folder behind
     bad = []
     for (script, args, pattern), p in zip(cases, procs):
         lines = p.stderr.strip().splitlines()

@@ -382,7 +382,7 @@ def test_evaluate_entry_point_writes_the_trajectory(tmp_path):
     train(smoke(tmp_path, "run"))
     out = tmp_path / "eval"
     proc = subprocess.run([sys.executable, str(ROOT / "experiments" / "evaluate.py"), f"checkpoint={tmp_path / 'run'}",
-                           "env_overrides={episode.x0: 2.3}", f"hydra.run.dir={out}"], capture_output=True, text=True, cwd=tmp_path)
+                           "env_overrides={episode.x0: 2.3}", f"out_dir={out}"], capture_output=True, text=True, cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     with open(out / "trajectory.csv", newline="") as f:
         rows = list(csv.DictReader(f))

@@ -39,13 +39,18 @@ def _usable(path):
     return os.path.join(tempfile.gettempdir(), "wsr-ppo-unusable-run-dir")
 
 
+def _scratch(name):
+    """A throwaway directory for Hydra's run dir of an entry point that makes its own output folder."""
+    return os.path.join(tempfile.gettempdir(), f"wsr-ppo-hydra-{name}")
+
+
 def _unless(value, otherwise):
     """``otherwise`` when value is not set, else null (no .hydra/ inside a results folder)."""
     return otherwise if value in (None, "", "None", "null") else None
 
 
 # conf/*.yaml point Hydra's own output (.hydra/) at the directory a run really writes to
-for _name, _fn in (("wsr.first", _first), ("wsr.abs", _abs), ("wsr.unless", _unless), ("wsr.usable", _usable)):
+for _name, _fn in (("wsr.first", _first), ("wsr.abs", _abs), ("wsr.unless", _unless), ("wsr.usable", _usable), ("wsr.scratch", _scratch)):
     if not OmegaConf.has_resolver(_name):
         OmegaConf.register_new_resolver(_name, _fn)
 
