@@ -10,7 +10,7 @@ B = 2 c u_w). Its coast distance to rest is
 
 with r1 < 0 < r2 the roots of A + B sigma - c sigma^2 (partial fractions; valid for s < r2, the
 speed at which drag would balance thrust). From 0.05 m/s, nominally, d = 1.36 m and the coast
-takes ~70 s: this is the decision a 5 s discount horizon cannot see.
+takes 76 s (tests/test_docking.py): this is the decision a 5 s discount horizon cannot see.
 
 ``stop_point(x, v) = x - d(max(-v, 0))`` is that rest position [m] for motion in -x (the reel-in
 direction on the run-out side, and away from the dock after an overshoot, where H slows it too);
@@ -51,11 +51,11 @@ class CoastModel:
         r1, r2 = (B - disc) / (2.0 * c), (B + disc) / (2.0 * c)
         return cls(scale=p.uuv.mass / (c * (r2 - r1)), r1=r1, r2=r2)
 
-    def distance(self, s, log=np.log, clip=np.clip):
-        """Coast distance to rest [m] from speed s [m/s] toward the dock (array; numpy by default,
-        pass ``log=torch.log, clip=torch.clamp`` for tensors). s is held in [0, 0.99 r2]."""
-        s = clip(s, 0.0, 0.99 * self.r2)
-        return self.scale * (self.r1 * log((s - self.r1) / -self.r1) - self.r2 * log((self.r2 - s) / self.r2))
+    def distance(self, s):
+        """Coast distance to rest [m] from speed s [m/s] toward the dock (array); s is held in
+        [0, 0.99 r2]. wsr_ppo.features.StopPointFeature writes the same line in torch."""
+        s = np.clip(s, 0.0, 0.99 * self.r2)
+        return self.scale * (self.r1 * np.log((s - self.r1) / -self.r1) - self.r2 * np.log((self.r2 - s) / self.r2))
 
     def stop_point(self, x, v):
         """Rest position [m] if the cable went slack now, x - d(max(-v, 0)); x [m], v [m/s]."""

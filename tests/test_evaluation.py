@@ -52,17 +52,21 @@ def test_summary_counts_first_entry_when_episodes_run_on_after_docking():
 
 
 def test_episode_metrics_stop_at_an_unsafe_exit():
-    """An episode that leaves the safe range is frozen after its end; its return, energy and
-    envelope share count only the steps it took."""
-    p = P.replace(**{"episode.terminate_on_success": False, "episode.safe_x_max": 2.6})
-    policy = lambda x, v: np.where(x > 0, 0.0, 0.0)  # noqa: E731  slack: env 0 drifts out past 2.6 m
-    out = run(p, policy, 2, state={"x": np.array([2.55, 1.0]), "v": np.array([0.0, 0.0])})
+    """An episode that leaves the safe range is frozen after its end while the other runs on; its
+    return, energy and envelope share count only the steps it took."""
+    p = P.replace(**{"episode.terminate_on_success": False, "episode.safe_x_min": -0.05})
+    policy = lambda x, v: np.where(x < 2.0, 1800.0, 0.0)  # noqa: E731  env 0 pulls through the dock, env 1 drifts out slack
+    out = run(p, policy, 2, state={"x": np.array([0.5, 2.5]), "v": np.array([0.0, 0.0])})
     assert 0 < out["done_step"][0] < 1000 and out["done_step"][1] == 1000
     m = episode_metrics(out, p)
-    true = _true_returns(p, policy, {"x": [2.55, 1.0], "v": [0.0, 0.0]})
+    true = _true_returns(p, policy, {"x": [0.5, 2.5], "v": [0.0, 0.0]})
     np.testing.assert_allclose(m["return"], true, rtol=1e-12)
     from envs.reward import velocity_limit
 
     k = out["done_step"][0]
     x, v = out["x"][:k, 0], out["v"][:k, 0]
     assert m["envelope_time_share"][0] == pytest.approx(float((np.abs(v) > velocity_limit(x, p.reward)).mean()))
+    frozen_share = float((np.abs(out["v"][:, 0]) > velocity_limit(out["x"][:, 0], p.reward)).mean())
+    assert abs(m["envelope_time_share"][0] - frozen_share) > 0.01  # the frozen steps would change it
+    energy_own = episode_metrics({k_: (a[:k] if isinstance(a, np.ndarray) and a.ndim == 2 else a) for k_, a in out.items()}, p)
+    assert m["hydraulic_energy_J"][0] == pytest.approx(energy_own["hydraulic_energy_J"][0], rel=1e-12) and m["hydraulic_energy_J"][0] > 0

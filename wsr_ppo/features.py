@@ -27,6 +27,8 @@ class StopPointFeature(nn.Module):
         self.x_max, self.v_max = float(params.reward.x_max), float(params.reward.v_max)
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
+        # CoastModel.distance in torch: written out because policy.ts is TorchScript, which cannot
+        # call the numpy method (tests/test_docking.py checks that the two agree)
         s = (-obs[..., 1:2] * self.v_max).clamp(0.0, 0.99 * self.r2)  # speed toward -x [m/s]
         d = self.scale * (self.r1 * torch.log((s - self.r1) / -self.r1) - self.r2 * torch.log((self.r2 - s) / self.r2))
         return torch.cat((obs, obs[..., 0:1] - d / self.x_max), dim=-1)

@@ -113,7 +113,7 @@ def _resolve_run(cfg, overrides: list[str] | None = None) -> tuple[dict, dict | 
         c = {**c, "resume": run_dir}
     if not c.get("resume"):
         return c, None
-    c_asked = c
+    asked = c
     run_dir = Path(c["resume"])
     saved = run_dir / "config.yaml"
     if not saved.is_file():
@@ -124,7 +124,6 @@ def _resolve_run(cfg, overrides: list[str] | None = None) -> tuple[dict, dict | 
         c = OmegaConf.to_container(OmegaConf.load(saved))
     except Exception as exc:  # noqa: BLE001
         raise ConfigError(f"resume: {saved} is not a readable config ({exc})") from exc
-    asked = c_asked
     for key in overrides or ():
         if key in RESUME_MAY_CHANGE:
             if key not in ("resume", "run_dir", "if_exists"):
