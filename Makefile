@@ -13,7 +13,7 @@ TORCH_PIP_ARGS ?=
 STAMP := $(VENV)/.installed
 
 .DEFAULT_GOAL := help
-.PHONY: help install run smoke test bench model-figures simulate tune compare figures ladder reproduce clean
+.PHONY: help install run smoke test test-fast mutation bench model-figures simulate tune compare figures ladder reproduce clean
 
 help: ## list the targets
 	@grep -E '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | awk 'BEGIN {FS = ":.*## "}; {printf "  make %-14s %s\n", $$1, $$2}'
@@ -36,8 +36,23 @@ smoke: $(STAMP) ## a training run of a few seconds (experiment=smoke), same outp
 simulate: $(STAMP) ## open-loop simulator demo (constant tensions, bang-hold-coast), no learning
 	$(PY) experiments/simulate.py
 
-test: $(STAMP) ## create .venv if missing, install, run the test suite
-	$(PY) -m pytest
+# The full suite on TEST_JOBS processes (pytest-xdist); test-fast is the developer loop: the tests
+# not marked slow (the maths, the simulator, the update on fixed batches), under a minute.
+TEST_JOBS ?= 2
+test: $(STAMP) ## create .venv if missing, install, run the test suite (what CI runs)
+	$(PY) -m pytest -n $(TEST_JOBS)
+
+test-fast: $(STAMP) ## the fast tier: every test not marked slow (-m "not slow"), under a minute
+	$(PY) -m pytest -n $(TEST_JOBS) -m "not slow"
+
+# Mutation testing (not in CI): mutmut plants small bugs in the core modules ([tool.mutmut] in
+# pyproject.toml), one at a time in a copy of the tree (mutants/), and runs the fast tier against
+# each; the report lists every survivor not explained in docs/results/mutation/equivalent.yaml.
+mutation: $(STAMP) ## mutation testing of the core modules with the fast tests -> docs/results/mutation/ (~1 h on 2 cores)
+	$(PY) -m pip install -q -e ".[dev,mutation]"
+	rm -rf mutants
+	$(PY) -m mutmut run --max-children $(TEST_JOBS) || true
+	$(PY) experiments/mutation_report.py
 
 bench: $(STAMP) ## simulator and training throughput, the paper run's wall-clock, ours vs Stable-Baselines3 (~25 min)
 	$(PY) -m pip install -q -e ".[dev,bench]"

@@ -16,9 +16,6 @@ runs_dir: outputs/ladder    # <name>_seed<k>/ (ignored by git)
 out_dir: docs/results/docking
 jobs: 2                     # trainings at once (one per core)
 seeds: [0, 1, 2, 3, 4]      # training seeds of every rung that does not name its own
-# The rungs below domain_randomization were trained with 3 seeds, not 5: the 40 runs of 5 seeds did not fit the
-# session's compute (2 cores, ~2.8 min per run two at a time). The two top rungs (the top one is
-# experiment=docking) have all 5; the paper's own configuration has 5 at 4200 episodes in docs/results/reproduce.
 stochastic_episodes: 100    # nominal episodes of the stochastic policy per run
 stochastic_seed: 1          # its action noise
 robustness:                 # held out: no training iteration and no choice of the ladder used these draws
@@ -30,31 +27,24 @@ rungs:
   - name: paper_3000
     change: "Table 4 as is, at the ladder's budget of 3000 episodes (the paper's 4200 give the same 0/5: docs/results/reproduce)"
     overrides: [experiment=paper, total_episodes=3000]
-    seeds: [0, 1, 2]
   - name: stop_penalty
     change: "k1 penalty on the stop point, k1 abs(x_s) instead of k1 abs(x) (env.reward.penalty_position)"
     overrides: [env.reward.penalty_position=stop_point]
-    seeds: [0, 1, 2]
   - name: stop_potential
     change: "PBRS potential of the stop point (env.reward.pbrs_position)"
     overrides: [env.reward.pbrs_position=stop_point]
-    seeds: [0, 1, 2]
   - name: run_on_docked
     change: "episodes run on after docking, k4 paid per step in the box: 3 = 150 (1 - gamma), so docked for good is worth Table 1's 150"
     overrides: [env.episode.terminate_on_success=false, env.reward.k4=3.0]
-    seeds: [0, 1, 2]
   - name: no_entropy
     change: "no entropy bonus (algo.ent_coef = 0)"
     overrides: [algo.ent_coef=0.0]
-    seeds: [0, 1, 2]
   - name: overshoot_penalty
     change: "+ 20 per metre of stop point past the dock (env.reward.k_overshoot)"
     overrides: [env.reward.k_overshoot=20.0]
-    seeds: [0, 1, 2]
   - name: domain_randomization
     change: "trained on the compound +-10% draws (scenario=compound)"
     overrides: [scenario=compound]
-    seeds: [0, 1, 2, 3, 4]
   - name: stop_point_feature
     change: "the stop point x_s / x_max as a third input of both networks (algo.features): = experiment=docking"
     overrides: [algo.features=stop_point]

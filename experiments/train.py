@@ -9,7 +9,6 @@ stop the others; multirun_report.csv in the sweep directory names it (wsr_ppo.sw
 from __future__ import annotations
 
 import math
-import sys
 from pathlib import Path
 
 import hydra

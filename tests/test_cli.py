@@ -10,6 +10,8 @@ from pathlib import Path
 
 import pytest
 
+pytestmark = pytest.mark.slow  # subprocesses and trainings: the whole file is left out of `make test-fast`
+
 ROOT = Path(__file__).resolve().parent.parent
 
 

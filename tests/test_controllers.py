@@ -102,6 +102,7 @@ def _constant_accel_plant(**extra):
                                     "episode.success_x_tol": 1e-3, "episode.success_v_tol": 1e-3, **extra})
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("envelope", [False, True])
 def test_bound_equals_the_analytic_bang_bang_time(envelope):
     """Pull at 2F - F_P, coast against F_P, cross the dock and brake at F_P + 2F to the box's far
@@ -121,6 +122,7 @@ def test_bound_equals_the_analytic_bang_bang_time(envelope):
     assert T <= t and T == pytest.approx(t, rel=2e-4)
 
 
+@pytest.mark.slow
 def test_bound_is_below_every_controller_and_a_brute_force_search():
     """On the nominal scenario and 12 compound draws: the bound (actuator limits alone) <= the
     first entry of every controller that docks; with the envelope, <= every controller that kept
@@ -158,6 +160,7 @@ def test_bound_is_below_every_controller_and_a_brute_force_search():
     assert env_b <= inside < env_b + 3.0  # measured: 78.1 s bound, 80.2 s best member
 
 
+@pytest.mark.slow
 def test_bound_says_when_docking_is_impossible(towing):
     # a residual push toward the dock that no slack cable can hold back: it cannot stop in the box
     p = towing.replace(**{"hydro.bias": -400.0})
@@ -176,6 +179,7 @@ def test_rank_orders_docked_then_inside_envelope_then_time_or_distance():
     assert rank(success, excess, time_s, final).tolist() == [3, 2, 1, 4, 0]
 
 
+@pytest.mark.slow
 def test_configured_controllers_are_the_best_of_the_documented_search(towing):
     for name, spec in COMPARE["controllers"].items():
         kind = spec["kind"]
@@ -186,6 +190,7 @@ def test_configured_controllers_are_the_best_of_the_documented_search(towing):
 
 
 # ----------------------------------------------------------------------------- harness
+@pytest.mark.slow
 def test_compare_cli_writes_one_deterministic_table_with_every_metric(tmp_path):
     from tests.test_trainer import compose_cfg
     from wsr_ppo.train import train

@@ -151,6 +151,19 @@ def test_success_terminates():
     assert te[0] and info["success"][0] and info["r_final"][0] == 150.0
 
 
+def test_success_needs_both_the_position_and_the_speed_inside_the_box():
+    # env 0: inside 0.1 m but moving at 0.05 m/s; env 1: inside both; env 2: at rest but 0.15 m out
+    p = load_preset("towing")
+    env = ArrestingGearVectorEnv(3, p, autoreset_mode="disabled")
+    env.reset(seed=0, options={"state": {"x": np.array([0.05, 0.05, 0.15]), "v": np.array([-0.05, -0.004, 0.0])}})
+    _, r, te, tr, info = env.step(np.zeros((3, 1)))
+    x, v = info["x"], info["v"]
+    assert abs(x[0]) < 0.1 <= abs(v[0]) * 10 and abs(x[1]) < 0.1 and abs(v[1]) < 0.01 and abs(x[2]) >= 0.1 > abs(v[2]) * 10
+    assert info["success"].tolist() == [False, True, False]
+    assert te.tolist() == [False, True, False] and not tr.any()
+    assert info["r_final"].tolist() == [0.0, 150.0, 0.0]
+
+
 def test_leaving_the_safe_range_terminates():
     env = ArrestingGearVectorEnv(1, "literal", autoreset_mode="disabled")
     env.reset(seed=0)

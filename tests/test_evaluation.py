@@ -3,6 +3,9 @@ episode's last values until the whole batch has ended)."""
 
 from __future__ import annotations
 
+import json
+import math
+
 import numpy as np
 import pytest
 
@@ -70,3 +73,107 @@ def test_episode_metrics_stop_at_an_unsafe_exit():
     assert abs(m["envelope_time_share"][0] - frozen_share) > 0.01  # the frozen steps would change it
     energy_own = episode_metrics({k_: (a[:k] if isinstance(a, np.ndarray) and a.ndim == 2 else a) for k_, a in out.items()}, p)
     assert m["hydraulic_energy_J"][0] == pytest.approx(energy_own["hydraulic_energy_J"][0], rel=1e-12) and m["hydraulic_energy_J"][0] > 0
+
+
+class _Recorder:
+    """An actor that records the observations it is given and returns fixed actions."""
+
+    def __init__(self, action: float):
+        self.seen, self.action = [], action
+
+    def act(self, obs, deterministic=False, generator=None):
+        import torch
+
+        self.seen.append(obs.clone())
+        return torch.full((obs.shape[0], 1), self.action), None
+
+
+def test_the_evaluation_policy_sees_exactly_the_environments_observation():
+    # x_max = 2.5 m and v_max = 0.05 m/s differ by 50x: a swapped scaling shows at once
+    from wsr_ppo.evaluation import force_policy
+
+    env = ArrestingGearVectorEnv(3, P, autoreset_mode="disabled")
+    obs, _ = env.reset(seed=0, options={"state": {"x": np.array([2.5, 0.4, -0.1]), "v": np.array([0.0, -0.03, 0.02])}})
+    actor = _Recorder(0.5)
+    force = force_policy(actor, P)(env.x, env.v)
+    np.testing.assert_array_equal(actor.seen[0].numpy(), obs)
+    np.testing.assert_allclose(force, 1.5 * 900.0)  # (a + 1) / 2 F_max
+    for _ in range(5):  # and along a trajectory
+        obs, *_ = env.step(np.full((3, 1), 0.5))
+        force_policy(actor, P)(env.x, env.v)
+        np.testing.assert_array_equal(actor.seen[-1].numpy(), obs)
+    assert force_policy(_Recorder(4.0), P)(env.x, env.v).tolist() == [1800.0] * 3  # clipped like the env's action
+
+
+def test_the_summary_of_a_batch_equals_hand_computation():
+    # env 0 docks at once, env 1 drifts 100 s at a constant force, env 2 pulls hard through the envelope and docks late
+    from envs.reward import velocity_limit
+
+    state = {"x": np.array([0.05, 2.5, 1.5]), "v": np.array([0.0, 0.0, -0.04])}
+    force = np.array([900.0, 300.0, 1800.0])
+    out = run(P, lambda x, v: force, 3, state=state)
+    s = summarize(out, P)
+    T = out["x"].shape[0]
+    box = (np.abs(out["x"]) < 0.1) & (np.abs(out["v"]) < 0.01)
+    ok = box.any(0)
+    first = [(int(np.argmax(box[:, i])) + 1) * 0.1 for i in range(3) if ok[i]]
+    assert ok.tolist()[:2] == [True, False] and T == 1000
+    expect = {
+        "episodes": 3, "success_rate": float(ok.mean()), "recovery_time_s": float(np.mean(first)), "docked_rate": float(episode_metrics(out, P)["docked"].mean()),
+        "return": float(np.mean([_true_returns(P, lambda x, v, f=f: np.full(x.shape, f), {"x": [x0], "v": [v0]})[0]
+                                 for f, x0, v0 in zip(force, state["x"], state["v"])])),
+        "peak_speed_mps": float(np.abs(out["v"]).max()), "peak_force_N": 1800.0,
+        "envelope_excess_mps": float(max(0.0, (np.abs(out["v"]) - velocity_limit(out["x"], P.reward)).max())),
+        "final_abs_x_m": float(np.abs(out["x"][-1]).mean()),
+    }
+    assert list(s) == list(expect)
+    for k, v in expect.items():
+        assert s[k] == pytest.approx(v, rel=1e-12), k
+    assert s["recovery_time_s"] > 0.1 and s["envelope_excess_mps"] > 0.0
+    none = summarize(run(P, lambda x, v: np.full(x.shape, 300.0), 2), P)  # nobody docks: no recovery time
+    assert none["success_rate"] == 0.0 and math.isnan(none["recovery_time_s"])
+
+
+def test_the_stochastic_force_policy_samples_from_the_given_generator_and_the_default_is_deterministic():
+    import torch
+
+    from wsr_ppo.evaluation import force_policy
+    from wsr_ppo.networks import Actor
+
+    torch.manual_seed(0)
+    actor = Actor(log_std_init=0.5)
+    x, v = np.array([2.5, 0.3, 0.05]), np.array([0.0, -0.03, 0.004])
+    obs = torch.tensor(np.stack((x / 2.5, v / 0.05), axis=1), dtype=torch.float32)
+    with torch.no_grad():
+        mu = actor.mu(obs)[:, 0]
+        u = mu + np.exp(0.5) * torch.randn((3, 1), generator=torch.Generator().manual_seed(3))[:, 0]
+    sto = force_policy(actor, P, False, torch.Generator().manual_seed(3))(x, v)
+    np.testing.assert_allclose(sto, (np.clip(u.numpy(), -1, 1) + 1) * 900.0, rtol=1e-6)
+    np.testing.assert_allclose(force_policy(actor, P)(x, v), (np.clip(mu.numpy(), -1, 1) + 1) * 900.0, rtol=1e-6)
+    assert force_policy(_Recorder(-4.0), P)(x, v).tolist() == [0.0] * 3  # clipped below too
+
+
+def test_evaluate_runs_the_deterministic_and_the_stochastic_policy_on_the_seeded_draws():
+    import torch
+
+    from wsr_ppo.evaluation import evaluate, force_policy
+    from wsr_ppo.networks import Actor
+
+    p = load_preset("towing", **{"episode.max_steps": 30, "scenario.x0_range": 0.5})
+    torch.manual_seed(0)
+    actor = Actor(log_std_init=0.5)
+    det, sto, traj = evaluate(actor, p, 3, seed=9)
+    ref = run(p, force_policy(actor, p, True), 3, seed=9)
+    np.testing.assert_array_equal(traj["x"], ref["x"])
+    same = lambda a, b: json.dumps(a) == json.dumps(b)  # noqa: E731  nan-safe
+    assert same(det, summarize(ref, p))
+    ref_sto = run(p, force_policy(actor, p, False, torch.Generator().manual_seed(9)), 3, seed=9)
+    assert same(sto, summarize(ref_sto, p)) and not same(sto, det)
+    assert traj["x"][0].tolist() != [traj["x"][0, 0]] * 3  # the draws of seed 9, not the nominal start
+
+
+def test_fmt_time_says_none_where_an_episode_never_docked():
+    from wsr_ppo.evaluation import NO_RECOVERY, fmt_time
+
+    assert fmt_time(81.44) == "81.4 s" and fmt_time(float("nan")) == NO_RECOVERY == "none"
+    assert fmt_time(float("inf")) == "none" and fmt_time(None) == "none"

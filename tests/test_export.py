@@ -12,7 +12,7 @@ import pytest
 import torch
 
 from envs import load_preset
-from test_trainer import ROOT, smoke
+from test_trainer import ROOT
 from wsr_ppo.export import export_onnx, export_torchscript
 from wsr_ppo.networks import Actor
 
@@ -41,6 +41,7 @@ def test_torchscript_takes_one_state_or_a_batch_and_returns_forces_without_grad(
     assert batch.min() >= 0.0 and batch.max() <= 1800.0 and ((batch == 0.0) | (batch == 1800.0)).any()  # clipped
 
 
+@pytest.mark.slow
 def test_onnx_is_one_file_that_runs_after_being_copied_alone(tmp_path):
     ort = pytest.importorskip("onnxruntime")
     pytest.importorskip("onnxscript")
@@ -56,6 +57,7 @@ def test_onnx_is_one_file_that_runs_after_being_copied_alone(tmp_path):
     np.testing.assert_allclose(force, ((a[:, 0] + 1) * 900.0).numpy(), atol=1e-3)
 
 
+@pytest.mark.slow
 def test_onnx_export_prints_nothing(tmp_path):
     pytest.importorskip("onnxscript")
     p = subprocess.run([sys.executable, str(ROOT / "experiments" / "train.py"), "experiment=smoke", "progress=false", "onnx=true",

@@ -121,6 +121,7 @@ def test_free_drift_literal_matches_ode(run):
 
 
 # ------------------------------------------------------------------ equilibria and stiction
+@pytest.mark.slow
 def test_equilibrium_under_constant_tension_without_friction(run):
     """mu = 0: the UUV settles where 2 F g(x) = b, x* = L b / sqrt(4 F^2 - b^2)."""
     F, b, L = 300.0, 100.0, 1.0
@@ -191,3 +192,15 @@ def test_reported_arresting_force_is_the_force_the_integrator_applied(run):
     implied = -m * np.diff(v) / dt
     assert sliding.sum() > 400 and np.abs(out["x"][:, 0]).min() < 0.05  # the run crosses the dock region
     np.testing.assert_allclose(out["arresting_force"][sliding, 0], implied[sliding], rtol=1e-9, atol=1e-6)
+
+
+def test_geometry_by_hand():
+    from envs.geometry import arresting_force, cable_speed
+
+    # L = 3 m, x = 4 m: each leg 5 m long, g = 0.8; x = -4 m past the dock: g = -0.8
+    assert direction_cosine(4.0, 3.0) == pytest.approx(0.8) and direction_cosine(-4.0, 3.0) == pytest.approx(-0.8)
+    assert arresting_force(1000.0, 4.0, 3.0) == pytest.approx(1600.0)  # 2 F_L g, toward the dock
+    assert arresting_force(1000.0, -4.0, 3.0) == pytest.approx(-1600.0)  # reversed past it
+    assert cable_speed(4.0, -0.05, 3.0) == pytest.approx(0.04)  # moving in: the cable is reeled in at g |v|
+    assert cable_speed(4.0, 0.05, 3.0) == pytest.approx(-0.04)
+    np.testing.assert_allclose(arresting_force(np.array([10.0, 20.0]), np.array([0.0, 3.0]), 3.0), [0.0, 40.0 / np.sqrt(2.0)])

@@ -87,9 +87,15 @@ def test_value_loss_plain_and_clipped():
 
 
 def test_explained_variance():
-    y = torch.tensor([1.0, 2.0, 3.0])
+    y = torch.tensor([1.0, 2.0, 3.0, 4.0])
     assert float(explained_variance(y, y)) == 1.0
-    assert float(explained_variance(torch.zeros(3) + 2.0, y)) == pytest.approx(0.0)
+    assert float(explained_variance(torch.zeros(4) + 2.0, y)) == pytest.approx(0.0)
+    # residual y - y_pred = [0, 1, 0, 1]: mean 0.5, variance 0.25; Var[y] = 1.25 -> 1 - 0.2 = 0.8
+    # (the mean square of the residual would give 0.6; the arguments swapped (Var[y_pred] = 1) 0.75)
+    y_pred = torch.tensor([1.0, 1.0, 3.0, 3.0])
+    assert float(explained_variance(y_pred, y)) == pytest.approx(0.8)
+    assert float(explained_variance(y, y_pred)) == pytest.approx(0.75)
+    assert math.isnan(float(explained_variance(y, torch.ones(4))))  # Var[y] = 0
 
 
 def test_actor_log_prob_and_entropy_are_gaussian():
@@ -101,8 +107,27 @@ def test_actor_log_prob_and_entropy_are_gaussian():
     expected = -0.5 * ((a - mu) / 0.5) ** 2 - math.log(0.5) - 0.5 * math.log(2 * math.pi)
     torch.testing.assert_close(actor.log_prob(obs, a), expected.sum(-1))
     torch.testing.assert_close(actor.entropy(obs), torch.full((5,), 0.5 + 0.5 * math.log(2 * math.pi) + math.log(0.5)))
-    det, _ = actor.act(obs * 1e6, deterministic=True)
-    assert det.abs().max() <= 1.0
+
+
+
+def test_the_deterministic_action_is_the_mean_clipped_to_the_action_space():
+    torch.manual_seed(0)
+    actor = Actor()
+    obs = torch.randn(6, 2)
+    with torch.no_grad():
+        actor.mu[-1].bias.fill_(0.0)
+        actor.mu[-1].weight.zero_()
+        actor.mu[-1].bias += torch.tensor([3.0])  # mu = 3 everywhere: far outside [-1, 1]
+    a, logp = actor.act(obs, deterministic=True)
+    assert torch.equal(a, torch.ones(6, 1))
+    torch.testing.assert_close(logp, actor.log_prob(obs, a))  # the log-prob of the clipped action
+    with torch.no_grad():
+        actor.mu[-1].bias.fill_(-0.3)  # inside: mu itself
+    a, _ = actor.act(obs, deterministic=True)
+    torch.testing.assert_close(a, torch.full((6, 1), -0.3))
+    with torch.no_grad():
+        actor.mu[-1].bias.fill_(-7.0)
+    assert torch.equal(actor.act(obs, deterministic=True)[0], -torch.ones(6, 1))
 
 
 def test_network_shapes_match_table_2_and_init_is_orthogonal():

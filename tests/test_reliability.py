@@ -29,6 +29,8 @@ from wsr_ppo.train import CHECKPOINT, train
 
 from test_trainer import _alive, _is_worker_of, _run_files, _weights, smoke
 
+pytestmark = pytest.mark.slow  # subprocesses and trainings: the whole file is left out of `make test-fast`
+
 ROOT = Path(__file__).resolve().parent.parent
 TRAIN = [sys.executable, str(ROOT / "experiments" / "train.py")]
 FAULTY_TRAIN = [sys.executable, str(ROOT / "tests" / "fault_injection.py")]
@@ -176,7 +178,8 @@ def _bad_inputs(tmp_path: Path) -> list[tuple[list[str], str]]:
 
 def test_bad_configs_and_overrides_fail_before_any_work_naming_the_key_or_file(tmp_path):
     cases = _bad_inputs(tmp_path)
-    assert len(cases) >= 20
+    covered = {o.lstrip("+").split("=")[0].split(".")[0] for overrides, _ in cases for o in overrides}
+    assert covered >= {"algo", "rollout", "env", "eval", "seed", "total_episodes", "checkpoint_every", "progress", "resume", "run_dir"}
 
     def run(case):
         overrides, pattern = case

@@ -29,6 +29,12 @@ def test_wilson_interval_known_values():
     assert wilson_interval(10, 10) == (pytest.approx(0.7225, abs=1e-4), 1.0)
 
 
+@pytest.mark.parametrize("k,n,lo,hi", [(81, 263, 0.2553, 0.3662), (15, 148, 0.0624, 0.1605), (0, 20, 0.0, 0.1611), (1, 29, 0.0061, 0.1718)])
+def test_wilson_interval_equals_the_published_values(k, n, lo, hi):
+    # Newcombe (1998), Statistics in Medicine 17:857-872, Table I, method 3 (score interval)
+    assert wilson_interval(k, n) == (pytest.approx(lo, abs=5e-5), pytest.approx(hi, abs=5e-5))
+
+
 def test_t_interval_by_hand():
     m, lo, hi = t_interval([1.0, 2.0, 3.0])  # sd 1, t(0.975, 2) = 4.3027
     assert m == 2.0 and hi - m == pytest.approx(4.302653 / math.sqrt(3), rel=1e-5) and m - lo == pytest.approx(hi - m)
@@ -49,6 +55,7 @@ def test_domain_randomization_trains_on_the_compound_draws():
     assert s.env.scenario == settings(compose_cfg("scenario=compound")).env.scenario and s.num_iterations == 140
 
 
+@pytest.mark.slow
 def test_reproduce_collects_runs_into_the_result_files(tmp_path):
     from wsr_ppo.train import train
 
@@ -64,7 +71,9 @@ def test_reproduce_collects_runs_into_the_result_files(tmp_path):
     rob = list(csv.DictReader((out / "robustness.csv").open()))
     assert {r["policy"] for r in rob} == {"constant_tension", "kedt_pid", "envelope_tracking", "wsr_e_ppo_seed0", "sac_seed0"}
     for r in rob:
-        assert int(r["episodes"]) == 4 and float(r["wilson_lo"]) <= float(r["rate"]) <= float(r["wilson_hi"])
+        k = int(r["count"])
+        assert int(r["episodes"]) == 4 and float(r["rate"]) == k / 4
+        assert (float(r["wilson_lo"]), float(r["wilson_hi"])) == pytest.approx(wilson_interval(k, 4))
     assert "Table 4" in (out / "tables.md").read_text()
     runs_rows = list(csv.DictReader((out / "runs.csv").open()))
     assert [(r["agent"], r["seed"]) for r in runs_rows] == [("wsr_e_ppo", "0"), ("sac", "0")]
@@ -73,6 +82,7 @@ def test_reproduce_collects_runs_into_the_result_files(tmp_path):
     assert missing.returncode != 0 and "wsr_e_ppo_seed1 is missing or unfinished" in missing.stderr
 
 
+@pytest.mark.slow
 def test_make_figures_regenerates_every_figure_from_the_committed_results(tmp_path):
     p = subprocess.run([sys.executable, str(ROOT / "experiments" / "figures.py"), "--out", str(tmp_path)],
                        capture_output=True, text=True, timeout=300)

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 import torch
@@ -13,6 +12,8 @@ import torch
 from envs import ConfigError
 from test_trainer import ROOT, _run_files, _weights, smoke
 from wsr_ppo.train import train
+
+pytestmark = pytest.mark.slow  # subprocesses and trainings: the whole file is left out of `make test-fast`
 
 TRAIN = [sys.executable, str(ROOT / "experiments" / "train.py")]
 

@@ -84,15 +84,26 @@ def test_one_update_on_a_fixed_batch_equals_the_formulas():
         new_online = getattr(agent, online).state_dict()
         for n, t in getattr(agent, k).state_dict().items():
             torch.testing.assert_close(t, 0.5 * new_online[n] + 0.5 * nets[k][n])
-    assert agent.log_alpha.exp().item() != pytest.approx(0.3)  # the temperature moved
+    # temperature: loss -alpha (log pi + H_target) = -alpha (H_target - entropy); its gradient in
+    # log alpha is the loss itself, and Adam's first step moves by lr against its sign
+    entropy, alpha_loss = losses[5].item(), losses[4].item()
+    assert alpha_loss == pytest.approx(-0.3 * (agent.target_entropy - entropy), rel=1e-5)
+    assert agent.log_alpha.item() == pytest.approx(math.log(0.3) - agent.s.alpha_lr * math.copysign(1.0, alpha_loss), abs=1e-7)
 
 
 def test_actor_output_is_inside_the_action_space_and_deterministic_is_tanh_mean():
     torch.manual_seed(1)
     agent = SAC(SACSettings(buffer_size=8), hidden=(8, 8))
-    obs = torch.randn(100, 2) * 50
+    obs = torch.randn(100, 2)
     a, logp = agent.actor.act(obs, generator=torch.Generator().manual_seed(0))
-    assert (a.abs() <= 1).all() and torch.isfinite(logp).all()
+    with torch.no_grad():  # by hand, with the same noise: a = tanh(u), u ~ N(mu, sigma), and the tanh Jacobian
+        mu, log_std = agent.actor(obs)
+        u = mu + log_std.exp() * torch.randn(mu.shape, generator=torch.Generator().manual_seed(0))
+        expect = (torch.distributions.Normal(mu, log_std.exp()).log_prob(u) - torch.log(1.0 - torch.tanh(u) ** 2)).sum(-1)
+    torch.testing.assert_close(a, torch.tanh(u))
+    torch.testing.assert_close(logp, expect, rtol=1e-4, atol=1e-4)
+    far, logp_far = agent.actor.act(obs * 1e4, generator=torch.Generator().manual_seed(0))  # saturated: still finite
+    assert (far.abs() <= 1).all() and torch.isfinite(logp_far).all()
     det, _ = agent.actor.act(obs, deterministic=True)
     torch.testing.assert_close(det, torch.tanh(agent.actor(obs)[0]))
 
@@ -115,6 +126,7 @@ def test_replay_stores_terminations_only_for_true_ends(case):
 
 
 # ----------------------------------------------------------------------------- through the trainer
+@pytest.mark.slow
 @pytest.mark.filterwarnings("ignore:.*torch.jit.load.*:DeprecationWarning")
 def test_sac_trains_from_the_shared_entry_point_and_logs_its_tags(tmp_path):
     from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
@@ -148,6 +160,7 @@ def _state(run: Path) -> dict[str, torch.Tensor]:
     return out
 
 
+@pytest.mark.slow
 def test_sac_resume_continues_exactly_like_an_uninterrupted_run(tmp_path):
     extra = ("total_episodes=12", "checkpoint_every=1")
     train(sac_cfg(tmp_path, "full", *extra))

@@ -3,10 +3,8 @@ export, configs and the TensorBoard/CSV outputs."""
 
 from __future__ import annotations
 
-import copy
 import csv
 import json
-import math
 import os
 import re
 import signal
@@ -25,7 +23,7 @@ from envs import ArrestingGearVectorEnv, ConfigError, load_preset
 from wsr_ppo import checkpoint
 from wsr_ppo.config import settings
 from wsr_ppo.networks import Actor, Critic
-from wsr_ppo.ppo import Batch, PPOSettings, make_batch, update
+from wsr_ppo.ppo import PPOSettings, make_batch, update
 from wsr_ppo.rollout import Collector, RolloutWorkerError, WorkerPool, make_backend
 from wsr_ppo.train import CHECKPOINT, load_actor, train
 
@@ -104,6 +102,7 @@ def test_unknown_keys_are_refused_with_and_without_hydra(tmp_path):
         compose_cfg("algo.clip_coeff=0.2")
 
 
+@pytest.mark.slow
 def test_bad_override_fails_on_the_command_line_before_any_work(tmp_path):
     run = tmp_path / "run"
     proc = subprocess.run([sys.executable, str(ROOT / "experiments" / "train.py"), "experiment=smoke", "algo.clip_coef=2",
@@ -113,49 +112,7 @@ def test_bad_override_fails_on_the_command_line_before_any_work(tmp_path):
 
 
 # ----------------------------------------------------------------------------- PPO update
-def _fixed_batch(n: int = 16, seed: int = 0) -> tuple[Actor, Critic, Batch]:
-    torch.manual_seed(seed)
-    actor, critic = Actor(), Critic()
-    obs = torch.randn(n, 2)
-    act = torch.randn(n, 1)
-    with torch.no_grad():
-        logp = actor.log_prob(obs, act)
-        values = critic(obs)
-    return actor, critic, Batch(obs=obs, actions=act, logp=logp, advantages=torch.randn(n), returns=torch.randn(n) * 5, values=values)
-
-
-def test_update_losses_equal_hand_computation_on_a_fixed_batch():
-    actor, critic, b = _fixed_batch()
-    s = PPOSettings(update_epochs=1, num_minibatches=1, max_grad_norm=None)
-    with torch.no_grad():
-        mu, sigma = actor.mu(b.obs)[:, 0], actor.log_std.exp()[0]
-        a = b.actions[:, 0]
-        logp = -0.5 * ((a - mu) / sigma) ** 2 - torch.log(sigma) - 0.5 * math.log(2 * math.pi)
-        adv = (b.advantages - b.advantages.mean()) / (b.advantages.std(unbiased=False) + 1e-8)
-        ratio = torch.exp(logp - b.logp)
-        pg = -torch.minimum(ratio * adv, ratio.clamp(0.8, 1.2) * adv).mean()
-        vloss = ((critic(b.obs) - b.returns) ** 2).mean()
-        entropy = 0.5 + 0.5 * math.log(2 * math.pi) + torch.log(sigma)
-    m = update(actor, critic, torch.optim.Adam(actor.parameters()), torch.optim.Adam(critic.parameters()), b, s, torch.Generator().manual_seed(0))
-    assert m["losses/policy_loss"] == pytest.approx(pg.item(), abs=1e-6)
-    assert m["losses/value_loss"] == pytest.approx(vloss.item(), rel=1e-6)
-    assert m["losses/entropy"] == pytest.approx(entropy.item(), rel=1e-6)
-    assert m["losses/first_ratio_dev"] < 1e-6 and m["losses/approx_kl"] < 1e-12 and m["losses/clipfrac"] == 0.0
-
-
-def test_entropy_coefficient_zero_removes_exactly_the_entropy_term():
-    # with plain SGD (lr 1) the update is linear in the loss: the entropy bonus c H of a Gaussian
-    # with state-independent log sigma moves log sigma by exactly +c and nothing else
-    actor0, critic, b = _fixed_batch()
-    outs = {}
-    for c in (0.0, 0.01):
-        actor = copy.deepcopy(actor0)
-        s = PPOSettings(update_epochs=1, num_minibatches=1, ent_coef=c, max_grad_norm=None)
-        update(actor, copy.deepcopy(critic), torch.optim.SGD(actor.parameters(), lr=1.0), torch.optim.SGD(critic.parameters(), lr=0.0), b, s, torch.Generator().manual_seed(0))
-        outs[c] = actor
-    assert (outs[0.01].log_std - outs[0.0].log_std).item() == pytest.approx(0.01, abs=1e-6)
-    for p0, p1 in zip(outs[0.0].mu.parameters(), outs[0.01].mu.parameters()):
-        assert torch.equal(p0, p1)
+# the update on fixed batches: tests/test_ppo_update.py
 
 
 def test_pbrs_off_removes_exactly_the_shaping_term():
@@ -226,6 +183,7 @@ def _alive(pid: int) -> bool:
         return f.read().split(")")[-1].split()[0] != "Z"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("fault", ["kill", "hang"])
 def test_a_dead_or_hung_worker_stops_the_pool_naming_it_and_leaves_no_orphans(fault):
     p = load_preset("towing")
@@ -271,15 +229,19 @@ def _weights(run: Path) -> dict[str, torch.Tensor]:
     return out
 
 
+@pytest.mark.slow
 def test_same_seed_gives_identical_runs_for_any_number_of_workers(tmp_path):
+    # a randomised scenario (start states and plants differ per env): seeds keyed by a worker's
+    # slice-local index would repeat environments; tests/test_seeding.py checks each start state
+    random = ("scenario=compound", "env.scenario.x0_range=0.2", "env.scenario.v0_range=0.02")
     runs = {w: tmp_path / f"w{w}" for w in (0, 2, 4)}
     for w, run in runs.items():
-        train(smoke(tmp_path, run.name, f"rollout.num_workers={w}"))
+        train(smoke(tmp_path, run.name, f"rollout.num_workers={w}", *random))
     ref_files, ref_w = _run_files(runs[0]), _weights(runs[0])
     for w in (2, 4):
         assert _run_files(runs[w]) == ref_files
         assert all(torch.equal(ref_w[k], v) for k, v in _weights(runs[w]).items())
-    train(smoke(tmp_path, "seed1", "seed=1"))
+    train(smoke(tmp_path, "seed1", "seed=1", *random))
     assert _run_files(tmp_path / "seed1") != ref_files
 
 
@@ -291,6 +253,7 @@ def _tb_scalars(run: Path, tag: str) -> list[tuple[int, float]]:
     return [(e.step, e.value) for e in acc.Scalars(tag)]
 
 
+@pytest.mark.slow
 def test_resume_continues_exactly_like_an_uninterrupted_run(tmp_path):
     extra = ("total_episodes=16", "checkpoint_every=2")  # 4 iterations, checkpoints after 2 and 4
     full = train(smoke(tmp_path, "full", *extra))
@@ -315,6 +278,7 @@ def test_resume_of_a_missing_run_names_the_file(tmp_path):
         train({"resume": str(tmp_path / "nothing")})
 
 
+@pytest.mark.slow
 def test_a_run_stopped_before_its_first_checkpoint_resumes_from_scratch(tmp_path):
     extra = ("total_episodes=16", "checkpoint_every=3")
     full = train(smoke(tmp_path, "full", *extra))
@@ -325,6 +289,7 @@ def test_a_run_stopped_before_its_first_checkpoint_resumes_from_scratch(tmp_path
     assert _run_files(tmp_path / "part") == _run_files(tmp_path / "full")
 
 
+@pytest.mark.slow
 @pytest.mark.filterwarnings("ignore:.*torch.jit.load.*:DeprecationWarning")
 def test_run_outputs_tensorboard_tags_csv_and_exported_policy(tmp_path):
     from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
@@ -355,6 +320,7 @@ def test_run_outputs_tensorboard_tags_csv_and_exported_policy(tmp_path):
     torch.testing.assert_close(ts(state), expect, rtol=0, atol=1e-3)
 
 
+@pytest.mark.slow
 def test_load_actor_refuses_a_checkpoint_of_another_architecture(tmp_path):
     train(smoke(tmp_path, "a"))
     st = checkpoint.load(tmp_path / "a" / CHECKPOINT)
@@ -365,19 +331,23 @@ def test_load_actor_refuses_a_checkpoint_of_another_architecture(tmp_path):
         load_actor(tmp_path / "b.pt")
 
 
+@pytest.mark.slow
 def test_a_short_training_run_improves_the_return(tmp_path):
     # Measured (seed 0, this config, 40 iterations of 10 full-length episodes): the batch return
-    # rises from -7966 to about -7600 (last 5 iterations). The paper settings (30 episodes per
-    # iteration) need ~1500 episodes for a comparable rise, too long for a unit test.
+    # rises from -7966 to -7538 (mean of the last 5 iterations, +428). The same run with learning
+    # rates of 1e-12 (no learning) stays within -8019 ... -7897: the noise of a batch is ~60, so
+    # +300 is far outside it. The paper settings (30 episodes per iteration) need ~1500 episodes
+    # for a comparable rise, too long for a unit test.
     c = smoke(tmp_path, "learn", "total_episodes=400", "algo.batch_episodes=10", "algo.update_epochs=10",
               "algo.num_minibatches=8", "env.episode.max_steps=1000", "eval.episodes=1", "checkpoint_every=100")
     train(c)
     with open(tmp_path / "learn" / "iterations.csv", newline="") as f:
         ret = [float(r["charts/episodic_return"]) for r in csv.DictReader(f)]
     assert len(ret) == 40
-    assert np.mean(ret[-5:]) > ret[0] + 150.0, (ret[0], ret[-5:])
+    assert np.mean(ret[-5:]) > ret[0] + 300.0, (ret[0], ret[-5:])
 
 
+@pytest.mark.slow
 def test_evaluate_entry_point_writes_the_trajectory(tmp_path):
     train(smoke(tmp_path, "run"))
     out = tmp_path / "eval"
@@ -404,6 +374,7 @@ def test_td_value_target_is_the_one_step_target_of_algorithm_1(x0):
     torch.testing.assert_close(b.returns, expect[ro.valid])
 
 
+@pytest.mark.slow
 def test_seed_sweep_multirun_keeps_a_resolved_config_per_run(tmp_path):
     proc = subprocess.run([sys.executable, str(ROOT / "experiments" / "train.py"), "-m", "experiment=smoke", "progress=false",
                            "seed=0,1", f"hydra.sweep.dir={tmp_path / 'sweep'}"], capture_output=True, text=True, cwd=tmp_path)
@@ -422,6 +393,7 @@ def test_launcher_configs_compose_when_their_plugins_are_installed():
         assert "_target_" in cfg.hydra.launcher
 
 
+@pytest.mark.slow
 def test_onnx_export_gives_the_checkpoint_actions(tmp_path):
     pytest.importorskip("onnxscript")
     ort = pytest.importorskip("onnxruntime")
@@ -445,9 +417,10 @@ def _is_worker_of(pid: int, parent: int) -> bool:
     return ppid == parent and b"wsr_ppo.worker" in cmd
 
 
+@pytest.mark.slow
 def test_if_exists_makes_a_sweep_re_entrant(tmp_path):
     extra = ("total_episodes=16", "checkpoint_every=2")
-    full = train(smoke(tmp_path, "full", *extra))
+    train(smoke(tmp_path, "full", *extra))
     train(smoke(tmp_path, "part", *extra), stop_after_iterations=3)  # a job of a killed sweep
     again = train(smoke(tmp_path, "part", *extra, "if_exists=skip"))  # unfinished: resumed
     assert "skipped" not in again and _run_files(tmp_path / "part") == _run_files(tmp_path / "full")

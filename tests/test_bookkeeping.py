@@ -1,0 +1,116 @@
+"""What training and evaluation log, checked against episodes stepped by hand, on a scenario whose
+episodes end at different steps: some dock (at once or later), some leave the safe range, the rest
+are truncated. Scripted actions (one per environment) make the episodes known in advance."""
+
+from __future__ import annotations
+
+import csv
+import math
+
+import numpy as np
+import pytest
+import torch
+
+from envs import ArrestingGearVectorEnv, load_preset
+from envs.closed_loop import recovery_time, run
+from test_trainer import _tb_scalars, smoke
+from wsr_ppo.evaluation import episode_metrics, summarize
+from wsr_ppo.networks import Actor
+from wsr_ppo.train import iteration_seed, train
+
+B, T = 8, 60
+ACTIONS = np.linspace(-1.0, 1.0, B)  # env b always commands (ACTIONS[b] + 1) / 2 F_max
+#: near the dock, wide draws, a large success box and a close safe limit past the dock
+ENV = {"episode.max_steps": T, "episode.x0": 0.3, "scenario.x0_range": 0.3, "scenario.v0_range": 0.06,
+       "episode.success_x_tol": 0.2, "episode.success_v_tol": 0.03, "episode.safe_x_min": -0.2}
+#: (episodes end at success, training seed): seeds searched so that both iterations mix the endings
+CASES = [(True, 172), (False, 15)]
+
+
+def _by_hand(p, seed: int) -> list[dict]:
+    """Each environment stepped alone (its global index as offset) to the end of its episode."""
+    out = []
+    for b in range(B):
+        env = ArrestingGearVectorEnv(1, p, autoreset_mode="disabled", env_index_offset=b)
+        env.reset(seed=seed)
+        ret, first, n = 0.0, 0, 0
+        while True:
+            _, r, term, trunc, info = env.step(np.array([[ACTIONS[b]]]))
+            n += 1
+            ret += float(r[0])
+            if info["success"][0] and not first:
+                first = n
+            if term[0] or trunc[0]:
+                break
+        unsafe = bool(term[0]) and not info["success"][0]
+        out.append({"return": ret, "length": n, "success": first > 0, "first": first, "unsafe": unsafe, "truncated": bool(trunc[0])})
+    return out
+
+
+def _scripted_sample(self, obs, generator=None):
+    return torch.from_numpy(ACTIONS.astype(np.float32))[:, None]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("terminate,seed", CASES)
+def test_training_logs_every_count_time_and_return_as_computed_by_hand(tmp_path, monkeypatch, terminate, seed):
+    monkeypatch.setattr(Actor, "sample", _scripted_sample)
+    env = {**ENV, "episode.terminate_on_success": terminate}
+    c = smoke(tmp_path, "run", f"seed={seed}", f"algo.batch_episodes={B}", f"total_episodes={2 * B}", f"eval.episodes={B}",
+              *(f"env.{k}={v}" for k, v in env.items()))
+    train(c)
+    p = load_preset("towing", **env)
+    rows = list(csv.DictReader(open(tmp_path / "run" / "episodes.csv", newline="")))
+    its = list(csv.DictReader(open(tmp_path / "run" / "iterations.csv", newline="")))
+    assert len(rows) == 2 * B and len(its) == 2
+    steps = 0
+    for it in range(2):
+        hand = _by_hand(p, iteration_seed(seed, it))
+        kinds = {("success" if h["success"] and terminate else "unsafe" if h["unsafe"] else "truncated") for h in hand}
+        assert kinds == {"success", "unsafe", "truncated"} if terminate else kinds == {"unsafe", "truncated"}
+        assert len({h["length"] for h in hand}) >= (3 if terminate else 2)  # the batch's episodes end at different steps
+        for b, h in enumerate(hand):
+            r = rows[it * B + b]
+            assert (int(r["episode"]), int(r["iteration"]), int(r["env"])) == (it * B + b, it, b)
+            assert int(r["length"]) == h["length"] and (r["success"] == "True") == h["success"]
+            assert float(r["return"]) == pytest.approx(h["return"], rel=1e-9, abs=1e-9)
+            assert (r["recovery_time"] == "") == (not h["success"])
+            if h["success"]:  # the first entry into the box [s]
+                assert float(r["recovery_time"]) == pytest.approx(h["first"] * 0.1, rel=1e-12)
+        m = its[it]
+        steps += sum(h["length"] for h in hand)
+        rets = [h["return"] for h in hand]
+        rec = [h["first"] * 0.1 for h in hand if h["success"]]
+        assert int(m["episodes"]) == (it + 1) * B and int(float(m["charts/env_steps"])) == steps
+        assert float(m["charts/episodic_return"]) == pytest.approx(np.mean(rets), rel=1e-9)
+        assert float(m["charts/episodic_return_min"]) == pytest.approx(min(rets), rel=1e-9)
+        assert float(m["charts/episodic_return_max"]) == pytest.approx(max(rets), rel=1e-9)
+        assert float(m["charts/episodic_length"]) == pytest.approx(np.mean([h["length"] for h in hand]))
+        assert float(m["charts/success_rate"]) == pytest.approx(np.mean([h["success"] for h in hand]))
+        assert float(m["charts/recovery_time"]) == pytest.approx(np.mean(rec)) if rec else math.isnan(float(m["charts/recovery_time"]))
+    # TensorBoard holds the same values at the same x (episodes completed)
+    for tag in ("charts/episodic_return", "charts/episodic_length", "charts/success_rate", "charts/recovery_time",
+                "charts/env_steps", "losses/value_loss", "losses/approx_kl", "losses/explained_variance", "charts/policy_std"):
+        tb = _tb_scalars(tmp_path / "run", tag)
+        assert [step for step, _ in tb] == [B, 2 * B], tag
+        np.testing.assert_allclose([v for _, v in tb], [float(m[tag]) for m in its], rtol=1e-6, err_msg=tag)
+
+
+@pytest.mark.parametrize("terminate,seed", CASES)
+def test_evaluation_statistics_equal_hand_computation(terminate, seed):
+    p = load_preset("towing", **{**ENV, "episode.terminate_on_success": terminate})
+    forces = (ACTIONS + 1.0) * 0.5 * p.drive.force_max
+    out = run(p, lambda x, v: forces, B, seed=seed)
+    hand = _by_hand(p, seed)
+    assert {h["length"] for h in hand} == set(out["done_step"].tolist()) and len({h["length"] for h in hand}) >= 2
+    m, s = episode_metrics(out, p), summarize(out, p)
+    ok = np.array([h["success"] for h in hand])
+    first_s = np.array([h["first"] * 0.1 if h["success"] else np.inf for h in hand])
+    np.testing.assert_array_equal(m["success"], ok)
+    np.testing.assert_allclose(m["first_entry_s"], first_s)
+    assert s["success_rate"] == pytest.approx(ok.mean()) and 0 < ok.mean() < 1
+    assert s["recovery_time_s"] == pytest.approx(first_s[ok].mean())
+    assert s["return"] == pytest.approx(np.mean([h["return"] for h in hand]), rel=1e-9)
+    if terminate:  # each episode ends at its first success: the time of success is its end
+        np.testing.assert_allclose(recovery_time(out, 0.1), first_s)
+        np.testing.assert_allclose(m["return"], [h["return"] for h in hand], rtol=1e-9)

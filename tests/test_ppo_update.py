@@ -1,0 +1,129 @@
+"""The PPO update (wsr_ppo.ppo.update) on fixed batches, against hand computation: the losses of
+the first epoch, the trust region after it, gradient clipping and target_kl."""
+
+from __future__ import annotations
+
+import copy
+import math
+
+import pytest
+import torch
+
+from wsr_ppo.losses import clipped_surrogate, normalize
+from wsr_ppo.networks import Actor, Critic
+from wsr_ppo.ppo import Batch, PPOSettings, update
+
+
+def fixed_batch(n: int = 16, seed: int = 0) -> tuple[Actor, Critic, Batch]:
+    torch.manual_seed(seed)
+    actor, critic = Actor(), Critic()
+    obs = torch.randn(n, 2)
+    act = torch.randn(n, 1)
+    with torch.no_grad():
+        logp = actor.log_prob(obs, act)
+        values = critic(obs)
+    return actor, critic, Batch(obs=obs, actions=act, logp=logp, advantages=torch.randn(n), returns=torch.randn(n) * 5, values=values)
+
+
+def _sgd_update(actor, critic, b, s, lr_actor=1.0, lr_critic=0.1):
+    opts = torch.optim.SGD(actor.parameters(), lr=lr_actor), torch.optim.SGD(critic.parameters(), lr=lr_critic)
+    return update(actor, critic, *opts, b, s, torch.Generator().manual_seed(0))
+
+
+def test_update_losses_equal_hand_computation_on_a_fixed_batch():
+    actor, critic, b = fixed_batch()
+    s = PPOSettings(update_epochs=1, num_minibatches=1, max_grad_norm=None)
+    with torch.no_grad():
+        mu, sigma = actor.mu(b.obs)[:, 0], actor.log_std.exp()[0]
+        a = b.actions[:, 0]
+        logp = -0.5 * ((a - mu) / sigma) ** 2 - torch.log(sigma) - 0.5 * math.log(2 * math.pi)
+        adv = (b.advantages - b.advantages.mean()) / (b.advantages.std(unbiased=False) + 1e-8)
+        ratio = torch.exp(logp - b.logp)
+        pg = -torch.minimum(ratio * adv, ratio.clamp(0.8, 1.2) * adv).mean()
+        vloss = ((critic(b.obs) - b.returns) ** 2).mean()
+        entropy = 0.5 + 0.5 * math.log(2 * math.pi) + torch.log(sigma)
+        res = b.returns - b.values
+        ev = 1.0 - ((res - res.mean()) ** 2).mean() / ((b.returns - b.returns.mean()) ** 2).mean()
+    m = update(actor, critic, torch.optim.Adam(actor.parameters()), torch.optim.Adam(critic.parameters()), b, s, torch.Generator().manual_seed(0))
+    assert m["losses/policy_loss"] == pytest.approx(pg.item(), abs=1e-6)
+    assert m["losses/value_loss"] == pytest.approx(vloss.item(), rel=1e-6)
+    assert m["losses/entropy"] == pytest.approx(entropy.item(), rel=1e-6)
+    assert m["losses/explained_variance"] == pytest.approx(ev.item(), abs=1e-6)  # of the critic's old values
+    assert m["losses/first_ratio_dev"] < 1e-6  # the stored log-probs are the current policy's
+
+
+def test_the_second_epoch_sees_the_moved_policy_and_its_statistics_equal_hand_computation():
+    # SGD makes the update reproducible by hand: epoch 1 moves the policy (theta_1), epoch 2's
+    # ratio, KL, clip fraction and surrogate are those of theta_1 against the stored log-probs
+    actor0, critic0, b = fixed_batch(64)
+    s1 = PPOSettings(update_epochs=1, num_minibatches=1, max_grad_norm=None, ent_coef=0.0)
+    one, c1 = copy.deepcopy(actor0), copy.deepcopy(critic0)
+    m1 = _sgd_update(one, c1, b, s1)
+    with torch.no_grad():
+        ratio = torch.exp(one.log_prob(b.obs, b.actions) - b.logp)
+        kl = ((ratio - 1) - torch.log(ratio)).mean()
+        clipfrac = ((ratio - 1).abs() > 0.2).float().mean()
+        adv = normalize(b.advantages)
+        pg = -torch.minimum(ratio * adv, ratio.clamp(0.8, 1.2) * adv).mean()
+    assert kl > 0.01 and 0.1 < clipfrac < 0.9  # the trust region binds on part of the batch
+
+    m2 = _sgd_update(copy.deepcopy(actor0), copy.deepcopy(critic0), b, PPOSettings(**{**s1.__dict__, "update_epochs": 2}))
+    assert m2["losses/epochs"] == 2
+    assert m2["losses/approx_kl"] == pytest.approx((m1["losses/approx_kl"] + kl.item()) / 2, rel=1e-5)
+    assert m2["losses/clipfrac"] == pytest.approx(clipfrac.item() / 2, rel=1e-6)
+    assert m2["losses/policy_loss"] == pytest.approx((m1["losses/policy_loss"] + pg.item()) / 2, rel=1e-5)
+
+
+def test_the_clipped_surrogate_has_no_gradient_where_the_clip_binds():
+    # ratio r and advantage A per sample; the objective is min(r A, clip(r, 0.8, 1.2) A): the clipped
+    # branch is taken (gradient 0) for r > 1.2 with A > 0 and for r < 0.8 with A < 0
+    r = torch.tensor([0.5, 0.9, 1.1, 1.5, 0.5, 1.5, 0.9])
+    adv = torch.tensor([1.0, 1.0, 1.0, 1.0, -1.0, -1.0, -2.0])
+    logp = torch.log(r).requires_grad_()
+    loss, ratio = clipped_surrogate(logp, torch.zeros(7), adv, 0.2)
+    loss.backward()
+    n = 7
+    # d(-r A / n) / d log r = -r A / n where unclipped
+    expect = torch.tensor([-0.5, -0.9, -1.1, 0.0, 0.0, 1.5, 1.8]) / n
+    torch.testing.assert_close(logp.grad, expect)
+    assert loss.item() == pytest.approx(-(0.5 + 0.9 + 1.1 + 1.2 - 0.8 - 1.5 - 1.8) / n)
+    torch.testing.assert_close(ratio, r)
+
+
+def test_gradients_are_clipped_to_max_grad_norm_per_network():
+    actor0, critic0, b = fixed_batch(64)
+    s = PPOSettings(update_epochs=1, num_minibatches=1, ent_coef=0.0)
+    moves = {}
+    for clip in (None, 1e-3):
+        actor, critic = copy.deepcopy(actor0), copy.deepcopy(critic0)
+        _sgd_update(actor, critic, b, PPOSettings(**{**s.__dict__, "max_grad_norm": clip}), lr_actor=1.0, lr_critic=1.0)
+        moves[clip] = [torch.cat([(p1 - p0).flatten() for p0, p1 in zip(n0.parameters(), n1.parameters())])
+                       for n0, n1 in ((actor0, actor), (critic0, critic))]
+    for raw, clipped in zip(moves[None], moves[1e-3]):
+        assert raw.norm() > 0.01  # the clip binds
+        assert clipped.norm().item() == pytest.approx(1e-3, rel=1e-4)  # each network's own norm: clipped separately
+        assert torch.nn.functional.cosine_similarity(raw, clipped, dim=0) > 0.9999  # the same direction, only shorter
+
+
+@pytest.mark.parametrize("target_kl,epochs", [(None, 5), (1e-12, 1), (1e6, 5)])
+def test_target_kl_stops_the_epochs_once_the_mean_kl_of_an_epoch_exceeds_it(target_kl, epochs):
+    # 2 minibatches: the first epoch's second minibatch already sees a moved policy (KL > 0)
+    actor, critic, b = fixed_batch(64)
+    s = PPOSettings(update_epochs=5, num_minibatches=2, target_kl=target_kl)
+    m = _sgd_update(actor, critic, b, s, lr_actor=0.3)
+    assert m["losses/epochs"] == epochs and m["losses/approx_kl"] > 0
+
+
+def test_entropy_coefficient_zero_removes_exactly_the_entropy_term():
+    # with plain SGD (lr 1) the update is linear in the loss: the entropy bonus c H of a Gaussian
+    # with state-independent log sigma moves log sigma by exactly +c and nothing else
+    actor0, critic, b = fixed_batch()
+    outs = {}
+    for c in (0.0, 0.01):
+        actor = copy.deepcopy(actor0)
+        s = PPOSettings(update_epochs=1, num_minibatches=1, ent_coef=c, max_grad_norm=None)
+        update(actor, copy.deepcopy(critic), torch.optim.SGD(actor.parameters(), lr=1.0), torch.optim.SGD(critic.parameters(), lr=0.0), b, s, torch.Generator().manual_seed(0))
+        outs[c] = actor
+    assert (outs[0.01].log_std - outs[0.0].log_std).item() == pytest.approx(0.01, abs=1e-6)
+    for p0, p1 in zip(outs[0.0].mu.parameters(), outs[0.01].mu.parameters()):
+        assert torch.equal(p0, p1)
