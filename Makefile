@@ -78,7 +78,7 @@ figures: $(STAMP) ## every results figure (docs/figures/fig*.png) from the commi
 # Everything behind docs/results/ from scratch, as Hydra multiruns two jobs at a time. Re-entrant
 # (if_exists=skip): run it again after an interruption and it continues where it stopped.
 SWEEP := $(PY) experiments/train.py -m hydra/launcher=local_parallel progress=false if_exists=skip
-reproduce: $(STAMP) ## retrain every agent (26 runs, ~1.5 h on 2 cores) and the docking ladder (~1.5 h), compare, evaluate, tabulate, plot
+reproduce: $(STAMP) ## retrain every agent (26 runs, ~1.5 h on 2 cores) and the docking ladder (~2.5 h), compare, evaluate, tabulate, plot
 	$(SWEEP) experiment=paper algo=wsr_e_ppo,no_pbrs,no_entropy,vanilla_ppo seed=0,1,2,3,4 'run_dir=$(RUNS)/$${algo.name}_seed$${seed}'
 	$(SWEEP) experiment=paper algo=sac seed=0,1,2 'run_dir=$(RUNS)/$${algo.name}_seed$${seed}'
 	$(SWEEP) experiment=domain_randomization seed=0,1,2 'run_dir=$(RUNS)/dr_$${algo.name}_seed$${seed}'
@@ -86,12 +86,12 @@ reproduce: $(STAMP) ## retrain every agent (26 runs, ~1.5 h on 2 cores) and the 
 	$(PY) experiments/reproduce.py runs_dir=$(RUNS)
 	$(MAKE) ladder
 
-# The docking ladder (conf/ladder.yaml): 8 rungs (3-5 seeds each) and the probes, 2 trainings at a time,
+# The docking ladder (conf/ladder.yaml): 8 rungs (5 seeds each) and the probes, 2 trainings at a time,
 # into LADDER_RUNS (re-entrant: finished runs are skipped), then evaluated into docs/results/docking/,
 # the top rung (= experiment=docking) compared beside the classical controllers, and the figures.
 LADDER_RUNS ?= outputs/ladder
 DOCKING_SEEDS := 0 1 2 3 4
-ladder: $(STAMP) ## the docking ladder: train (~90 min on 2 cores, re-entrant), evaluate, compare, plot -> docs/results/docking/
+ladder: $(STAMP) ## the docking ladder: train (45 runs, ~2.5 h on 2 cores, re-entrant), evaluate, compare, plot -> docs/results/docking/
 	$(PY) experiments/ladder.py runs_dir=$(LADDER_RUNS)
 	$(PY) experiments/compare.py out_dir=docs/results/docking/compare $(foreach s,$(DOCKING_SEEDS),+policies.docking_seed$(s)=$(LADDER_RUNS)/stop_point_feature_seed$(s))
 	$(PY) experiments/figures.py

@@ -25,7 +25,7 @@ robustness:                 # held out: no training iteration and no choice of t
 
 rungs:
   - name: paper_3000
-    change: "Table 4 as is, at the ladder's budget of 3000 episodes (the paper's 4200 give the same 0/5: docs/results/reproduce)"
+    change: "Table 4 as is, at the ladder's budget of 3000 episodes (at the paper's 4200: 0/5, docs/results/reproduce)"
     overrides: [experiment=paper, total_episodes=3000]
   - name: stop_penalty
     change: "k1 penalty on the stop point, k1 abs(x_s) instead of k1 abs(x) (env.reward.penalty_position)"
