@@ -51,7 +51,8 @@ test-fast: $(STAMP) ## the fast tier: every test not marked slow (-m "not slow")
 mutation: $(STAMP) ## mutation testing of the core modules with the fast tests -> docs/results/mutation/ (~1 h on 2 cores)
 	$(PY) -m pip install -q -e ".[dev,mutation]"
 	rm -rf mutants
-	$(PY) -m mutmut run --max-children $(TEST_JOBS) || true
+	# one thread per test process: a forked child inheriting an OpenMP pool spins until mutmut's CPU limit
+	OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(PY) -m mutmut run --max-children $(TEST_JOBS)
 	$(PY) experiments/mutation_report.py
 
 bench: $(STAMP) ## simulator and training throughput, the paper run's wall-clock, ours vs Stable-Baselines3 (~25 min)

@@ -40,8 +40,9 @@ def _diff(name: str) -> str:
 
 
 def _key(name: str, diff: str) -> str:
-    """'<function>: <mutated line>' (the first added line of the diff, stripped)."""
-    func = name.split(".")[-1].split("__mutmut_")[0].removeprefix("x_").removeprefix("xǁ").replace("ǁ", ".")
+    """'<module>.<function>: <mutated line>' (the first added line of the diff, stripped)."""
+    module, mangled = name.rsplit(".", 1)
+    func = module + "." + mangled.split("__mutmut_")[0].removeprefix("x_").removeprefix("xǁ").replace("ǁ", ".")
     added = [l[1:].strip() for l in diff.splitlines() if l.startswith("+") and not l.startswith("+++")]
     return f"{func}: {added[0] if added else '(line removed)'}"
 
@@ -97,11 +98,12 @@ def main() -> int:
     lines += ["## Survivors not listed as equivalent", ""] + (["None."] if not survivors else [])
     for module, name, key, code, diff in survivors:
         lines += [f"### {name} (exit code {code})", f"`{key}`", "", "```diff", diff, "```", ""]
+    lines += ["## Equivalent mutants of this run, and why", ""] + [f"- `{k}`: {equivalent[k]}" for k in sorted(used)] + [""]
     stale = sorted(set(equivalent) - used)
     if stale:
         lines += ["## Listed as equivalent but not found (the code changed: review equivalent.yaml)", ""] + [f"- `{k}`" for k in stale]
     (out / "report.md").write_text("\n".join(lines) + "\n")
-    print("\n".join(lines[6 : 8 + len(rows) + 1]))
+    print("\n".join(lines[5 : 7 + len(rows) + 1]))
     print(f"wrote {out / 'scores.csv'} and {out / 'report.md'}; {len(survivors)} unexplained survivors")
     return 0 if all(r["score"] >= TARGET for r in rows) else 1
 

@@ -177,3 +177,83 @@ def test_fmt_time_says_none_where_an_episode_never_docked():
 
     assert fmt_time(81.44) == "81.4 s" and fmt_time(float("nan")) == NO_RECOVERY == "none"
     assert fmt_time(float("inf")) == "none" and fmt_time(None) == "none"
+
+
+def _synthetic():
+    """Five episodes of four steps, made up so that every metric has a hand value; x = 0.1 m and
+    v = 0.01 m/s exactly are outside the (open) box, |v| = 0.05 m/s at x = 2 m is on the envelope."""
+    x = np.array([[2.0, 0.1, 0.05, 0.0, 0.5],
+                  [0.05, 0.05, -0.2, 0.0, 0.4],
+                  [0.2, 0.05, -0.3, 0.0, 0.3],
+                  [0.05, 0.05, -0.3, 0.0, 0.05]])
+    v = np.array([[-0.05, 0.0, -0.005, 0.0, -0.2],
+                  [-0.005, 0.01, -0.02, 0.0, -0.01],
+                  [0.01, 0.0, 0.0, 0.0, -0.01],
+                  [0.0, 0.0, 0.0, 0.0, 0.0]])
+    force = np.array([[100.0, 200.0, 300.0, 0.0, 1800.0], [400.0, 200.0, 0.0, 0.0, 900.0],
+                      [0.0, 250.0, 0.0, 0.0, 900.0], [50.0, 250.0, 0.0, 0.0, 0.0]])
+    pressure = np.array([[1e6, 2e6, -1e6, 0.0, 3e6], [2e6, 1e6, 1e6, 0.0, 1e6],
+                         [1e6, 1e6, 1e6, 0.0, 1e6], [1e6, 1e6, 1e6, 0.0, 1e6]])
+    reward = np.arange(20.0).reshape(4, 5)
+    done = np.array([-1, -1, 2, -1, -1])  # episode 2 left the safe range at step 2 (frozen after)
+    return {"x": x, "v": v, "force_cmd": force, "load_pressure": pressure, "reward": reward, "done_step": done}
+
+
+@pytest.mark.parametrize("half_span", [1.0, 3.0])  # the towing preset's L, and one where L^2 != L
+def test_episode_metrics_of_a_made_up_batch_equal_hand_computation(half_span):
+    from envs.reward import velocity_limit
+
+    out = _synthetic()
+    P = globals()["P"].replace(**{"geometry.half_span": half_span})
+    m = episode_metrics(out, P)
+    assert list(m) == list(__import__("wsr_ppo.evaluation", fromlist=["METRICS"]).METRICS)
+    x, v, f = out["x"], out["v"], out["force_cmd"]
+    inf = np.inf
+    # box per step: ep0 steps 1, 3; ep1 steps 2, 3 (x = 0.1, then v = 0.01 are outside); ep2 step 0;
+    # ep3 always; ep4 only the last step
+    np.testing.assert_array_equal(m["success"], [True, True, True, True, True])
+    np.testing.assert_array_equal(m["docked"], [True, True, False, True, True])
+    np.testing.assert_allclose(m["first_entry_s"], [0.2, 0.3, 0.1, 0.1, 0.4])
+    np.testing.assert_allclose(m["recovery_time_s"], [0.4, 0.3, inf, 0.1, 0.4])
+    np.testing.assert_allclose(m["overshoot_m"], [0.0, 0.0, 0.3, 0.0, 0.0])
+    np.testing.assert_allclose(m["peak_speed_mps"], [0.05, 0.01, 0.02, 0.0, 0.2])
+    lim = velocity_limit(x, P.reward)
+    own = np.array([[1, 1, 1, 1, 1], [1, 1, 1, 1, 1], [1, 1, 0, 1, 1], [1, 1, 0, 1, 1]], dtype=bool)
+    share = [sum(abs(v[t, i]) > lim[t, i] for t in range(4) if own[t, i]) / own[:, i].sum() for i in range(5)]
+    np.testing.assert_allclose(m["envelope_time_share"], share)
+    assert share[0] == 0.0 and abs(v[0, 0]) == lim[0, 0]  # on the envelope is not above it
+    assert share[4] == 0.25  # ep4 starts at 0.2 m/s, above the 0.1 m/s envelope at 0.5 m
+    np.testing.assert_allclose(m["envelope_excess_mps"], [max(abs(v[t, i]) - lim[t, i] for t in range(4)) for i in range(5)])
+    np.testing.assert_allclose(m["peak_force_N"], [400.0, 250.0, 300.0, 0.0, 1800.0])
+    np.testing.assert_allclose(m["force_tv_N"], [300 + 400 + 50, 0 + 50 + 0, 300, 0, 900 + 0 + 900])
+    np.testing.assert_allclose(m["force_max_step_N"], [400.0, 50.0, 300.0, 0.0, 900.0])
+    L, d = P.geometry.half_span, P.drive
+    energy = []
+    for i in range(5):
+        e = 0.0
+        for t in range(4):
+            if own[t, i]:
+                w = -x[t, i] / math.sqrt(L * L + x[t, i] ** 2) * v[t, i]  # reel-in speed [m/s]
+                e += 2.0 * max(out["load_pressure"][t, i] * d.D_m * w / d.drum_radius, 0.0) * 0.1
+        energy.append(e)
+    np.testing.assert_allclose(m["hydraulic_energy_J"], energy, rtol=1e-12)
+    assert energy[0] > 0 and energy[2] == 0.0  # ep2 pays out against a negative pressure: no work counted
+    np.testing.assert_allclose(m["final_abs_x_m"], [0.05, 0.05, 0.3, 0.0, 0.05])
+    np.testing.assert_allclose(m["final_abs_v_mps"], [0.0, 0.0, 0.0, 0.0, 0.0])
+    r = out["reward"]  # summed up to the first entry (inclusive), own steps only
+    np.testing.assert_allclose(m["return"], [r[0, 0] + r[1, 0], r[0, 1] + r[1, 1] + r[2, 1], r[0, 2], r[0, 3], r[:, 4].sum()])
+
+
+def test_episode_metrics_of_one_and_two_steps():
+    out = {k: a[:1] if isinstance(a, np.ndarray) and a.ndim == 2 else a for k, a in _synthetic().items()}
+    m = episode_metrics(out, P)
+    np.testing.assert_allclose(m["force_tv_N"], 0.0)
+    np.testing.assert_allclose(m["force_max_step_N"], 0.0)
+    out2 = {k: a[:2] if isinstance(a, np.ndarray) and a.ndim == 2 else a for k, a in _synthetic().items()}
+    np.testing.assert_allclose(episode_metrics(out2, P)["force_tv_N"], [300.0, 0.0, 300.0, 0.0, 900.0])
+
+
+@pytest.mark.filterwarnings("error")
+def test_a_summary_without_a_success_has_no_recovery_time_and_warns_nothing():
+    none = summarize(run(P, lambda x, v: np.full(x.shape, 300.0), 2, steps=20), P)
+    assert none["success_rate"] == 0.0 and math.isnan(none["recovery_time_s"])

@@ -204,3 +204,62 @@ def test_geometry_by_hand():
     assert cable_speed(4.0, -0.05, 3.0) == pytest.approx(0.04)  # moving in: the cable is reeled in at g |v|
     assert cable_speed(4.0, 0.05, 3.0) == pytest.approx(-0.04)
     np.testing.assert_allclose(arresting_force(np.array([10.0, 20.0]), np.array([0.0, 3.0]), 3.0), [0.0, 40.0 / np.sqrt(2.0)])
+
+
+def test_hydraulic_statics_by_hand():
+    # eta_m 0.9, D_m 2e-5 m^3/rad, r_d 0.25 m: F_d = 0.9 * 2e-5 / 0.25 * P = 7.2e-5 P
+    assert hydraulics.drive_force(1e7, 2e-5, 0.9, 0.25) == pytest.approx(720.0)
+    # K_q 0.5, K_ce 1e-11, D_m w / r_d = 2e-5 * 0.1 / 0.25 = 8e-6: P = (0.5 * 2e-5 - 8e-6) / 1e-11 = 2e5
+    assert hydraulics.steady_pressure(2e-5, 0.1, 0.5, 1e-11, 2e-5, 0.25) == pytest.approx(2e5)
+    assert hydraulics.steady_pressure(2e-5, -0.1, 0.5, 1e-11, 2e-5, 0.25) == pytest.approx(1.8e6)
+    # the inverse: the current that holds the pressure of 720 N at w = 0.1 m/s, and its clip both ways
+    i = hydraulics.valve_current(720.0, 0.1, 0.5, 1e-11, 2e-5, 0.9, 0.25, 10.0)
+    assert hydraulics.steady_pressure(i, 0.1, 0.5, 1e-11, 2e-5, 0.25) == pytest.approx(1e7)
+    np.testing.assert_allclose(hydraulics.valve_current(np.array([1e9, -1e9]), 0.0, 0.5, 1e-11, 2e-5, 0.9, 0.25, 0.2), [0.2, -0.2])
+
+
+def test_hydraulic_step_clips_both_pressures_at_the_relief_valve_both_ways():
+    z = hydraulics.HydraulicZOH.build(0.1, 0.02, 1e-3, 1e-11, 1e-3, 7e8, 2e-5, 0.25)
+    for sign in (1.0, -1.0):
+        x_v, P, P_mean = z.step(0.0, 0.0, sign * 1e3, 0.0, 1e6)  # a huge held current
+        assert P == sign * 1e6 and P_mean == sign * 1e6
+
+
+@pytest.mark.filterwarnings("error")  # the limit branch divides by nothing that is zero
+@pytest.mark.parametrize("detune", [0.0, 1e-10])  # the poles equal, and 1e-10 apart (relative)
+def test_hydraulic_zoh_with_a_double_pole_equals_the_matrix_exponential(detune):
+    # tau_v chosen so that the spool pole equals the pressure pole: the closed form's limit branch
+    h, K_q, K_ce, V_t, beta_e = 0.1, 2e-4, 1e-11, 1e-3, 7e8
+    a2 = 4.0 * beta_e * K_ce / V_t
+    a = a2 * (1.0 + detune)  # the spool pole
+    z = hydraulics.HydraulicZOH.build(h, 1.0 / a, K_q, K_ce, V_t, beta_e, 2e-5, 0.25)
+    c = 4.0 * beta_e * K_q / V_t
+    A = np.array([[-a, 0.0], [c, -a2]])  # d/dt [e_x, dP] for the error states
+    Phi = expm(A * h)
+    # the limit formula is exact at equal poles; 1e-10 apart it is 1e-7 off (measured: 8.7e-8)
+    assert z.E1 == pytest.approx(Phi[0, 0], rel=1e-12) and z.G == pytest.approx(Phi[1, 0], rel=1e-9 if detune == 0 else 1e-6)
+    mean = sum(expm(A * h * (k + 0.5) / 2000) for k in range(2000)) / 2000  # midpoint rule of the average
+    assert z.Gm == pytest.approx(mean[1, 0], rel=2e-6) and np.isfinite(z.Gm)
+
+
+def test_net_hydro_force_per_environment_modes_equal_the_single_mode_formulas():
+    from envs.hydrodynamics import net_hydro_force
+
+    v = np.array([-0.04, 0.03, -0.04, 0.03])
+    modes = np.array([True, True, False, False])
+    thrust, c, u_w, b = 5000.0, 2e5, 0.15, 120.0
+    mixed = net_hydro_force(v, thrust, c, u_w, b, modes)
+    towing = net_hydro_force(v, thrust, c, u_w, b, True)
+    literal = net_hydro_force(v, thrust, c, u_w, b, False)
+    np.testing.assert_allclose(mixed, np.where(modes, towing, literal), rtol=1e-12)
+    # by hand: towing H = F_P + b - c (u_w + v)|u_w + v|, literal H = F_P - c v|v|
+    np.testing.assert_allclose(towing, thrust + b - c * (u_w + v) * np.abs(u_w + v), rtol=1e-12)
+    np.testing.assert_allclose(literal, thrust - c * v * np.abs(v), rtol=1e-12)
+    assert literal[0] == pytest.approx(5000.0 + 2e5 * 0.0016) and towing[1] == pytest.approx(5120.0 - 2e5 * 0.0324)
+
+
+def test_stribeck_shape_factor_other_than_one_is_a_power():
+    # delta = 2: mu = mu_c + (mu_s - mu_c) exp(-(s / v_s)^2); at s = 2 v_s: exp(-4)
+    mu = friction.stribeck_mu(np.array([0.02, -0.02]), 0.3, 0.1, 0.01, 2.0)
+    np.testing.assert_allclose(mu, 0.1 + 0.2 * math.exp(-4.0), rtol=1e-12)
+    assert friction.stribeck_mu(0.005, 0.3, 0.1, 0.01, 3.0, viscous=2.0) == pytest.approx(0.1 + 0.2 * math.exp(-0.125) + 0.01)

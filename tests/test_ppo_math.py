@@ -138,3 +138,37 @@ def test_network_shapes_match_table_2_and_init_is_orthogonal():
     w = critic.v[2].weight  # 64 x 128: orthonormal rows scaled by sqrt(2)
     torch.testing.assert_close(w @ w.T, 2.0 * torch.eye(64), atol=1e-5, rtol=0)
     assert critic(torch.zeros(7, 2)).shape == (7,)
+
+
+def test_mlp_of_any_depth_and_the_output_gains_of_table_2():
+    from wsr_ppo.networks import mlp
+
+    net = mlp([2, 8, 16, 4, 1], out_gain=0.5)
+    assert [(m.in_features, m.out_features) for m in net if isinstance(m, torch.nn.Linear)] == [(2, 8), (8, 16), (16, 4), (4, 1)]
+    # orthogonal init: a 1-row output layer has norm equal to its gain
+    torch.testing.assert_close(net[-1].weight.norm(), torch.tensor(0.5))
+    actor, critic = Actor(), Critic()
+    torch.testing.assert_close(actor.mu[-1].weight.norm(), torch.tensor(0.01))
+    torch.testing.assert_close(critic.v[-1].weight.norm(), torch.tensor(1.0))
+
+
+def test_networks_take_a_single_observation():
+    torch.manual_seed(0)
+    actor, critic = Actor(), Critic()
+    obs, act = torch.tensor([0.4, -0.2]), torch.tensor([0.1])
+    assert critic(obs).shape == () and actor.log_prob(obs, act).shape == () and actor.entropy(obs).shape == ()
+    torch.testing.assert_close(critic(obs), critic(obs[None])[0])
+    torch.testing.assert_close(actor.log_prob(obs, act), actor.log_prob(obs[None], act[None])[0])
+
+
+def test_normalize_adds_eps_to_the_std():
+    # std 5e-9 against eps 1e-8: (A - mean) / (5e-9 + 1e-8) = +-1/3
+    adv = torch.tensor([0.0, 1e-8], dtype=torch.float64)
+    torch.testing.assert_close(normalize(adv), torch.tensor([-1 / 3, 1 / 3], dtype=torch.float64))
+
+
+def test_clipped_value_loss_clips_both_ways():
+    # V_old 2, V 1: the change -1 is clipped to -0.5 (V_clip 1.5); target 0: max(1, 2.25) = 2.25
+    assert float(value_loss(torch.tensor([1.0]), torch.tensor([0.0]), torch.tensor([2.0]), 0.5)) == pytest.approx(2.25)
+    # V_old 2, V 3: +1 clipped to +0.5 (2.5); target 5: max(4, 6.25) = 6.25
+    assert float(value_loss(torch.tensor([3.0]), torch.tensor([5.0]), torch.tensor([2.0]), 0.5)) == pytest.approx(6.25)

@@ -127,3 +127,71 @@ def test_entropy_coefficient_zero_removes_exactly_the_entropy_term():
     assert (outs[0.01].log_std - outs[0.0].log_std).item() == pytest.approx(0.01, abs=1e-6)
     for p0, p1 in zip(outs[0.0].mu.parameters(), outs[0.01].mu.parameters()):
         assert torch.equal(p0, p1)
+
+
+def test_a_non_finite_loss_names_the_loss_and_where():
+    from wsr_ppo.ppo import _check_finite
+
+    _check_finite({"policy loss": torch.tensor(1.0), "value loss": torch.tensor(2.0)}, "here")  # finite: nothing
+    with pytest.raises(FloatingPointError, match=r"^non-finite value loss = inf at here; the last checkpoint is left as it was$"):
+        _check_finite({"policy loss": torch.tensor(1.0), "value loss": torch.tensor(math.inf)}, "here")
+    with pytest.raises(FloatingPointError, match=r"^non-finite policy loss = nan, value loss = inf at here;"):
+        _check_finite({"policy loss": torch.tensor(math.nan), "value loss": torch.tensor(math.inf)}, "here")
+    actor, critic, b = fixed_batch()
+    b.returns[3] = math.nan
+    with pytest.raises(FloatingPointError, match=r"^non-finite value loss = nan at update, epoch 0, minibatch 0;"):
+        _sgd_update(actor, critic, b, PPOSettings())
+    actor, critic, b = fixed_batch()
+    b.advantages[0] = math.nan
+    with pytest.raises(FloatingPointError, match=r"^non-finite policy loss = nan at update, epoch 0, minibatch 0;"):
+        _sgd_update(actor, critic, b, PPOSettings())
+
+
+def test_one_sgd_step_moves_each_network_down_its_own_loss_and_reports_the_means():
+    # lr 0.1 on both: theta' = theta - 0.1 grad(L), with L_actor = -E[A] (ratio 1, advantages raw)
+    # and L_critic the clipped value loss of old values that differ from the critic's
+    actor0, critic0, b = fixed_batch(32)
+    b.values = b.values + torch.linspace(-1.0, 1.0, 32)
+    s = PPOSettings(update_epochs=1, num_minibatches=1, ent_coef=0.0, max_grad_norm=None, normalize_advantages=False, clip_value=0.2)
+    actor, critic = copy.deepcopy(actor0), copy.deepcopy(critic0)
+    m = _sgd_update(actor, critic, b, s, lr_actor=0.1, lr_critic=0.1)
+    ha, hc = copy.deepcopy(actor0), copy.deepcopy(critic0)
+    ratio = torch.exp(ha.log_prob(b.obs, b.actions) - b.logp)
+    l_actor = -torch.minimum(ratio * b.advantages, ratio.clamp(0.8, 1.2) * b.advantages).mean()
+    v = hc(b.obs)
+    l_critic = torch.max((v - b.returns) ** 2, (b.values + (v - b.values).clamp(-0.2, 0.2) - b.returns) ** 2).mean()
+    (l_actor + l_critic).backward()
+    for net, hand in ((actor, ha), (critic, hc)):
+        for p, p0 in zip(net.parameters(), hand.parameters()):
+            torch.testing.assert_close(p, p0 - 0.1 * p0.grad, rtol=1e-5, atol=1e-7)
+    assert m["losses/policy_loss"] == pytest.approx(-b.advantages.mean().item(), rel=1e-5)  # no normalisation
+    assert m["losses/value_loss"] == pytest.approx(l_critic.item(), rel=1e-5)
+    assert m["charts/policy_std"] == pytest.approx(actor.log_std.exp().mean().item())
+    assert set(m) == {"losses/policy_loss", "losses/value_loss", "losses/entropy", "losses/approx_kl", "losses/clipfrac",
+                      "losses/explained_variance", "losses/epochs", "losses/first_ratio_dev", "charts/policy_std"}
+
+
+def test_the_logged_losses_are_means_over_all_minibatches():
+    # learning rates 0: every minibatch sees the same networks, so the mean over the two equal
+    # minibatches is the mean over the batch
+    actor, critic, b = fixed_batch(64)
+    s = PPOSettings(update_epochs=1, num_minibatches=2, ent_coef=0.0)
+    m = _sgd_update(actor, critic, b, s, lr_actor=0.0, lr_critic=0.0)
+    with torch.no_grad():
+        assert m["losses/value_loss"] == pytest.approx(((critic(b.obs) - b.returns) ** 2).mean().item(), rel=1e-5)
+    assert m["losses/policy_loss"] == pytest.approx(-normalize(b.advantages).mean().item(), abs=1e-6)
+
+
+@pytest.mark.parametrize("kls,target,epochs", [
+    ([0.0, 0.3, 0.0], 0.05, 1),    # the mean of the epoch (0.1), not its last minibatch, is compared
+    ([0.03, 0.03, 0.03], 0.05, 3),  # the mean (0.03), not the sum
+    ([0.25, 0.25, 0.25], 0.25, 3),  # strictly above the target
+])
+def test_target_kl_compares_the_mean_kl_of_an_epoch(monkeypatch, kls, target, epochs):
+    import wsr_ppo.ppo as ppo
+
+    seq = iter(kls * 3)
+    monkeypatch.setattr(ppo, "approx_kl", lambda new, old: torch.tensor(next(seq)))
+    actor, critic, b = fixed_batch(30)
+    m = _sgd_update(actor, critic, b, PPOSettings(update_epochs=3, num_minibatches=3, target_kl=target))
+    assert m["losses/epochs"] == epochs

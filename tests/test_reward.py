@@ -54,9 +54,25 @@ def test_switches_remove_exactly_their_term():
 
 
 def test_pbrs_terminal_zero_option():
+    # "zero": Phi = 0 at a terminal state only; "state" (the paper, default): Phi of the terminal state
+    args = (np.array([190.0, 190.0]), np.array([0.05, 0.05]), np.array([0.0, 0.0]), np.array([True, False]), np.array([True, False]))
+    phi = 200.0 * (1 - 0.05 / 2.5)
     p = load_preset("towing", **{"reward.pbrs_terminal": "zero"}).reward
-    _, pbrs, _, _, _ = R.reward_terms(np.array(190.0), np.array(0.05), np.array(0.0), np.array(True), np.array(True), p)
-    assert float(pbrs) == -190.0
+    _, pbrs, _, _, phi_new = R.reward_terms(*args, p)
+    np.testing.assert_allclose(pbrs, [-190.0, 0.98 * phi - 190.0])
+    np.testing.assert_allclose(phi_new, [phi, phi])  # what the next step starts from is still Phi(x)
+    _, pbrs, _, _, _ = R.reward_terms(*args, load_preset("towing").reward)
+    np.testing.assert_allclose(pbrs, [0.98 * phi - 190.0] * 2)
+
+
+def test_base_penalty_reads_x_unless_given_another_position_and_the_overshoot_term():
+    rp = load_preset("towing").reward
+    x, v = np.array([0.9, -0.3]), np.array([-0.06, 0.0])
+    np.testing.assert_allclose(R.base_penalty(x, v, rp), R.base_penalty(x, v, rp, x))
+    np.testing.assert_allclose(R.base_penalty(x, v, rp), [-5.0 * 0.9 - 100.0 * 0.01, -5.0 * 0.3])
+    np.testing.assert_allclose(R.base_penalty(x, v, rp, np.array([0.4, 0.2])), [-5.0 * 0.4 - 100.0 * 0.01, -5.0 * 0.2])
+    over = load_preset("towing", **{"reward.k_overshoot": 20.0}).reward  # 20 per m of the read position past the dock
+    np.testing.assert_allclose(R.base_penalty(x, v, over), [-5.0 * 0.9 - 100.0 * 0.01, -5.0 * 0.3 - 20.0 * 0.3])
 
 
 def test_env_reward_is_the_sum_of_its_terms(run):
