@@ -11,7 +11,7 @@ import pytest
 
 from envs import ArrestingGearVectorEnv, load_preset
 from envs.closed_loop import episode_returns, in_episode, run
-from wsr_ppo.evaluation import episode_metrics, summarize
+from wsr_ppo.evaluation import METRICS, episode_metrics, summarize
 
 P = load_preset("towing")
 
@@ -206,8 +206,8 @@ def test_episode_metrics_of_a_made_up_batch_equal_hand_computation(half_span):
     out = _synthetic()
     P = globals()["P"].replace(**{"geometry.half_span": half_span})
     m = episode_metrics(out, P)
-    assert list(m) == list(__import__("wsr_ppo.evaluation", fromlist=["METRICS"]).METRICS)
-    x, v, f = out["x"], out["v"], out["force_cmd"]
+    assert list(m) == list(METRICS)
+    x, v = out["x"], out["v"]
     inf = np.inf
     # box per step: ep0 steps 1, 3; ep1 steps 2, 3 (x = 0.1, then v = 0.01 are outside); ep2 step 0;
     # ep3 always; ep4 only the last step
