@@ -40,7 +40,7 @@ simulate: $(STAMP) ## open-loop simulator demo (constant tensions, bang-hold-coa
 # not marked slow (the maths, the simulator, the update on fixed batches), under a minute.
 TEST_JOBS ?= 2
 test: $(STAMP) ## create .venv if missing, install, run the test suite (what CI runs)
-	$(PY) -m pytest -n $(TEST_JOBS)
+	$(PY) -m pytest -n $(TEST_JOBS) --dist worksteal
 
 test-fast: $(STAMP) ## the fast tier: every test not marked slow (-m "not slow"), under a minute
 	$(PY) -m pytest -n $(TEST_JOBS) -m "not slow"
@@ -48,7 +48,7 @@ test-fast: $(STAMP) ## the fast tier: every test not marked slow (-m "not slow")
 # Mutation testing (not in CI): mutmut plants small bugs in the core modules ([tool.mutmut] in
 # pyproject.toml), one at a time in a copy of the tree (mutants/), and runs the fast tier against
 # each; the report lists every survivor not explained in docs/results/mutation/equivalent.yaml.
-mutation: $(STAMP) ## mutation testing of the core modules with the fast tests -> docs/results/mutation/ (~1 h on 2 cores)
+mutation: $(STAMP) ## mutation testing of the core modules with the fast tests -> docs/results/mutation/ (~6 min on 2 cores)
 	$(PY) -m pip install -q -e ".[dev,mutation]"
 	rm -rf mutants
 	# one thread per test process: a forked child inheriting an OpenMP pool spins until mutmut's CPU limit

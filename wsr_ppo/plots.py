@@ -5,14 +5,21 @@ from __future__ import annotations
 import csv
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from envs.params import EnvParams
+from envs.reward import velocity_limit
 
-from envs.params import EnvParams  # noqa: E402
-from envs.reward import velocity_limit  # noqa: E402
+
+def _pyplot():
+    """matplotlib.pyplot on the Agg backend, imported on first use: an entry point that stops on
+    bad input never pays for it (~0.4 s of every start-up)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
 
 
 def read_episodes(path: str | Path) -> dict[str, np.ndarray]:
@@ -40,6 +47,7 @@ def learning_curve(episodes_csv: str | Path, out_png: str | Path, title: str = "
     run's own batch, the episodes of one iteration) and success rate."""
     e = read_episodes(episodes_csv)
     window = window or max(1, int(np.sum(e["iteration"] == e["iteration"][0]))) if e else 1
+    plt = _pyplot()
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True, height_ratios=(2, 1))
     ax1.plot(e["episode"], e["return"], ".", ms=2, alpha=0.35, label="one episode")
     ax1.plot(e["episode"], moving_average(e["return"], window), lw=2, label=f"moving mean over {window} episodes (one batch)")
@@ -64,6 +72,7 @@ def trajectory(out: dict, params: EnvParams, out_png: str | Path, title: str = "
     T = out["x"].shape[0]
     t = np.arange(1, T + 1) * params.episode.dt
     s = {k: v[:, index] for k, v in out.items() if isinstance(v, np.ndarray) and v.ndim == 2}
+    plt = _pyplot()
     fig, axes = plt.subplots(5, 1, figsize=(8, 11), sharex=True)
     axes[0].plot(t, s["x"])
     axes[0].axhspan(-params.episode.success_x_tol, params.episode.success_x_tol, color="g", alpha=0.15, label="success band")
