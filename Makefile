@@ -48,10 +48,10 @@ test-fast: $(STAMP) ## the fast tier: every test not marked slow (-m "not slow")
 # Mutation testing (not in CI): mutmut plants small bugs in the core modules ([tool.mutmut] in
 # pyproject.toml), one at a time in a copy of the tree (mutants/), and runs the fast tier against
 # each; the report lists every survivor not explained in docs/results/mutation/equivalent.yaml.
+# One thread per test process: a forked child that inherits an OpenMP pool spins until mutmut's CPU limit.
 mutation: $(STAMP) ## mutation testing of the core modules with the fast tests -> docs/results/mutation/ (~6 min on 2 cores)
 	$(PY) -m pip install -q -e ".[dev,mutation]"
 	rm -rf mutants
-	# one thread per test process: a forked child inheriting an OpenMP pool spins until mutmut's CPU limit
 	OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(PY) -m mutmut run --max-children $(TEST_JOBS)
 	$(PY) experiments/mutation_report.py
 
