@@ -26,7 +26,6 @@ def _env_x(p, forces):
 
 
 @pytest.mark.slow
-@pytest.mark.slow
 @pytest.mark.parametrize("name", PROFILES)
 @pytest.mark.parametrize("preset", ["towing", "literal"])
 def test_position_error_under_1cm_over_100s(name, preset):
@@ -36,7 +35,6 @@ def test_position_error_under_1cm_over_100s(name, preset):
     assert np.max(np.abs(_env_x(p, forces) - x_ref)) < 0.01  # measured: 0.2-0.3 mm towing, <= 1.0 mm literal
 
 
-@pytest.mark.slow
 @pytest.mark.slow
 def test_reference_is_converged():
     p = load_preset("towing")
