@@ -15,7 +15,7 @@ stage: all                  # all | train | evaluate
 runs_dir: outputs/ladder    # <name>_seed<k>/ (ignored by git)
 out_dir: docs/results/docking
 jobs: 2                     # trainings at once (one per core)
-seeds: [0, 1, 2, 3, 4]      # training seeds of every rung that does not name its own
+seeds: [0, 1, 2, 3, 4]      # training seeds of every rung
 stochastic_episodes: 100    # nominal episodes of the stochastic policy per run
 stochastic_seed: 1          # its action noise
 robustness:                 # held out: no training iteration and no choice of the ladder used these draws

@@ -57,7 +57,7 @@ def variants(c: dict) -> list[dict]:
     out, acc = [], []
     for r in c["rungs"]:
         acc = acc + list(r["overrides"])
-        out.append({"name": r["name"], "kind": "rung", "change": r["change"], "overrides": acc, "seeds": list(r.get("seeds") or c["seeds"])})
+        out.append({"name": r["name"], "kind": "rung", "change": r["change"], "overrides": acc, "seeds": list(c["seeds"])})
     for p in c.get("probes") or []:
         out.append({"name": p["name"], "kind": "probe", "change": p["change"], "overrides": list(p["overrides"]), "seeds": list(p["seeds"])})
     names = [v["name"] for v in out]

@@ -204,8 +204,8 @@ def test_episode_metrics_of_a_made_up_batch_equal_hand_computation(half_span):
     from envs.reward import velocity_limit
 
     out = _synthetic()
-    P = globals()["P"].replace(**{"geometry.half_span": half_span})
-    m = episode_metrics(out, P)
+    p = P.replace(**{"geometry.half_span": half_span})
+    m = episode_metrics(out, p)
     assert list(m) == list(METRICS)
     x, v = out["x"], out["v"]
     inf = np.inf
@@ -217,7 +217,7 @@ def test_episode_metrics_of_a_made_up_batch_equal_hand_computation(half_span):
     np.testing.assert_allclose(m["recovery_time_s"], [0.4, 0.3, inf, 0.1, 0.4])
     np.testing.assert_allclose(m["overshoot_m"], [0.0, 0.0, 0.3, 0.0, 0.0])
     np.testing.assert_allclose(m["peak_speed_mps"], [0.05, 0.01, 0.02, 0.0, 0.2])
-    lim = velocity_limit(x, P.reward)
+    lim = velocity_limit(x, p.reward)
     own = np.array([[1, 1, 1, 1, 1], [1, 1, 1, 1, 1], [1, 1, 0, 1, 1], [1, 1, 0, 1, 1]], dtype=bool)
     share = [sum(abs(v[t, i]) > lim[t, i] for t in range(4) if own[t, i]) / own[:, i].sum() for i in range(5)]
     np.testing.assert_allclose(m["envelope_time_share"], share)
@@ -227,7 +227,7 @@ def test_episode_metrics_of_a_made_up_batch_equal_hand_computation(half_span):
     np.testing.assert_allclose(m["peak_force_N"], [400.0, 250.0, 300.0, 0.0, 1800.0])
     np.testing.assert_allclose(m["force_tv_N"], [300 + 400 + 50, 0 + 50 + 0, 300, 0, 900 + 0 + 900])
     np.testing.assert_allclose(m["force_max_step_N"], [400.0, 50.0, 300.0, 0.0, 900.0])
-    L, d = P.geometry.half_span, P.drive
+    L, d = p.geometry.half_span, p.drive
     energy = []
     for i in range(5):
         e = 0.0
