@@ -22,6 +22,13 @@ robustness:                 # held out: no training iteration and no choice of t
   episodes: 200             # per scenario and run
   seed: 20261212            # the draws of docs/results/reproduce (Fig 16)
   scenarios: [initial_position, initial_velocity, compound, compound_tied]
+# Issue 19's held-out set, fixed in its own commit before any safe-docking variant was trained:
+# 1000 distinct plant draws per scenario (the same draws for every policy and training seed),
+# never used for a choice. Choices are made on the validation draws (a separate seed, committed
+# with their results in variants.csv).
+heldout:
+  seed: 20261216
+  episodes: 1000
 
 rungs:
   - name: paper_3000
