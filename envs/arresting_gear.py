@@ -18,6 +18,9 @@ Action: Box(1,) in [-1, 1], the command force F_cmd = (a + 1) / 2 * F_max [N] (a
 
 Reward: paper 4.2, see envs/reward.py; per-term breakdown in info.
 
+Cost: info["cost"], the excess of |v| over the velocity envelope per step [mm/s by default,
+    reward.cost_unit] (Safety-Gymnasium's convention); a constrained agent (algo.constraint) reads it.
+
 Starting state: x0 = 2.5 m, v0 = 0 (plus the scenario's draws), spool and pressure at rest.
 
 Episode end: terminated on success (|x| < 0.1 m and |v| < 0.01 m/s; unless
@@ -49,7 +52,7 @@ from envs.params import EnvParams, load_preset
 #: per-step info keys (arrays of shape (N,)); units in docs/model.md
 INFO_KEYS = (
     "x", "v", "force_cmd", "drive_force", "exit_tension", "arresting_force", "friction_force",
-    "friction_power", "valve_current", "load_pressure", "success", "r_base", "r_pbrs", "r_final",
+    "friction_power", "valve_current", "load_pressure", "success", "r_base", "r_pbrs", "r_final", "cost",
 )
 
 
@@ -184,8 +187,14 @@ class ArrestingGearVectorEnv(VectorEnv):
         self.P[idx] = 0.0
         self.steps[idx] = 0
         r = self.params.reward
-        x_pot = self._coast.stop_point(self.x[idx], self.v[idx]) if r.pbrs_position == "stop_point" else self.x[idx]
+        x_pot = self._stop_point(self.x[idx], self.v[idx]) if r.pbrs_position == "stop_point" else self.x[idx]
         self._phi[idx] = reward.potential(x_pot, r)
+
+    def _stop_point(self, x, v):
+        """The reward's stop point [m] (nominal constants; speed capped at the envelope under
+        ``reward.stop_speed_cap: envelope``)."""
+        r = self.params.reward
+        return self._coast.stop_point(x, v, reward.velocity_limit(x, r) if r.stop_speed_cap == "envelope" else None)
 
     def _obs(self) -> np.ndarray:
         r = self.params.reward
@@ -209,10 +218,10 @@ class ArrestingGearVectorEnv(VectorEnv):
         unsafe = (x < e.safe_x_min) | (x > e.safe_x_max) | (np.abs(v) > e.safe_v_max)
         terminated = (success & e.terminate_on_success) | unsafe
         truncated = (self.steps >= e.max_steps) & ~terminated
-        x_stop = self._coast.stop_point(x, v) if self._coast is not None else None
+        x_stop = self._stop_point(x, v) if self._coast is not None else None
         r_base, r_pbrs, r_final, rew, self._phi = reward.reward_terms(self._phi, x, v, success, terminated, p.reward, x_stop)
         info = dict(out, x=x, v=v, force_cmd=force_cmd, success=success,
-                    r_base=r_base, r_pbrs=r_pbrs, r_final=r_final)
+                    r_base=r_base, r_pbrs=r_pbrs, r_final=r_final, cost=reward.envelope_cost(x, v, p.reward))
         self._check_finite(x_prev, a)
         done = terminated | truncated
         obs = self._obs()

@@ -57,6 +57,9 @@ class CoastModel:
         s = np.clip(s, 0.0, 0.99 * self.r2)
         return self.scale * (self.r1 * np.log((s - self.r1) / -self.r1) - self.r2 * np.log((self.r2 - s) / self.r2))
 
-    def stop_point(self, x, v):
-        """Rest position [m] if the cable went slack now, x - d(max(-v, 0)); x [m], v [m/s]."""
-        return x - self.distance(np.maximum(-np.asarray(v, dtype=float), 0.0))
+    def stop_point(self, x, v, speed_cap=None):
+        """Rest position [m] if the cable went slack now, x - d(max(-v, 0)); x [m], v [m/s].
+        ``speed_cap`` [m/s] (array or None): the approach speed is first capped at it (the reward's
+        ``stop_speed_cap: envelope`` passes v_limit(x), so speed above the envelope moves x_s no further)."""
+        s = np.maximum(-np.asarray(v, dtype=float), 0.0)
+        return x - self.distance(s if speed_cap is None else np.minimum(s, speed_cap))

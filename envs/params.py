@@ -121,6 +121,13 @@ class RewardParams:
     pbrs_position: str = "x"
     # extra penalty per metre past the dock (< 0) of the position the k1 penalty reads (beyond the paper; 0 = off)
     k_overshoot: float = 0.0
+    # "envelope": the reward's stop point is computed with the approach speed capped at v_limit(x), so
+    # speed above the envelope buys no stop-point reward (beyond the paper; "none" = off)
+    stop_speed_cap: str = "none"
+    # the per-step cost info["cost"] = max(0, |v| - v_limit(x) + cost_margin) / cost_unit (Safety-Gymnasium's
+    # convention: a cost per step beside the reward); cost_unit [m/s] per cost unit, cost_margin [m/s]
+    cost_unit: float = 0.001
+    cost_margin: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -321,7 +328,7 @@ def validate(p: EnvParams) -> None:
         ("drive.tau_v", p.drive.tau_v), ("drive.drum_radius", p.drive.drum_radius),
         ("drive.supply_pressure", p.drive.supply_pressure), ("drive.current_max", p.drive.current_max),
         ("reward.a_p", p.reward.a_p), ("reward.v_min", p.reward.v_min), ("reward.v_max", p.reward.v_max),
-        ("reward.x_max", p.reward.x_max), ("episode.dt", p.episode.dt),
+        ("reward.x_max", p.reward.x_max), ("reward.cost_unit", p.reward.cost_unit), ("episode.dt", p.episode.dt),
         ("episode.success_x_tol", p.episode.success_x_tol), ("episode.success_v_tol", p.episode.success_v_tol),
         ("episode.safe_v_max", p.episode.safe_v_max),
     ]
@@ -331,7 +338,8 @@ def validate(p: EnvParams) -> None:
         ("hydro.thrust", p.hydro.thrust), ("friction.mu_c", p.friction.mu_c),
         ("friction.viscous", p.friction.viscous), ("drive.K_c", p.drive.K_c), ("drive.C_tm", p.drive.C_tm),
         ("reward.k1", p.reward.k1), ("reward.k2", p.reward.k2), ("reward.k3", p.reward.k3),
-        ("reward.k4", p.reward.k4), ("reward.k_overshoot", p.reward.k_overshoot), ("scenario.x0_range", p.scenario.x0_range),
+        ("reward.k4", p.reward.k4), ("reward.k_overshoot", p.reward.k_overshoot), ("reward.cost_margin", p.reward.cost_margin),
+        ("scenario.x0_range", p.scenario.x0_range),
         ("scenario.v0_range", p.scenario.v0_range),
     ]
     for key, val in nonneg:
@@ -350,6 +358,7 @@ def validate(p: EnvParams) -> None:
         val = getattr(p.reward, key)
         _require(val in ("x", "stop_point"), f"reward.{key}", f"must be 'x' or 'stop_point', got {val!r}")
         _require(val == "x" or p.hydro.mode == "towing", f"reward.{key}", "stop_point needs hydro.mode: towing (the literal thrust never lets the UUV coast to rest)")
+    _require(p.reward.stop_speed_cap in ("none", "envelope"), "reward.stop_speed_cap", f"must be 'none' or 'envelope', got {p.reward.stop_speed_cap!r}")
     e = p.episode
     _require(e.max_steps >= 1, "episode.max_steps", f"must be >= 1, got {e.max_steps}")
     _require(e.substeps >= 1, "episode.substeps", f"must be >= 1, got {e.substeps}")

@@ -26,6 +26,12 @@ def velocity_limit(x, p: RewardParams):
     return np.clip(np.sqrt(2.0 * p.a_p * np.abs(x)), p.v_min, p.v_max)
 
 
+def envelope_cost(x, v, p: RewardParams):
+    """Per-step cost [cost units]: max(0, |v| - v_limit(x) + cost_margin) / cost_unit, the excess of
+    the speed over the velocity envelope (x [m], v [m/s]); what a constrained agent keeps small."""
+    return np.maximum(0.0, np.abs(v) - velocity_limit(x, p) + p.cost_margin) / p.cost_unit
+
+
 def potential(x, p: RewardParams):
     """Phi(x) [-]: k3 at the dock, falling linearly to 0 at |x| = x_max."""
     return p.k3 * np.maximum(0.0, 1.0 - np.abs(x) / p.x_max)

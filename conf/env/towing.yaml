@@ -86,6 +86,16 @@ reward:                     # paper 4.2, Table 1
   pbrs_position: x
   k_overshoot: 0.0          # beyond the paper: extra penalty per metre past the dock (< 0) of the position the
                             # k1 penalty reads; under stop_point a predicted overshoot costs before it happens (0 = off)
+  # Beyond the paper (conf/experiment/safe_docking.yaml): "envelope" computes the reward's stop point
+  # with the approach speed capped at v_limit(x). Uncapped, every 1 mm/s above 0.05 m/s moves x_s
+  # ~0.05 m closer to the dock, worth ~0.25 per step at k1 = 5 against k2 x 0.001 = 0.1 of envelope
+  # penalty, so the shaped reward pays for breaching the envelope; capped, a breach buys nothing.
+  stop_speed_cap: none
+  # The envelope as a constraint (Safety-Gymnasium's convention): every step reports
+  # info["cost"] = max(0, |v| - v_limit(x) + cost_margin) / cost_unit, the excess over the envelope
+  # in mm/s. Reported always; only a constrained algorithm (algo.constraint) reads it.
+  cost_unit: 0.001          # m/s per cost unit (1 mm/s)
+  cost_margin: 0.0          # m/s: > 0 counts speeds within this margin below the envelope as cost
 
 episode:
   dt: 0.1                   # s, Table 3 sampling time

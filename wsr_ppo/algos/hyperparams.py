@@ -8,6 +8,8 @@ from typing import ClassVar
 
 #: the fixed feature layers ``algo.features`` may name (wsr_ppo.algos.features builds them)
 FEATURES = ("stop_point",)
+#: the Lagrange-multiplier methods ``algo.constraint.method`` may name (wsr_ppo.algos.lagrange)
+LAGRANGE_METHODS = ("lagrangian", "pid_lagrangian")
 
 
 @dataclass(frozen=True)

@@ -2,6 +2,11 @@
 
 Reads top to bottom like CleanRL's ppo_continuous_action.py, one idea per block, but with
 separate actor and critic optimisers (Table 4) and GAE that bootstraps on truncation only.
+
+With a cost constraint (``algo.constraint``, PPO-Lagrangian as OmniSafe's PPOLag): a cost critic
+V_c learns the discounted episode cost, the cost advantages A_c come from the same GAE, and the
+actor's surrogate reads (A_r - lambda A_c) / (1 + lambda) for the iteration's multiplier lambda
+(wsr_ppo.algos.lagrange). A_c is centred, not scaled (OmniSafe), so lambda weighs it in cost units.
 """
 
 from __future__ import annotations
@@ -29,25 +34,44 @@ class Batch:
     advantages: torch.Tensor
     returns: torch.Tensor
     values: torch.Tensor
+    # the cost constraint only (None otherwise): GAE of the per-step cost, its targets and V_c
+    cost_advantages: torch.Tensor | None = None
+    cost_returns: torch.Tensor | None = None
+    cost_values: torch.Tensor | None = None
 
     def __len__(self) -> int:
         return self.obs.shape[0]
 
 
-@torch.no_grad()
-def make_batch(rollout: Rollout, actor, critic: nn.Module, s: PPOSettings) -> Batch:
-    """Phase 2: V on every state, GAE, and the old log-probs of the stored actions."""
+def _values(critic: nn.Module, rollout: Rollout):
+    """(V(s_t), V of the state step t reached), both (T, B)."""
     T, B = rollout.rewards.shape
     v_all = critic(rollout.obs.reshape((T + 1) * B, -1)).reshape(T + 1, B)
     values, next_values = v_all[:T], v_all[1:]  # next_values[t]: V of the state step t reached
     if rollout.next_obs is not None:  # fixed-length rollouts: obs[t + 1] may start the next episode
         next_values = critic(rollout.next_obs.reshape(T * B, -1)).reshape(T, B)
+    return values, next_values
+
+
+@torch.no_grad()
+def make_batch(rollout: Rollout, actor, critic: nn.Module, s: PPOSettings, cost_critic: nn.Module | None = None) -> Batch:
+    """Phase 2: V on every state, GAE, and the old log-probs of the stored actions; with a
+    ``cost_critic`` also the cost advantages and targets of ``rollout.costs``."""
+    T, B = rollout.rewards.shape
+    values, next_values = _values(critic, rollout)
     adv, ret = gae(rollout.rewards, values, next_values, rollout.terminated, rollout.truncated, s.gamma, s.gae_lambda)
     if s.value_target == "td":  # one-step target, no bootstrap past a termination
         ret = rollout.rewards + s.gamma * next_values * (~rollout.terminated)
     m = rollout.valid
     obs, act = rollout.obs[:T][m], rollout.actions[m]
-    return Batch(obs=obs, actions=act, logp=actor.log_prob(obs, act), advantages=adv[m], returns=ret[m], values=values[m])
+    batch = Batch(obs=obs, actions=act, logp=actor.log_prob(obs, act), advantages=adv[m], returns=ret[m], values=values[m])
+    if cost_critic is not None:
+        if rollout.costs is None:
+            raise ValueError("algo.constraint: the rollout has no per-step cost (the env reports no info['cost'])")
+        cv, cnext = _values(cost_critic, rollout)
+        cadv, cret = gae(rollout.costs, cv, cnext, rollout.terminated, rollout.truncated, s.gamma, s.gae_lambda)
+        batch.cost_advantages, batch.cost_returns, batch.cost_values = cadv[m], cret[m], cv[m]
+    return batch
 
 
 def _check_finite(losses: dict[str, torch.Tensor], where: str) -> None:
@@ -69,15 +93,23 @@ def anneal_lr(opt_actor, opt_critic, algo: dict, iteration: int, num_iterations:
 STATS = ("policy_loss", "value_loss", "entropy", "approx_kl", "clipfrac")
 
 
-def update(actor, critic, opt_actor, opt_critic, batch: Batch, s: PPOSettings, generator: torch.Generator, where: str = "update") -> dict[str, float]:
+def update(actor, critic, opt_actor, opt_critic, batch: Batch, s: PPOSettings, generator: torch.Generator, where: str = "update",
+           cost: tuple | None = None) -> dict[str, float]:
     """Phase 3: K epochs of minibatch updates. Returns the iteration's loss metrics (means over
-    all minibatches) under CleanRL's TensorBoard tags."""
+    all minibatches) under CleanRL's TensorBoard tags. ``cost``: (cost critic, its optimiser,
+    lambda) for the constrained update (the batch then carries the cost advantages)."""
     n = len(batch)
     per_minibatch = s.normalize_advantages and s.adv_norm_scope == "minibatch"
     adv_all = normalize(batch.advantages) if s.normalize_advantages and not per_minibatch else batch.advantages
-    sums = torch.zeros(len(STATS))
-    count, epochs_run, first_ratio_dev = 0, 0, None
     params = (list(actor.parameters()), list(critic.parameters()))
+    if cost is not None:  # PPO-Lagrangian: the penalised advantage, scaled back by 1 + lambda (OmniSafe)
+        cost_critic, opt_cost, lam = cost
+        adv_c = batch.cost_advantages - batch.cost_advantages.mean()
+        adv_all = (adv_all - lam * adv_c) / (1.0 + lam)
+        params = params + (list(cost_critic.parameters()),)
+    sums = torch.zeros(len(STATS))
+    cost_loss_sum = 0.0
+    count, epochs_run, first_ratio_dev = 0, 0, None
     for epoch in range(s.update_epochs):
         perm = torch.randperm(n, generator=generator)
         epoch_kl = torch.zeros(())
@@ -96,20 +128,30 @@ def update(actor, critic, opt_actor, opt_critic, batch: Batch, s: PPOSettings, g
 
             # --- critic: squared error to its targets (lines 23, 26)
             v_loss = value_loss(critic(obs), batch.returns[idx], batch.values[idx], s.clip_value)
-            _check_finite({"policy loss": actor_loss, "value loss": v_loss}, f"{where}, epoch {epoch}, minibatch {k}")
+            losses = {"policy loss": actor_loss, "value loss": v_loss}
+            if cost is not None:  # the cost critic: squared error to the cost targets
+                losses["cost value loss"] = c_loss = value_loss(cost_critic(obs), batch.cost_returns[idx], batch.cost_values[idx], s.clip_value)
+            _check_finite(losses, f"{where}, epoch {epoch}, minibatch {k}")
             if first_ratio_dev is None:
                 first_ratio_dev = (ratio - 1.0).abs().max().item()
 
-            # --- one backward pass: the two networks share no parameters, so each receives
+            # --- one backward pass: the networks share no parameters, so each receives
             # exactly the gradient of its own loss; separate clipping and Adam steps
             opt_actor.zero_grad(set_to_none=True)
             opt_critic.zero_grad(set_to_none=True)
-            (actor_loss + s.vf_coef * v_loss).backward()  # vf_coef 1.0 (the paper's) is exact: 1.0 * x == x
+            total = actor_loss + s.vf_coef * v_loss  # vf_coef 1.0 (the paper's) is exact: 1.0 * x == x
+            if cost is not None:
+                opt_cost.zero_grad(set_to_none=True)
+                total = total + c_loss
+            total.backward()
             if s.max_grad_norm:
                 for group in params if s.grad_clip == "per_network" else (params[0] + params[1],):
                     nn.utils.clip_grad_norm_(group, s.max_grad_norm)
             opt_actor.step()
             opt_critic.step()
+            if cost is not None:
+                opt_cost.step()
+                cost_loss_sum += c_loss.item()
 
             with torch.no_grad():
                 kl = approx_kl(logp, logp_old)
@@ -124,4 +166,7 @@ def update(actor, critic, opt_actor, opt_critic, batch: Batch, s: PPOSettings, g
     out["losses/epochs"] = epochs_run
     out["losses/first_ratio_dev"] = first_ratio_dev  # |ratio - 1| on the first minibatch: must be ~0
     out["charts/policy_std"] = actor.log_std.exp().mean().item()
+    if cost is not None:
+        out["losses/cost_value_loss"] = cost_loss_sum / count
+        out["losses/cost_explained_variance"] = float(explained_variance(batch.cost_values, batch.cost_returns))
     return out

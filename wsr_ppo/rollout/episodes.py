@@ -32,6 +32,8 @@ class Rollout:
     success: np.ndarray | None = None  # (B,) bool: entered the success box
     parts: dict[str, np.ndarray] | None = None  # (B,) undiscounted sums of r_base, r_pbrs, r_final
     first_success: np.ndarray | None = None  # (B,) steps to the first entry into the box (0: never; = length when success ends episodes)
+    costs: torch.Tensor | None = None  # (T, B) float32: the env's per-step cost, info["cost"] (0 past an episode's end)
+    cost_returns: np.ndarray | None = None  # (B,) undiscounted episode cost J_c
     # fixed-length rollouts (wsr_ppo.rollout.fixed_steps): (T, B, obs_dim) the state each step reached,
     # the final observation where an episode ended (obs[t + 1] is then the next episode's first)
     next_obs: torch.Tensor | None = None
@@ -83,4 +85,6 @@ class Collector:
             success=col("success").sum(0) > 0,
             first_success=np.where(col("success").any(0), np.argmax(col("success") > 0, axis=0) + 1, 0),
             parts={k: col(k).sum(0) for k in ("r_base", "r_pbrs", "r_final")},
+            costs=torch.from_numpy(col("cost").astype(np.float32)),
+            cost_returns=col("cost").sum(0),
         )

@@ -1,0 +1,244 @@
+"""The velocity envelope as a constraint (issue 19): the per-step cost of the env, its GAE, the
+Lagrange multipliers against hand computation, the PPO-Lagrangian update, the capped stop point,
+and that each switch changes only what it says."""
+
+from __future__ import annotations
+
+import copy
+import math
+
+import numpy as np
+import pytest
+import torch
+
+from envs import ArrestingGearVectorEnv, load_preset
+from envs.braking import CoastModel
+from envs.reward import envelope_cost, velocity_limit
+from wsr_ppo.algos.gae import gae
+from wsr_ppo.algos.lagrange import Lagrange, PIDLagrange
+from wsr_ppo.algos.networks import Actor, Critic
+from wsr_ppo.algos.ppo import Batch, PPOSettings, make_batch, update
+from wsr_ppo.rollout.episodes import Rollout
+
+
+# ---------------------------------------------------------------------------- the cost signal
+def test_envelope_cost_is_the_excess_over_the_envelope_in_cost_units():
+    p = load_preset("towing").reward
+    x = np.array([2.0, 2.0, 0.05, 0.05, 0.0005, -0.3])
+    v = np.array([-0.045, -0.0535, -0.02, -0.03, 0.007, 0.0551])
+    # v_limit = clip(sqrt(2 * 0.01 * |x|), 0.006, 0.05): 0.05, 0.05, sqrt(0.001), same, 0.006, 0.05
+    lim = np.array([0.05, 0.05, math.sqrt(0.001), math.sqrt(0.001), 0.006, 0.05])
+    np.testing.assert_allclose(velocity_limit(x, p), lim)
+    want = np.maximum(0.0, np.abs(v) - lim) / 0.001  # mm/s
+    np.testing.assert_allclose(envelope_cost(x, v, p), want)
+    assert envelope_cost(x, v, p)[0] == 0.0 and envelope_cost(x, v, p)[1] == pytest.approx(3.5)
+    q = load_preset("towing", **{"reward.cost_margin": 0.005, "reward.cost_unit": 0.01}).reward
+    np.testing.assert_allclose(envelope_cost(x, v, q), np.maximum(0.0, np.abs(v) - lim + 0.005) / 0.01)
+
+
+def test_the_env_reports_the_cost_of_the_state_each_step_reached():
+    p = load_preset("towing")
+    env = ArrestingGearVectorEnv(3, p)
+    env.reset(seed=0, options={"state": {"x": np.array([2.0, 1.0, 0.5]), "v": np.array([-0.06, -0.03, -0.052])}})
+    for _ in range(3):
+        _, _, _, _, info = env.step(np.array([[-1.0], [0.0], [-1.0]]))
+        np.testing.assert_array_equal(info["cost"], envelope_cost(info["x"], info["v"], p.reward))
+    assert info["cost"][0] > 0 and info["cost"][1] == 0.0
+
+
+def test_the_collector_carries_the_per_step_cost_and_the_episode_cost():
+    from wsr_ppo.rollout.backends import make_backend
+    from wsr_ppo.rollout.episodes import Collector
+
+    p = load_preset("towing", **{"episode.max_steps": 40, "episode.v0": -0.055})
+    backend = make_backend(p, 2, 0, 5.0, 30.0)
+    torch.manual_seed(0)
+    ro = Collector(backend, 40).collect(Actor(), 3, torch.Generator().manual_seed(0))
+    # the same actions stepped by hand give the same costs
+    env = ArrestingGearVectorEnv(2, p, autoreset_mode="disabled")
+    env.reset(seed=3)
+    costs = []
+    for t in range(ro.actions.shape[0]):
+        costs.append(env.step(ro.actions[t].numpy().astype(np.float64))[4]["cost"])
+    np.testing.assert_allclose(ro.costs.numpy(), np.array(costs, dtype=np.float32))
+    np.testing.assert_allclose(ro.cost_returns, np.array(costs).sum(0))
+    assert ro.cost_returns.min() > 0  # starting above the envelope costs from the first step
+    backend.close()
+
+
+# ---------------------------------------------------------------------------- the multipliers
+def _adam_steps(grads, lr, lam0=0.0, b1=0.9, b2=0.999, eps=1e-8, lo=0.0):
+    lam, m, v = lam0, 0.0, 0.0
+    out = []
+    for t, g in enumerate(grads, 1):
+        m = b1 * m + (1 - b1) * g
+        v = b2 * v + (1 - b2) * g * g
+        lam = lam - lr * (m / (1 - b1**t)) / (math.sqrt(v / (1 - b2**t)) + eps)
+        lam = max(lo, lam)
+        out.append(lam)
+    return out
+
+
+def test_lagrange_multiplier_follows_adam_ascent_on_the_cost_error_and_is_clamped_at_zero():
+    lag = Lagrange(cost_limit=1.0, lambda_init=0.0, lambda_lr=0.05)
+    costs = [5.0, 3.0] + [0.0] * 40
+    got = [lag.update(j) for j in costs]
+    # d/d lambda of -lambda (J - d) is -(J - d); Adam descends it (ascent on lambda), then clamp at 0
+    want = _adam_steps([-(j - 1.0) for j in costs], 0.05)
+    np.testing.assert_allclose(got, want, rtol=1e-6, atol=1e-9)
+    assert got[0] == pytest.approx(0.05, rel=1e-6)  # Adam's first step is lr in the sign of the error
+    assert got[-1] == 0.0 and min(want) == 0.0  # the clamp bound: the unclamped ascent would go negative
+    # compliant from the start: lambda stays at 0
+    lag0 = Lagrange(cost_limit=1.0, lambda_lr=0.05)
+    assert [lag0.update(0.5) for _ in range(3)] == [0.0, 0.0, 0.0]
+    # lambda_max caps it
+    capped = Lagrange(cost_limit=0.0, lambda_init=0.9, lambda_lr=0.5, lambda_max=1.0)
+    assert capped.update(10.0) == 1.0
+
+
+def test_pid_lagrange_against_hand_computation():
+    pid = PIDLagrange(cost_limit=2.0, lambda_init=0.0, kp=0.5, ki=0.1, kd=0.2, d_delay=2, delta_p_ema_alpha=0.5, delta_d_ema_alpha=0.5)
+    costs = [10.0, 6.0, 2.0, 0.0]
+    I, dp, cd, hist, want = 0.0, 0.0, 0.0, [0.0], []
+    for j in costs:
+        delta = j - 2.0
+        I = max(0.0, I + 0.1 * delta)
+        dp = 0.5 * dp + 0.5 * delta
+        cd = 0.5 * cd + 0.5 * j
+        deriv = max(0.0, cd - hist[0])
+        want.append(max(0.0, 0.5 * dp + I + 0.2 * deriv))
+        hist = (hist + [cd])[-2:]
+    got = [pid.update(j) for j in costs]
+    np.testing.assert_allclose(got, want)
+    # by hand, step 1: delta 8 -> I 0.8, EMA(delta) 4, EMA(J) 5, derivative 5 - 0 -> 0.5*4 + 0.8 + 0.2*5 = 3.8
+    assert got[0] == pytest.approx(3.8)
+
+
+def test_pid_lagrange_clamps_output_and_integral_at_zero_and_at_lambda_max():
+    pid = PIDLagrange(cost_limit=1.0, kp=0.0, ki=1.0, kd=0.0, lambda_max=2.0)
+    assert pid.update(101.0) == 2.0 and pid.integral == 2.0  # anti-windup: not 100
+    assert pid.update(0.0) == pytest.approx(1.0)  # unwinds at once
+    assert pid.update(0.0) == 0.0 and pid.update(0.0) == 0.0 and pid.integral == 0.0
+
+
+@pytest.mark.parametrize("cls,kw", [(Lagrange, {"lambda_lr": 0.1}), (PIDLagrange, {"kp": 0.3, "ki": 0.05, "kd": 0.1, "d_delay": 3})])
+def test_multiplier_state_round_trips(cls, kw):
+    a = cls(cost_limit=1.0, **kw)
+    for j in (4.0, 2.0, 0.5):
+        a.update(j)
+    b = cls(cost_limit=1.0, **kw)
+    b.load_state_dict(copy.deepcopy(a.state_dict()))
+    assert [a.update(j) for j in (3.0, 0.0, 0.0)] == [b.update(j) for j in (3.0, 0.0, 0.0)]
+
+
+# ---------------------------------------------------------------------------- the cost GAE and the update
+class _Zero(torch.nn.Module):
+    def forward(self, obs):
+        return torch.zeros(obs.shape[0])
+
+
+def test_cost_advantages_are_the_gae_of_the_costs():
+    T, B = 5, 2
+    torch.manual_seed(0)
+    obs = torch.randn(T + 1, B, 2)
+    costs = torch.tensor([[0.0, 1.0], [2.0, 0.0], [0.0, 3.0], [1.0, 0.0], [4.0, 0.0]])
+    term = torch.zeros(T, B, dtype=torch.bool)
+    trunc = torch.zeros(T, B, dtype=torch.bool)
+    term[2, 1] = True  # env 1 ends at step 2; env 0 is truncated at the end
+    trunc[4, 0] = True
+    valid = torch.ones(T, B, dtype=torch.bool)
+    valid[3:, 1] = False
+    costs[3:, 1] = 0.0
+    ro = Rollout(obs=obs, actions=torch.randn(T, B, 1), rewards=torch.randn(T, B), terminated=term, truncated=trunc, valid=valid, costs=costs)
+    s = PPOSettings(gamma=0.9, gae_lambda=0.5)
+    b = make_batch(ro, Actor(), Critic(), s, cost_critic=_Zero())
+    # V_c = 0: A_c[t] = sum_k (gamma lambda)^k c[t+k] within the episode
+    gl = 0.45
+    env0 = [sum(gl**k * float(costs[t + k, 0]) for k in range(T - t)) for t in range(T)]
+    env1 = [sum(gl**k * float(costs[t + k, 1]) for k in range(3 - t)) for t in range(3)]
+    want = torch.tensor([env0[0], env1[0], env0[1], env1[1], env0[2], env1[2], env0[3], env0[4]])
+    torch.testing.assert_close(b.cost_advantages, want)
+    torch.testing.assert_close(b.cost_returns, want)  # + V_c = 0
+    adv, _ = gae(costs, torch.zeros(T, B), torch.zeros(T, B), term, trunc, 0.9, 0.5)
+    torch.testing.assert_close(b.cost_advantages, adv[valid])
+
+
+def _batch_with_costs(n=24, seed=0):
+    torch.manual_seed(seed)
+    actor, critic, cost_critic = Actor(), Critic(), Critic()
+    obs, act = torch.randn(n, 2), torch.randn(n, 1)
+    with torch.no_grad():
+        b = Batch(obs=obs, actions=act, logp=actor.log_prob(obs, act), advantages=torch.randn(n), returns=torch.randn(n) * 5,
+                  values=critic(obs), cost_advantages=torch.rand(n) * 3, cost_returns=torch.rand(n) * 10, cost_values=cost_critic(obs))
+    return actor, critic, cost_critic, b
+
+
+def _opts(*nets):
+    return [torch.optim.Adam(n.parameters(), lr=1e-3) for n in nets]
+
+
+def test_with_lambda_zero_the_constrained_update_moves_actor_and_critic_exactly_as_the_unconstrained_one():
+    actor, critic, cc, b = _batch_with_costs()
+    a2, c2 = copy.deepcopy(actor), copy.deepcopy(critic)
+    s = PPOSettings(update_epochs=2, num_minibatches=3)
+    o = _opts(actor, critic, cc)
+    out = update(actor, critic, o[0], o[1], b, s, torch.Generator().manual_seed(1), cost=(cc, o[2], 0.0))
+    ref = update(a2, c2, *_opts(a2, c2), b, s, torch.Generator().manual_seed(1))
+    for x, y in zip(list(actor.parameters()) + list(critic.parameters()), list(a2.parameters()) + list(c2.parameters())):
+        assert torch.equal(x, y)
+    assert out["losses/policy_loss"] == ref["losses/policy_loss"]
+    assert out["losses/cost_value_loss"] > 0
+
+
+def test_the_actor_sees_the_penalised_advantage_and_the_cost_critic_learns_the_cost_targets():
+    actor, critic, cc, b = _batch_with_costs()
+    a2, c2, cc0 = copy.deepcopy(actor), copy.deepcopy(critic), copy.deepcopy(cc)
+    lam = 2.5
+    s = PPOSettings(update_epochs=1, num_minibatches=1, normalize_advantages=False, max_grad_norm=None)
+    o = _opts(actor, critic, cc)
+    update(actor, critic, o[0], o[1], b, s, torch.Generator().manual_seed(0), cost=(cc, o[2], lam))
+    # by hand: (A_r - lambda (A_c - mean A_c)) / (1 + lambda), the unconstrained update on that advantage
+    adv = (b.advantages - lam * (b.cost_advantages - b.cost_advantages.mean())) / (1.0 + lam)
+    b2 = Batch(obs=b.obs, actions=b.actions, logp=b.logp, advantages=adv, returns=b.returns, values=b.values)
+    update(a2, c2, *_opts(a2, c2), b2, s, torch.Generator().manual_seed(0))
+    for x, y in zip(actor.parameters(), a2.parameters()):
+        torch.testing.assert_close(x, y, rtol=0, atol=1e-7)
+    # the cost critic took one Adam step on the squared error to the cost targets
+    opt = torch.optim.Adam(cc0.parameters(), lr=1e-3)
+    ((cc0(b.obs) - b.cost_returns) ** 2).mean().backward()
+    opt.step()
+    for x, y in zip(cc.parameters(), cc0.parameters()):
+        torch.testing.assert_close(x, y, rtol=0, atol=1e-7)
+
+
+# ---------------------------------------------------------------------------- the capped stop point
+def test_capped_stop_point_reads_the_speed_capped_at_the_envelope():
+    p = load_preset("towing")
+    coast = CoastModel.nominal(p)
+    x, v = np.array([2.0, 2.0, 0.1]), np.array([-0.04, -0.057, -0.05])
+    lim = velocity_limit(x, p.reward)
+    np.testing.assert_array_equal(coast.stop_point(x, v, lim)[0], coast.stop_point(x, v)[0])  # inside: unchanged
+    assert coast.stop_point(x, v, lim)[1] == coast.stop_point(x[1:2], np.array([-0.05]))[0]  # 0.057 reads as 0.05
+    assert coast.stop_point(x, v, lim)[2] == coast.stop_point(x[2:], -lim[2:])[0]  # near the dock the envelope is lower
+
+
+def test_stop_speed_cap_changes_the_reward_only_where_the_speed_is_above_the_envelope():
+    base = load_preset("towing", **{"reward.penalty_position": "stop_point", "reward.pbrs_position": "stop_point"})
+    capped = base.replace(**{"reward.stop_speed_cap": "envelope"})
+    x0, v_in, v_out = np.array([2.0, 1.5, 1.0]), np.array([-0.03, -0.045, -0.02]), np.array([-0.06, -0.058, -0.07])
+    results = {}
+    for name, p in (("base", base), ("capped", capped)):
+        for what, v0 in (("in", v_in), ("out", v_out)):
+            env = ArrestingGearVectorEnv(3, p)
+            obs0, _ = env.reset(seed=0, options={"state": {"x": x0, "v": v0}})
+            obs, rew, term, trunc, info = env.step(np.zeros((3, 1)))
+            results[name, what] = (obs0, obs, rew, info["cost"])
+    for i in (0, 1, 3):  # observations and costs never change; inside the envelope neither does the reward
+        np.testing.assert_array_equal(results["base", "in"][i], results["capped", "in"][i])
+        np.testing.assert_array_equal(results["base", "out"][i], results["capped", "out"][i])
+    np.testing.assert_array_equal(results["base", "in"][2], results["capped", "in"][2])
+    assert (results["capped", "out"][2] != results["base", "out"][2]).all()
+    # above the envelope the reward's stop point is that of the envelope speed: more speed buys nothing
+    env = ArrestingGearVectorEnv(3, capped)
+    xs, vs = np.full(3, 1.5), np.array([-0.051, -0.06, -0.09])
+    np.testing.assert_array_equal(env._stop_point(xs, vs), CoastModel.nominal(capped).stop_point(xs, np.full(3, -0.05)))
