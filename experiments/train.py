@@ -58,7 +58,7 @@ def main(cfg: DictConfig) -> dict:
     with open_dict(cfg):
         if cfg.run_dir is None:
             cfg.run_dir = cfg.resume or hc.runtime.output_dir
-    # the keys set on the command line: on resume only some may change (wsr_ppo.run.train.RESUME_MAY_CHANGE)
+    # the keys set on the command line: on resume only some may change (wsr_ppo.run.resume.RESUME_MAY_CHANGE)
     explicit = explicit_keys(hc.overrides.task)
     try:
         if not cfg.resume:  # a bad value fails here, in a second, before torch is even imported
@@ -93,4 +93,12 @@ def main(cfg: DictConfig) -> dict:
 
 
 if __name__ == "__main__":
+    import sys
+
+    from wsr_ppo.run.resume import check_command_line
+
+    try:  # resume=<run> with an override its saved config does not allow: one line, before Hydra composes
+        sys.argv[1:] = check_command_line(sys.argv[1:], {p.name for p in CONF.iterdir() if p.is_dir()})
+    except ConfigError as exc:
+        fail(str(exc))
     main()

@@ -50,3 +50,23 @@ def test_the_first_line_says_starting_or_resuming(tmp_path):
     p = subprocess.run([*TRAIN, f"resume={run}", "total_episodes=12", "progress=false"], capture_output=True, text=True, cwd=tmp_path)
     assert p.returncode == 0, p.stderr
     assert p.stdout.splitlines()[0] == f"resuming {run} from iteration 2 / episode 8 of 12"
+
+
+@pytest.mark.parametrize("kind", ["arresting_gear", "gym"])
+def test_resume_refuses_an_override_whose_group_is_not_repeated_in_one_line(tmp_path, kind):
+    """A key the default config does not have (env.id: the Gymnasium env section's) is checked against
+    the saved run before Hydra composes, whether or not experiment=gym is repeated."""
+    run = tmp_path / "run"
+    args = (["experiment=gym", "env.id=Pendulum-v1", "total_steps=256", "rollout.num_steps=128", "eval.episodes=1"] if kind == "gym"
+            else ["experiment=smoke"])
+    p = subprocess.run([*TRAIN, *args, "progress=false", f"run_dir={run}"], capture_output=True, text=True, cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    for extra in ([], ["experiment=gym"] if kind == "gym" else ["experiment=smoke"]):
+        p = subprocess.run([*TRAIN, f"resume={run}", *extra, "env.id=MountainCarContinuous-v0"], capture_output=True, text=True, cwd=tmp_path)
+        assert p.returncode == 2, p.stderr
+        lines = p.stderr.strip().splitlines()
+        assert len(lines) == 1 and lines[0].startswith("error: env.id: cannot be changed when resuming"), p.stderr
+    # repeating the saved value is no change (a re-entered sweep)
+    same = "env.id=Pendulum-v1" if kind == "gym" else "env.reward.k1=5.0"
+    p = subprocess.run([*TRAIN, f"resume={run}", same, "progress=false"], capture_output=True, text=True, cwd=tmp_path)
+    assert p.returncode == 0, p.stderr

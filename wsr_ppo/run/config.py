@@ -16,7 +16,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from envs.params import ConfigError, EnvParams, from_dict
 from wsr_ppo.rollout.gym_env import VECTORIZATION, GymSettings
-from wsr_ppo.algos.hyperparams import FEATURES, PPOSettings, SACSettings
+from wsr_ppo.algos.hyperparams import FEATURES, LAGRANGE_METHODS, PPOSettings, SACSettings
 
 __all__ = ["ConfigError", "Settings", "settings", "to_container"]
 
@@ -78,9 +78,26 @@ PPO_ALGO: Spec = {
     "adv_norm_scope": ((str,), lambda v: v in ("batch", "minibatch"), "'batch' or 'minibatch'", False),
     "grad_clip": ((str,), lambda v: v in ("per_network", "joint"), "'per_network' or 'joint'", False),
     "vf_coef": (_num, _pos, "> 0", False),
+    "constraint": ((dict,), None, "", True),
 }
 #: PPO keys added after runs were saved, with the value those runs had
-PPO_LATER_KEYS = {"features": None, "anneal_lr": False, "adv_norm_scope": "batch", "grad_clip": "per_network", "vf_coef": 1.0}
+PPO_LATER_KEYS = {"features": None, "anneal_lr": False, "adv_norm_scope": "batch", "grad_clip": "per_network", "vf_coef": 1.0,
+                  "constraint": None}
+_ema = (_num, lambda v: 0 <= v < 1, "in [0, 1)", False)
+CONSTRAINT: Spec = {  # algo.constraint (wsr_ppo/algos/lagrange.py; conf/algo/safe_docking.yaml)
+    "method": ((str,), lambda v: v in LAGRANGE_METHODS, f"one of {list(LAGRANGE_METHODS)}", False),
+    "cost_limit": (_num, _nonneg, ">= 0 (cost units per episode)", False),
+    "lambda_init": (_num, _nonneg, ">= 0", False),
+    "lambda_lr": (_num, _pos, "> 0", False),
+    "lambda_max": (_num, _pos, "> 0 or null", True),
+    "pid_kp": (_num, _nonneg, ">= 0", False),
+    "pid_ki": (_num, _nonneg, ">= 0", False),
+    "pid_kd": (_num, _nonneg, ">= 0", False),
+    "pid_d_delay": (_int, _pos, ">= 1 (iterations)", False),
+    "pid_delta_p_ema_alpha": _ema,
+    "pid_delta_d_ema_alpha": _ema,
+    "cost_critic_lr": (_num, _pos, "> 0", False),
+}
 SAC_ALGO: Spec = {
     "name": ((str,), None, "", False),
     "kind": ((str,), None, "", False),
@@ -203,6 +220,8 @@ def settings(cfg: DictConfig | Mapping) -> Settings:
             for key, old in ROLLOUT_LATER_KEYS.items():
                 c[name].setdefault(key, old)
         sec[name] = _check(name, c[name], spec)
+        if name == "algo" and sec[name].get("constraint") is not None:
+            sec[name]["constraint"] = _check("algo.constraint", sec[name]["constraint"], CONSTRAINT)
     if not isinstance(c.get("env"), Mapping):
         raise ConfigError("env: missing section")
     a, r = sec["algo"], sec["rollout"]
@@ -246,6 +265,8 @@ def _gym_iterations(top: dict, a: dict, r: dict, g: GymSettings) -> int:
         raise ConfigError(f"algo.kind: env.kind gym trains PPO (fixed-length rollouts); got {a['kind']!r}")
     if a.get("features"):
         raise ConfigError(f"algo.features: {a['features']} is a feature of the arresting gear; set null for env.kind gym")
+    if a.get("constraint"):
+        raise ConfigError("algo.constraint: the cost constraint is implemented for the arresting gear's complete-episode trainer; set null for env.kind gym")
     for key, value in (("total_episodes", top["total_episodes"]), ("algo.batch_episodes", a["batch_episodes"])):
         if value is not None:
             raise ConfigError(f"{key}: env.kind gym runs rollouts of rollout.num_steps steps for total_steps; set {key} to null")

@@ -25,6 +25,7 @@ import numpy as np
 import torch
 from tqdm.auto import tqdm
 
+from wsr_ppo.run.provenance import versions
 from wsr_ppo.run import checkpoint
 from wsr_ppo.analysis import plots
 from wsr_ppo.run.checkpoint import CheckpointError
@@ -185,7 +186,8 @@ def train_gym(s: Settings, spaces: Spaces, run_dir: Path, state: dict | None, st
         w.writerows((k, s.eval["seed"] + k, a, b) for k, (a, b) in enumerate(zip(det.pop("returns"), sto.pop("returns"))))
     plots.step_learning_curve(run_dir / "episodes.csv", run_dir / "learning_curve.png", title=f"{s.algo['name']} on {g.id}, seed {top['seed']}")
     summary = {"run_dir": str(run_dir), "algo": s.algo["name"], "env_id": g.id, "seed": top["seed"], "iterations": it, "episodes": episodes,
-               "env_steps": env_steps, "train_time_s": round(elapsed, 2), "eval_deterministic": det, "eval_stochastic": sto}
+               "env_steps": env_steps, "train_time_s": round(elapsed, 2), "eval_deterministic": det, "eval_stochastic": sto,
+               "versions": versions()}
     tmp = run_dir / "summary.json.tmp"
     tmp.write_text(json.dumps(summary, indent=2))
     os.replace(tmp, run_dir / "summary.json")

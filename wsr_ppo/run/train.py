@@ -39,11 +39,14 @@ from tqdm.auto import tqdm
 from wsr_ppo.run import checkpoint
 from wsr_ppo.analysis import plots
 from wsr_ppo.run.checkpoint import CheckpointError
-from wsr_ppo.run.config import ConfigError, Settings, get_dotted, settings, to_container
+from wsr_ppo.run.config import ConfigError, Settings, settings, to_container
+from wsr_ppo.run.resume import RESUME_MAY_CHANGE, resolve  # noqa: F401  (RESUME_MAY_CHANGE: re-exported)
 from wsr_ppo.analysis.evaluation import evaluate
 from wsr_ppo.algos.features import feature_layer
+from wsr_ppo.algos.lagrange import make_multiplier
 from wsr_ppo.run.export import export_onnx, export_torchscript, onnx_available
-from wsr_ppo.run.logger import RunLogger
+from wsr_ppo.run.logger import EPISODE_FIELDS, RunLogger
+from wsr_ppo.run.provenance import versions
 from wsr_ppo.algos.networks import Actor, Critic
 from wsr_ppo.algos.ppo import anneal_lr, make_batch, update
 from wsr_ppo.rollout.backends import make_backend
@@ -56,82 +59,6 @@ CHECKPOINT = checkpoint.IN_RUN
 def iteration_seed(seed: int, iteration: int) -> int:
     """Seed of the scenario draws of one iteration (independent streams per (seed, iteration))."""
     return int(np.random.SeedSequence([seed, iteration]).generate_state(1, np.uint64)[0] >> np.uint64(1))
-
-
-#: keys a resumed run may change (none of them changes what it computes, except total_episodes,
-#: which continues a run for more iterations); every other override is refused on resume
-RESUME_MAY_CHANGE = ("total_episodes", "total_steps", "progress", "onnx", "checkpoint_every", "rollout.num_workers",
-                     "rollout.step_timeout_s", "rollout.startup_timeout_s", "resume", "run_dir", "if_exists")
-
-
-def _set(c: dict, dotted: str, value) -> None:
-    *parents, last = dotted.split(".")
-    for part in parents:
-        c = c.setdefault(part, {})
-    c[last] = value
-
-
-_MISSING = object()
-
-
-def _changed(asked: dict, saved: dict, key: str) -> str | None:
-    """The first dotted key under override ``key`` whose asked value differs from the saved run's
-    (an override that repeats the saved value, as a re-entered sweep does, is no change)."""
-    path = {"scenario": "env.scenario"}.get(key, key)
-    a, b = get_dotted(asked, path, _MISSING), get_dotted(saved, path, _MISSING)
-    if a is _MISSING and b is _MISSING:  # a group that sets keys all over (experiment=): compare them all
-        a, b, path = asked, saved, ""
-    return _first_difference(a, b, path)
-
-
-def _first_difference(a, b, path: str) -> str | None:
-    if isinstance(a, dict) and isinstance(b, dict):
-        for k in sorted(set(a) | set(b)):
-            sub = f"{path}.{k}" if path else k
-            if sub in RESUME_MAY_CHANGE:
-                continue
-            if (d := _first_difference(a.get(k, _MISSING), b.get(k, _MISSING), sub)) is not None:
-                return d
-        return None
-    return None if a == b else path
-
-
-def _resolve_run(cfg, overrides: list[str] | None = None) -> tuple[dict, dict | None]:
-    """The config to run and the checkpoint state: None for a new run, {} for a resumed run that
-    has no checkpoint yet. ``overrides``: the keys the caller set explicitly (experiments/train.py:
-    the command line); on resume those of RESUME_MAY_CHANGE replace the saved values and any
-    other is refused."""
-    c = to_container(cfg)
-    run_dir = c.get("run_dir")
-    if not c.get("resume") and c.get("if_exists") in ("resume", "skip") and run_dir and (Path(run_dir) / "config.yaml").is_file():
-        c = {**c, "resume": run_dir}
-    if not c.get("resume"):
-        return c, None
-    asked = c
-    run_dir = Path(c["resume"])
-    saved = run_dir / "config.yaml"
-    if not saved.is_file():
-        raise ConfigError(f"resume: {saved} does not exist (resume takes the directory of an earlier run)")
-    # a run killed before its first checkpoint restarts from the beginning in the same directory
-    state = checkpoint.load(run_dir / CHECKPOINT) if (run_dir / CHECKPOINT).exists() else {}
-    try:
-        c = OmegaConf.to_container(OmegaConf.load(saved))
-    except Exception as exc:  # noqa: BLE001
-        raise ConfigError(f"resume: {saved} is not a readable config ({exc})") from exc
-    for key in overrides or ():
-        if key in RESUME_MAY_CHANGE:
-            if key not in ("resume", "run_dir", "if_exists"):
-                _set(c, key, get_dotted(asked, key))
-        elif (bad := _changed(asked, c, key)) is not None:
-            may = ", ".join(k for k in RESUME_MAY_CHANGE if k not in ("resume", "run_dir", "if_exists"))
-            raise ConfigError(f"{bad}: cannot be changed when resuming {run_dir} (its config.yaml defines the run: "
-                              f"{get_dotted(c, bad)!r}, asked {get_dotted(asked, bad)!r}); a resumed run may change only {may}")
-    key, what = ("total_steps", "env_steps") if c.get("total_steps") is not None else ("total_episodes", "episodes")
-    done = state.get(what, 0) if state else 0
-    if isinstance(c.get(key), int) and c[key] < done:
-        raise ConfigError(f"{key}: {run_dir} has already trained {done} {what.replace('_', ' ')}; resume can continue it, not shorten it (got {c[key]})")
-    c["resume"], c["run_dir"] = str(run_dir), str(run_dir)
-    return c, state
 
 
 def _prepare_dir(run_dir: Path, resuming: bool) -> None:
@@ -172,12 +99,19 @@ def ppo_actor(s: Settings) -> Actor:
 
 
 class PPOAgent:
-    """WSR-E-PPO and its ablations (``algo.kind: ppo``) in the trainer's interface."""
+    """WSR-E-PPO and its ablations (``algo.kind: ppo``) in the trainer's interface; with
+    ``algo.constraint`` PPO-Lagrangian: a cost critic and a Lagrange multiplier on the episode
+    cost of ``info["cost"]`` (wsr_ppo.algos.lagrange)."""
 
     def __init__(self, s: Settings):
         self.s = s
         self.actor, self.critic, self.opt_actor, self.opt_critic = build(s)
         self.collector = None
+        self.constraint = c = s.algo.get("constraint")
+        if c:  # built after the actor and critic, so their initialisation is that of the unconstrained run
+            self.cost_critic = Critic(hidden=tuple(s.algo["critic_hidden"]), **_features(s))
+            self.opt_cost = torch.optim.Adam(self.cost_critic.parameters(), lr=c["cost_critic_lr"], eps=s.algo["adam_eps"], fused=True)
+            self.multiplier = make_multiplier(c)
 
     def iteration(self, backend, seed: int, gen: torch.Generator, where: str, iteration: int = 0):
         """Phase 1: B complete episodes; phases 2-3: advantages, K epochs of PPO."""
@@ -188,19 +122,36 @@ class PPOAgent:
         t0 = time.perf_counter()
         ro = self.collector.collect(self.actor, seed, gen)
         t1 = time.perf_counter()
-        batch = make_batch(ro, self.actor, self.critic, self.s.ppo)
-        losses = update(self.actor, self.critic, self.opt_actor, self.opt_critic, batch, self.s.ppo, gen, where=where)
+        if not self.constraint:
+            batch = make_batch(ro, self.actor, self.critic, self.s.ppo)
+            losses = update(self.actor, self.critic, self.opt_actor, self.opt_critic, batch, self.s.ppo, gen, where=where)
+        else:  # the multiplier first, from this batch's mean episode cost (OmniSafe's order)
+            jc = float(ro.cost_returns.mean())
+            lam = self.multiplier.update(jc)
+            batch = make_batch(ro, self.actor, self.critic, self.s.ppo, self.cost_critic)
+            losses = update(self.actor, self.critic, self.opt_actor, self.opt_critic, batch, self.s.ppo, gen, where=where,
+                            cost=(self.cost_critic, self.opt_cost, lam))
+            losses.update({"charts/episode_cost": jc, "charts/lagrange_multiplier": lam})
         return ro, {**losses, "time/rollout_s": t1 - t0, "time/update_s": time.perf_counter() - t1}
 
     def state_dict(self) -> dict:
-        return {"actor": self.actor.state_dict(), "critic": self.critic.state_dict(),
-                "opt_actor": self.opt_actor.state_dict(), "opt_critic": self.opt_critic.state_dict()}
+        state = {"actor": self.actor.state_dict(), "critic": self.critic.state_dict(),
+                 "opt_actor": self.opt_actor.state_dict(), "opt_critic": self.opt_critic.state_dict()}
+        if self.constraint:
+            state.update(cost_critic=self.cost_critic.state_dict(), opt_cost=self.opt_cost.state_dict(), multiplier=self.multiplier.state_dict())
+        return state
 
     def load_state_dict(self, state: dict, what: str) -> None:
         _load(self.actor, state["actor"], what)
         _load(self.critic, state["critic"], what)
         self.opt_actor.load_state_dict(state["opt_actor"])
         self.opt_critic.load_state_dict(state["opt_critic"])
+        if self.constraint:
+            if "cost_critic" not in state:
+                raise CheckpointError(f"{what}: it has no cost critic (algo.constraint)")
+            _load(self.cost_critic, state["cost_critic"], what)
+            self.opt_cost.load_state_dict(state["opt_cost"])
+            self.multiplier.load_state_dict(state["multiplier"])
 
 
 class SACAgent(SAC):
@@ -260,7 +211,7 @@ def train(cfg, stop_after_iterations: int | None = None, overrides: list[str] | 
         done = Path(settings(asked).top["run_dir"] or "/nonexistent") / "summary.json"
         if done.is_file():  # a finished run: nothing to do (a re-entered sweep)
             return {**json.loads(done.read_text()), "skipped": True}
-    c, state = _resolve_run(cfg, overrides)
+    c, state = resolve(cfg, overrides)
     s = settings(c)
     top, p = s.top, s.env
     if top["onnx"] and not onnx_available():
@@ -283,6 +234,7 @@ def train(cfg, stop_after_iterations: int | None = None, overrides: list[str] | 
 
     agent = make_agent(s)
     actor = agent.actor
+    agent_costs = bool(getattr(agent, "constraint", None))  # constrained runs log each episode's cost
     gen = torch.Generator().manual_seed(top["seed"])
     it0 = episodes = env_steps = 0
     elapsed = 0.0
@@ -306,7 +258,9 @@ def train(cfg, stop_after_iterations: int | None = None, overrides: list[str] | 
     r = s.rollout
     backend = make_backend(p, B, r["num_workers"], r["step_timeout_s"], r["startup_timeout_s"])
     resuming = state is not None
-    logger = RunLogger(run_dir, s.cfg, resume_episodes=episodes if resuming else None, resume_iteration=it0 if resuming else None)
+    fields = EPISODE_FIELDS + (("cost",) if agent_costs else ())
+    logger = RunLogger(run_dir, s.cfg, resume_episodes=episodes if resuming else None, resume_iteration=it0 if resuming else None,
+                       episode_fields=fields)
     bar = tqdm(total=top["total_episodes"], initial=episodes, unit="ep", disable=not top["progress"], dynamic_ncols=True)
     it = it0
     try:
@@ -339,7 +293,7 @@ def train(cfg, stop_after_iterations: int | None = None, overrides: list[str] | 
             logger.episodes([
                 {"episode": first + b, "iteration": it, "env": b, "return": float(ro.returns[b]), "length": int(ro.lengths[b]),
                  "success": bool(ro.success[b]), "recovery_time": float(ro.first_success[b] * dt) if ro.success[b] else "",
-                 **{k: float(v[b]) for k, v in ro.parts.items()}}
+                 **{k: float(v[b]) for k, v in ro.parts.items()}, **({"cost": float(ro.cost_returns[b])} if agent_costs else {})}
                 for b in range(B)
             ])
             it += 1
@@ -373,6 +327,7 @@ def train(cfg, stop_after_iterations: int | None = None, overrides: list[str] | 
     summary = {
         "run_dir": str(run_dir), "algo": s.algo["name"], "seed": top["seed"], "iterations": it, "episodes": episodes,
         "env_steps": env_steps, "train_time_s": round(elapsed, 2), "eval_deterministic": det, "eval_stochastic": sto,
+        "versions": versions(),
     }
     tmp = run_dir / "summary.json.tmp"
     tmp.write_text(json.dumps(summary, indent=2))
