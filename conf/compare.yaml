@@ -14,6 +14,10 @@ defaults:
 episodes: 1                 # scenario draws; the nominal scenario has none (one episode says all)
 seed: 0                     # seed of the draws (identical for every controller)
 stochastic: false           # trained policies: false = deterministic action, true = sampled
+# Every controller runs on after docking for this long (training episodes keep 100 s): a controller
+# still drifting past the dock at 100 s is seen, and docked needs the UUV at rest at the end.
+horizon_s: 200.0            # s
+rest_v_tol: 0.001           # m/s: docked = in the box from the recovery time on and |v| < 1 mm/s at the end
 out_dir: null               # null: the Hydra run directory (outputs/compare/<time>)
 
 # The classical controllers (wsr_ppo/controllers). Each one's values come from the grid search

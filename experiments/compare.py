@@ -43,6 +43,10 @@ def env_differences(trained, here) -> list[tuple[str, object, object]]:
 def build_policies(cfg: dict, params):
     """name -> policy(x, v) for every configured controller and trained policy."""
     require_int(cfg, "episodes", 1), require_int(cfg, "seed"), require_bool(cfg, "stochastic")
+    for key in ("horizon_s", "rest_v_tol"):
+        v = cfg.get(key)
+        if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0):
+            raise ConfigError(f"{key}: must be a number > 0 or null, got {v!r}")
     policies = {name: controllers.make(spec, params, f"controllers.{name}") for name, spec in (cfg["controllers"] or {}).items()}
     for name, path in (cfg["policies"] or {}).items():
         actor, s = load_actor(path)
@@ -64,15 +68,22 @@ def main(cfg: DictConfig) -> None:
     policies = build_policies(c, params)
     outdir = Path(c["out_dir"] or HydraConfig.get().runtime.output_dir)
     outdir.mkdir(parents=True, exist_ok=True)
-    rows, runs, sol = compare.compare(params, policies, c["episodes"], c["seed"])
-    what = f"{params.hydro.mode} preset, {c['episodes']} episode(s), seed {c['seed']}"
+    rows, runs, sol = compare.compare(params, policies, c["episodes"], c["seed"], c.get("horizon_s"), c.get("rest_v_tol"))
+    horizon = c.get("horizon_s") or params.episode.max_steps * params.episode.dt
+    what = f"{params.hydro.mode} preset, {c['episodes']} episode(s), seed {c['seed']}, {horizon:g} s"
     compare.write_csv(rows, outdir / "compare.csv")
     compare.write_markdown(rows, outdir / "compare.md", f"Comparison: {what}")
     compare.write_trajectories(runs, sol, params, outdir / "trajectories.csv", outdir / "trajectories.png", f"Comparison: {what}")
-    (outdir / "compare_config.json").write_text(json.dumps({k: c[k] for k in ("episodes", "seed", "stochastic", "controllers", "policies")}, indent=2))
+    (outdir / "compare_config.json").write_text(json.dumps({k: c.get(k) for k in ("episodes", "seed", "stochastic", "horizon_s", "rest_v_tol", "controllers", "policies")}, indent=2))
+    r0 = rows[0]
+    print(f"{horizon:g} s horizon; ceilings: docking possible inside the envelope {r0['docking_possible']:.1%} "
+          f"(bound {fmt_time(r0['bound_s'])}), under the actuator limits alone {r0['docking_possible_free']:.1%} (bound {fmt_time(r0['bound_free_s'])})")
     for r in rows:
-        print(f"{r['controller']:<20} success {r['success']:>4.0%}  docked {r['docked']:>4.0%}  recovery {fmt_time(r['recovery_time_s']):>8} "
-              f"(bound {fmt_time(r['bound_s'])})  peak |v| {r['peak_speed_mps']:.3f} m/s  final |x| {r['final_abs_x_m']:.3f} m")
+        ratio = "-" if r["recovery_over_bound"] != r["recovery_over_bound"] else f"{r['recovery_over_bound']:.3f}"
+        print(f"{r['controller']:<24} docked {r['docked']:>4.0%}  recovery {fmt_time(r['recovery_time_s']):>8} (/ in-envelope bound {ratio})  "
+              f"above envelope {r['envelope_time_share']:.2%} of steps, excess {1000 * max(0.0, r['envelope_excess_mps']):.2f} mm/s  "
+              f"rest x {r['rest_x_m']:+.3f} m, |v| {1000 * r['final_abs_v_mps']:.2f} mm/s"
+              + (f"  [{r['docked_impossible_in_envelope']:.1%} docked where impossible inside the envelope]" if r["docked_impossible_in_envelope"] else ""))
     print(f"wrote {outdir}/compare.csv, compare.md, trajectories.csv, trajectories.png")
 
 

@@ -28,7 +28,11 @@ BOUND_COLUMNS = {
     "bound_s": "time-optimal bound inside the velocity envelope [s] (mean over the draws)",
     "recovery_over_bound": "recovery time / bound, per docked episode, mean [-]",
     "bound_free_s": "time-optimal bound under the actuator limits alone (no envelope) [s]",
-    "docking_possible": "share of the draws for which docking is physically possible at all (bound <= episode length)",
+    "recovery_over_bound_free": "recovery time / bound without the envelope, per docked episode, mean [-]",
+    "docking_possible": "share of the draws for which docking inside the velocity envelope is possible (bound <= horizon)",
+    "docking_possible_free": "share of the draws for which docking is possible under the actuator limits alone (free bound <= horizon)",
+    "docked_impossible_in_envelope": "share of the draws docked although the bound says docking inside the envelope is impossible",
+    "impossible_excess_mps": "largest envelope excess of those docked-but-impossible episodes [m/s] (nan: none)",
 }
 
 
@@ -43,16 +47,34 @@ def bounds(params: EnvParams, episodes: int, seed: int) -> tuple[np.ndarray, np.
     return sol.time, free, sol
 
 
-def compare(params: EnvParams, policies: dict, episodes: int = 1, seed: int = 0):
-    """Run every ``name: policy(x, v) -> force`` on the same draws. Returns (rows, runs, solution):
-    one table row per policy, {name: closed_loop.run result}, the bound's solution."""
-    params = params.replace(**{"episode.terminate_on_success": False})
+def horizon_params(params: EnvParams, horizon_s: float | None) -> EnvParams:
+    """The comparison's plant: episodes run on after docking, for ``horizon_s`` [s] (None: the
+    episode's own max_steps)."""
+    over = {"episode.terminate_on_success": False}
+    if horizon_s is not None:
+        over["episode.max_steps"] = int(round(horizon_s / params.episode.dt))
+    return params.replace(**over)
+
+
+def compare(params: EnvParams, policies: dict, episodes: int = 1, seed: int = 0, horizon_s: float | None = None,
+            rest_v_tol: float | None = None, per_episode: dict | None = None):
+    """Run every ``name: policy(x, v) -> force`` on the same draws for ``horizon_s`` [s] (None:
+    the episode's max_steps). ``rest_v_tol`` [m/s]: docked also needs |v| below it at the end.
+    Returns (rows, runs, solution): one table row per policy, {name: closed_loop.run result}, the
+    bound's solution. ``per_episode``, if given, receives {name: episode metrics} and the draws'
+    bounds under "bound" and "bound_free"."""
+    params = horizon_params(params, horizon_s)
+    horizon = params.episode.max_steps * params.episode.dt
     bound, free, sol = bounds(params, episodes, seed)
+    if per_episode is not None:
+        per_episode.update(bound=bound, bound_free=free)
     rows, runs = [], {}
     for name, policy in policies.items():
         out = run(params, policy, episodes, seed=seed)
         runs[name] = out
-        m = episode_metrics(out, params)
+        m = episode_metrics(out, params, rest_v_tol)
+        if per_episode is not None:
+            per_episode[name] = m
         row = {"controller": name, "episodes": episodes}
         for key in METRICS:
             val = m[key]
@@ -66,16 +88,22 @@ def compare(params: EnvParams, policies: dict, episodes: int = 1, seed: int = 0)
         row["bound_s"] = float(bound[np.isfinite(bound)].mean()) if np.isfinite(bound).any() else math.nan
         row["recovery_over_bound"] = float((m["recovery_time_s"][ok] / bound[ok]).mean()) if ok.any() else math.nan
         row["bound_free_s"] = float(free[np.isfinite(free)].mean()) if np.isfinite(free).any() else math.nan
-        row["docking_possible"] = float((bound <= params.episode.max_steps * params.episode.dt).mean())
+        okf = np.isfinite(m["recovery_time_s"]) & np.isfinite(free)
+        row["recovery_over_bound_free"] = float((m["recovery_time_s"][okf] / free[okf]).mean()) if okf.any() else math.nan
+        row["docking_possible"] = float((bound <= horizon).mean())
+        row["docking_possible_free"] = float((free <= horizon).mean())
+        flagged = m["docked"] & ~(bound <= horizon)  # docked where the envelope says it cannot be
+        row["docked_impossible_in_envelope"] = float(flagged.mean())
+        row["impossible_excess_mps"] = float(m["envelope_excess_mps"][flagged].max()) if flagged.any() else math.nan
         rows.append(row)
     return rows, runs, sol
 
 
 # ---------------------------------------------------------------------------- files
 COLUMNS = ("controller", "success", "docked", "first_entry_s", "recovery_time_s", "bound_s", "recovery_over_bound",
-           "bound_free_s", "overshoot_m", "peak_speed_mps", "envelope_time_share", "envelope_excess_mps", "peak_force_N",
-           "force_tv_N", "force_max_step_N", "hydraulic_energy_J", "final_abs_x_m", "final_abs_v_mps", "return",
-           "docking_possible", "episodes")
+           "bound_free_s", "recovery_over_bound_free", "overshoot_m", "peak_speed_mps", "envelope_time_share", "envelope_excess_mps", "peak_force_N",
+           "force_tv_N", "force_max_step_N", "hydraulic_energy_J", "final_abs_x_m", "final_abs_v_mps", "at_rest", "rest_x_m", "return",
+           "docking_possible", "docking_possible_free", "docked_impossible_in_envelope", "impossible_excess_mps", "episodes")
 
 
 def write_csv(rows: list[dict], path: str | Path) -> Path:
@@ -90,14 +118,16 @@ def _fmt(key: str, v) -> str:
     if isinstance(v, str):
         return v
     if isinstance(v, float) and math.isnan(v):
-        return NO_RECOVERY if key in ("first_entry_s", "recovery_time_s", "recovery_over_bound") else "-"
-    if key in ("success", "docked", "envelope_time_share", "docking_possible"):
+        return NO_RECOVERY if key in ("first_entry_s", "recovery_time_s", "recovery_over_bound", "recovery_over_bound_free") else "-"
+    if key in ("success", "docked", "at_rest", "docking_possible", "docking_possible_free", "docked_impossible_in_envelope"):
         return f"{100 * v:.0f}%"
+    if key == "envelope_time_share":
+        return f"{100 * v:.1f}%"
     if key.endswith("_N") or key.endswith("_J") or key == "return":
         return f"{v:.0f}"
     if key.endswith("_s"):
         return f"{v:.1f}"
-    if key == "recovery_over_bound":
+    if key in ("recovery_over_bound", "recovery_over_bound_free"):
         return f"{v:.3f}"
     if key == "episodes":
         return f"{v:d}"

@@ -64,7 +64,9 @@ def evaluate(actor, params: EnvParams, episodes: int, seed: int) -> tuple[dict, 
 #: the comparison's per-episode metrics (experiments/compare.py), in table order, with units
 METRICS = {
     "success": "entered the success box (the paper's success; what ends a training episode)",
-    "docked": "in the box at the end of the 100 s and from the recovery time on",
+    "docked": "in the box from the recovery time to the end of the horizon (and, where a rest tolerance is set, |v| below it at the end)",
+    "at_rest": "|v| below the rest tolerance at the end (1 mm/s; without one: the success box's 0.01 m/s) [-]",
+    "rest_x_m": "x at the end of the horizon: where the UUV comes to rest, if at_rest [m]",
     "first_entry_s": "time of the first entry into the box [s]",
     "recovery_time_s": "first entry into the box for good [s]",
     "overshoot_m": "largest excursion past the dock, max(0, -min x) [m]",
@@ -81,9 +83,10 @@ METRICS = {
 }
 
 
-def episode_metrics(out: dict, params: EnvParams) -> dict[str, np.ndarray]:
+def episode_metrics(out: dict, params: EnvParams, rest_v_tol: float | None = None) -> dict[str, np.ndarray]:
     """Per-episode metrics (arrays (n,)) of a closed_loop.run result recorded over the whole
-    episode (``episode.terminate_on_success`` false, so what happens after docking is seen)."""
+    episode (``episode.terminate_on_success`` false, so what happens after docking is seen).
+    ``rest_v_tol`` [m/s]: docked also needs |v| below it at the end (at rest, not passing through)."""
     e, d, dt = params.episode, params.drive, params.episode.dt
     x, v, force = out["x"], out["v"], out["force_cmd"]
     T, n = x.shape
@@ -94,7 +97,8 @@ def episode_metrics(out: dict, params: EnvParams) -> dict[str, np.ndarray]:
     # last step outside the box (-1: never outside); docked for good if in the box at the end
     outside = ~box
     last_out = np.where(outside.any(0), T - 1 - np.argmax(outside[::-1], 0), -1)
-    docked = box[-1] & entered
+    at_rest = np.abs(v[-1]) < (e.success_v_tol if rest_v_tol is None else rest_v_tol)
+    docked = box[-1] & entered & (at_rest if rest_v_tol is not None else True)
     limit = velocity_limit(x, params.reward)
     w = -x / np.sqrt(params.geometry.half_span**2 + x * x) * v  # cable speed [m/s] (nominal L)
     power = 2.0 * np.maximum(out["load_pressure"] * d.D_m * w / d.drum_radius, 0.0)  # [W]
@@ -104,6 +108,8 @@ def episode_metrics(out: dict, params: EnvParams) -> dict[str, np.ndarray]:
     return {
         "success": entered,
         "docked": docked,
+        "at_rest": at_rest,
+        "rest_x_m": x[-1],
         "first_entry_s": np.where(entered, t[np.minimum(first, T - 1)], np.inf),
         "recovery_time_s": np.where(docked, t[np.minimum(last_out + 1, T - 1)], np.inf),
         "overshoot_m": np.maximum(0.0, -x.min(0)),
