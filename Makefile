@@ -84,10 +84,15 @@ compare: $(STAMP) ## the nominal comparison table of every controller and agent 
 figures: $(STAMP) ## every results figure (docs/figures/fig*.png) from the committed results in docs/results/, no training (seconds)
 	$(PY) experiments/figures.py
 
+# The long jobs behind committed results first pin the libraries they were produced with
+# (requirements-reproduce.txt, pip constraints; torch is TORCH_SPEC's pin).
+PIN := $(PY) -m pip install -q -c requirements-reproduce.txt -e ".[dev,export,launchers]"
+
 # Everything behind docs/results/ from scratch, as Hydra multiruns two jobs at a time. Re-entrant
 # (if_exists=skip): run it again after an interruption and it continues where it stopped.
 SWEEP := $(PY) experiments/train.py -m hydra/launcher=local_parallel progress=false if_exists=skip
 reproduce: $(STAMP) ## retrain every agent (26 runs, ~1.5 h on 2 cores) and the docking ladder (~2.5 h), compare, evaluate, tabulate, plot
+	$(PIN)
 	$(SWEEP) experiment=paper algo=wsr_e_ppo,no_pbrs,no_entropy,vanilla_ppo seed=0,1,2,3,4 'run_dir=$(RUNS)/$${algo.name}_seed$${seed}'
 	$(SWEEP) experiment=paper algo=sac seed=0,1,2 'run_dir=$(RUNS)/$${algo.name}_seed$${seed}'
 	$(SWEEP) experiment=domain_randomization seed=0,1,2 'run_dir=$(RUNS)/dr_$${algo.name}_seed$${seed}'
@@ -101,6 +106,7 @@ reproduce: $(STAMP) ## retrain every agent (26 runs, ~1.5 h on 2 cores) and the 
 LADDER_RUNS ?= outputs/ladder
 DOCKING_SEEDS := 0 1 2 3 4
 ladder: $(STAMP) ## the docking ladder: train (45 runs, ~2.5 h on 2 cores, re-entrant), evaluate, compare, plot -> docs/results/docking/
+	$(PIN)
 	$(PY) experiments/ladder.py runs_dir=$(LADDER_RUNS)
 	$(PY) experiments/compare.py out_dir=docs/results/docking/compare $(foreach s,$(DOCKING_SEEDS),+policies.docking_seed$(s)=$(LADDER_RUNS)/stop_point_feature_seed$(s))
 	$(PY) experiments/figures.py

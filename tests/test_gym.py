@@ -186,14 +186,51 @@ def test_the_same_seed_gives_identical_gym_runs(tmp_path):
 
 
 # ----------------------------------------------------------------------------- the arresting gear is untouched
+#: how far another CPU's float kernels may move the paper run's logs from tests/data (relative).
+#: Measured against the committed files on a second machine: iteration 0's episodes 1e-9 (native),
+#: 1.7e-8 (ATEN_CPU_CAPABILITY=default); iteration 1's 6e-9 / 2.8e-7; the iteration rows (losses after
+#: 320 Adam steps; approx_kl and clipfrac are small numbers) 1.5e-5 / 2.6e-4. Each bound is >= 20x that.
+GOLDEN_RTOL = {"episodes_0": 1e-6, "episodes_1": 1e-4, "iterations": 5e-3}
+
+
+def _rows(path):
+    import csv
+
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def _assert_close_rows(got, want, rtol, what):
+    assert [r.keys() for r in got] == [r.keys() for r in want], what
+    for g, w in zip(got, want):
+        for k in w:
+            if w[k] in ("", "nan", "True", "False") or k in ("episode", "iteration", "env", "length", "episodes", "losses/epochs"):
+                assert g[k] == w[k], f"{what}: {k} {g[k]} != {w[k]}"  # counts, flags, missing values: exact
+            else:
+                a, b = float(g[k]), float(w[k])
+                assert abs(a - b) <= rtol * abs(b) + 1e-12, f"{what}: {k} {a} vs {b} (rtol {rtol})"
+
+
 @pytest.mark.slow
-def test_experiment_paper_gives_bitwise_the_episodes_of_the_trainer_before_the_gym_path(tmp_path):
-    """tests/data/paper_seed3_60_*.csv: written by main at 7121de5, before env.kind gym existed."""
-    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=["experiment=paper", "total_episodes=60", "seed=3", "progress=false", f"run_dir={tmp_path}"])
-    train(OmegaConf.to_container(cfg, resolve=True))
-    assert (tmp_path / "episodes.csv").read_bytes() == (DATA / "paper_seed3_60_episodes.csv").read_bytes()
-    assert (tmp_path / "iterations.csv").read_bytes() == (DATA / "paper_seed3_60_iterations.csv").read_bytes()
+def test_experiment_paper_gives_the_episodes_of_the_trainer_before_the_gym_path_on_any_machine(tmp_path):
+    """tests/data/paper_seed3_60_*.csv: written by main at 7121de5, before env.kind gym existed, on
+    another machine. Bytes cannot travel (other CPUs pick other float kernels), so the committed logs
+    are matched to GOLDEN_RTOL (iteration 0, before any update, tightest), and the bitwise guarantee
+    is checked where it holds: the same code paths on this machine (in-process and 2 rollout workers)."""
+    runs = {}
+    for workers in (0, 2):
+        with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+            cfg = compose(config_name="config", overrides=["experiment=paper", "total_episodes=60", "seed=3", "progress=false",
+                                                           f"rollout.num_workers={workers}", f"run_dir={tmp_path / str(workers)}"])
+        train(OmegaConf.to_container(cfg, resolve=True))
+        runs[workers] = tmp_path / str(workers)
+    for f in ("episodes.csv", "iterations.csv"):  # bitwise on one machine, whatever the worker count
+        assert (runs[0] / f).read_bytes() == (runs[2] / f).read_bytes(), f
+    got, want = _rows(runs[0] / "episodes.csv"), _rows(DATA / "paper_seed3_60_episodes.csv")
+    for it in (0, 1):
+        pick = lambda rows: [r for r in rows if r["iteration"] == str(it)]  # noqa: E731
+        _assert_close_rows(pick(got), pick(want), GOLDEN_RTOL[f"episodes_{it}"], f"episodes.csv, iteration {it}")
+    _assert_close_rows(_rows(runs[0] / "iterations.csv"), _rows(DATA / "paper_seed3_60_iterations.csv"), GOLDEN_RTOL["iterations"], "iterations.csv")
 
 
 # ----------------------------------------------------------------------------- bad input
