@@ -22,6 +22,11 @@ robustness:                 # held out: no training iteration and no choice of t
   episodes: 200             # per scenario and run
   seed: 20261212            # the draws of docs/results/reproduce (Fig 16)
   scenarios: [initial_position, initial_velocity, compound, compound_tied]
+horizon_s: null             # evaluation horizon [s]; null: the training episode's 100 s (this ladder's results)
+rest_v_tol: null            # m/s: docked also needs |v| below it at the end; null: not (this ladder's results)
+validation: null            # draws that choices are made on (conf/ladder_safe.yaml); stage=validation evaluates only those
+classical: false            # true: the classical controllers of conf/compare.yaml on the same held-out draws
+export: {}                  # stage=export: {rung: name}: its seeds' final actors -> policies/<name>_seed<k>.pt, .ts
 # Issue 19's held-out set, fixed in its own commit before any safe-docking variant was trained:
 # 1000 distinct plant draws per scenario (the same draws for every policy and training seed),
 # never used for a choice. Choices are made on the validation draws (a separate seed, committed

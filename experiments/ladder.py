@@ -4,6 +4,7 @@ change at a time, and every other variant tried on the way (conf/ladder.yaml).
     python experiments/ladder.py                    # = make ladder: train what is missing, evaluate, tabulate
     python experiments/ladder.py stage=train        # only train (re-entrant: finished runs are skipped)
     python experiments/ladder.py stage=evaluate     # only evaluate the finished runs
+    python experiments/ladder.py --config-name ladder_safe stage=validation   # the runs on the validation draws only
 
 Training: each variant and seed is ``experiments/train.py <overrides> seed=K run_dir=<runs_dir>/<name>_seed<K>
 if_exists=skip``, ``jobs`` at a time. The rungs are cumulative (a rung's overrides are those of
@@ -13,6 +14,12 @@ Evaluation, per run: the deterministic policy on the nominal scenario through th
 harness (docked for good, recovery / time-optimal bound, overshoot, force quality), the
 stochastic policy over ``stochastic_episodes`` nominal episodes, and success / docking on the
 held-out robustness draws (``robustness.seed``, which no training iteration and no choice used).
+``horizon_s`` / ``rest_v_tol`` (conf/ladder_safe.yaml: 200 s, 1 mm/s) set the evaluation horizon
+and the rest condition of "docked"; ``validation`` draws are what a choice is made on
+(stage=validation evaluates only the nominal plant and those, never the held-out draws, into
+validation.csv); ``classical: true`` adds the classical controllers of conf/compare.yaml on the same
+held-out draws. Intervals of rates pooled over seeds are Wilson intervals on the number of
+*distinct* draws (every seed sees the same draws).
 Writes to ``out_dir``:
   variants.csv     one row per variant and seed: overrides, every metric (failures included)
   ladder.md        the ladder table: per rung, docking k/n, recovery / bound (median, worst),
@@ -32,12 +39,16 @@ import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+import math
+
 import hydra
 import numpy as np
 import torch
+from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
 from envs import from_dict
+from wsr_ppo import controllers
 from wsr_ppo.analysis import compare
 from wsr_ppo.run.config import ConfigError
 from wsr_ppo.analysis.evaluation import force_policy
@@ -105,33 +116,70 @@ def run_metrics(run_dir: Path) -> dict:
             "episodes": summary["episodes"], "scenario_trained": _scenario_name(s.env)}
 
 
-def evaluate_all(names: list[str], actors: dict, params, c: dict) -> tuple[dict, list[dict], dict]:
-    """Every run on the same draws, one comparison per scenario (the bound is computed once per
-    draw): ({name: metrics}, robustness rows, {name: nominal trajectory})."""
-    det = {n: force_policy(actors[n], params, True) for n in names}
-    rows, runs, _ = compare.compare(params, det, 1, 0)
-    m = {r["controller"]: {"docked": r["docked"] == 1.0, **{k: r[k] for k in NOMINAL}} for r in rows}
-    gen = torch.Generator().manual_seed(c["stochastic_seed"])  # one stream, the runs in order
-    sto = compare.compare(params, {n: force_policy(actors[n], params, False, gen) for n in names}, c["stochastic_episodes"], 0)[0]
-    for r in sto:
-        m[r["controller"]]["stochastic_docked"] = r["docked"]
-    R, rob = c["robustness"], []
+#: the envelope counts as respected in an episode when |v| exceeds it by at most this [m/s] at every step ...
+ENVELOPE_TOL = 0.0005
+#: ... and on at most this share of the steps (issue 19's targets)
+ENVELOPE_SHARE = 0.005
+
+
+def _draws(names: list[str], params, c: dict, R: dict, what: str, classical: dict | None = None) -> tuple[list[dict], dict]:
+    """Every run (and classical controller) on the draws of ``R`` (seed, episodes, scenarios):
+    (count rows per policy, scenario and measure, {name: {"<scen>_docked": rate}})."""
+    rob, m = [], {}
     for scen in R["scenarios"]:
         p = scenario_params(params, scen)
-        for r in compare.compare(p, {n: force_policy(actors[n], p, True) for n in names}, R["episodes"], R["seed"])[0]:
-            for what in ("success", "docked"):
-                k = int(round(r[what] * R["episodes"]))
-                rob.append({"policy": r["controller"], "scenario": scen, "measure": what, "episodes": R["episodes"], "count": k,
-                            "docking_possible": r["docking_possible"]})
-            m[r["controller"]][f"{scen}_docked"] = r["docked"]
-        print(f"robustness {scen}: {len(names)} runs on {R['episodes']} held-out draws", flush=True)
+        pols = {n: force_policy(c["_actors"][n], p, True) for n in names}
+        pols.update({k: controllers.make(spec, p, k) for k, spec in (classical or {}).items()})
+        per = {}
+        rows = compare.compare(p, pols, R["episodes"], R["seed"], c.get("horizon_s"), c.get("rest_v_tol"), per_episode=per)[0]
+        horizon = compare.horizon_params(p, c.get("horizon_s")).episode.max_steps * p.episode.dt
+        possible, possible_free = per["bound"] <= horizon, per["bound_free"] <= horizon
+        for r in rows:
+            e = per[r["controller"]]
+            inside = (e["envelope_excess_mps"] <= ENVELOPE_TOL) & (e["envelope_time_share"] <= ENVELOPE_SHARE)
+            counts = {"success": e["success"], "docked": e["docked"], "docked_in_envelope": e["docked"] & inside,
+                      "docked_impossible_in_envelope": e["docked"] & ~possible}
+            for measure, hit in counts.items():
+                rob.append({"policy": r["controller"], "scenario": scen, "draws": what, "measure": measure, "episodes": R["episodes"],
+                            "count": int(hit.sum()), "docking_possible": float(possible.mean()), "docking_possible_free": float(possible_free.mean())})
+            m.setdefault(r["controller"], {}).update({f"{scen}_docked": r["docked"], f"{scen}_docked_in_envelope": float(counts["docked_in_envelope"].mean()),
+                                                      f"{scen}_docking_possible": float(possible.mean())})
+        print(f"{what} {scen}: {len(pols)} policies on {R['episodes']} draws (seed {R['seed']})", flush=True)
+    return rob, m
+
+
+def evaluate_all(names: list[str], actors: dict, params, c: dict, heldout: bool = True) -> tuple[dict, list[dict], dict]:
+    """Every run on the same draws, one comparison per scenario (the bound is computed once per
+    draw): ({name: metrics}, robustness rows, {name: nominal trajectory}). The held-out draws
+    are evaluated only with ``heldout`` (stage=validation never computes them)."""
+    H, tol = c.get("horizon_s"), c.get("rest_v_tol")
+    det = {n: force_policy(actors[n], params, True) for n in names}
+    rows, runs, _ = compare.compare(params, det, 1, 0, H, tol)
+    m = {r["controller"]: {"docked": r["docked"] == 1.0, **{k: r[k] for k in NOMINAL}} for r in rows}
+    gen = torch.Generator().manual_seed(c["stochastic_seed"])  # one stream, the runs in order
+    sto = compare.compare(params, {n: force_policy(actors[n], params, False, gen) for n in names}, c["stochastic_episodes"], 0, H, tol)[0]
+    for r in sto:
+        m[r["controller"]]["stochastic_docked"] = r["docked"]
+    c = {**c, "_actors": actors}
+    rob = []
+    if c.get("validation"):
+        val, vm = _draws(names, params, c, c["validation"], "validation")
+        rob += val
+        for n in names:
+            m[n].update({f"val_{k}": v for k, v in vm[n].items()})
+    if heldout:
+        held, hm = _draws(names, params, c, c["robustness"], "heldout", c.get("_classical"))
+        rob += held
+        for n, v in hm.items():
+            m.setdefault(n, {}).update(v)
     traj = {n: {k: runs[n][k][:, 0] for k in SERIES} for n in names}
     return m, rob, traj
 
 
 #: the nominal comparison columns kept per run
-NOMINAL = ("recovery_time_s", "bound_s", "recovery_over_bound", "overshoot_m", "peak_speed_mps", "envelope_time_share",
-           "peak_force_N", "force_tv_N", "force_max_step_N", "final_abs_x_m")
+NOMINAL = ("recovery_time_s", "bound_s", "recovery_over_bound", "bound_free_s", "recovery_over_bound_free", "overshoot_m",
+           "peak_speed_mps", "envelope_time_share", "envelope_excess_mps", "peak_force_N", "force_tv_N", "force_max_step_N",
+           "final_abs_x_m", "final_abs_v_mps", "rest_x_m")
 
 
 def _scenario_name(env) -> str:
@@ -141,102 +189,204 @@ def _scenario_name(env) -> str:
     return "nominal" if not (s.x0_range or s.v0_range) else f"x0+-{s.x0_range:g} m, v0+-{s.v0_range:g} m/s"
 
 
-def _fmt_interval(k: int, n: int) -> str:
-    lo, hi = wilson_interval(k, n)
+def _fmt_interval(k: int, n: int, distinct: int | None = None) -> str:
+    """k of n as a rate with its Wilson 95% interval; ``distinct``: the number of distinct draws
+    behind the n (the same draws reused by every seed): the interval is that of the pooled rate on
+    the distinct draws, not on n (which would overstate the precision)."""
+    d = n if distinct is None else distinct
+    lo, hi = wilson_interval(k * d / n, d)
     return f"{k / n:.1%} [{lo:.1%}, {hi:.1%}]"
+
+
+def _pooled(rob: list[dict], group: str, scen: str, measure: str, draws: str = "heldout") -> str:
+    q = [x for x in rob if x["variant"] == group and x["scenario"] == scen and x["measure"] == measure and x.get("draws", "heldout") == draws]
+    if not q:
+        return "-"
+    return _fmt_interval(sum(x["count"] for x in q), sum(x["episodes"] for x in q), q[0]["episodes"])
 
 
 def ladder_md(rows: list[dict], rob: list[dict], c: dict) -> str:
     R = c["robustness"]
     scen = R["scenarios"]
-    lines = ["# The docking ladder (experiments/ladder.py, conf/ladder.yaml)", "",
+    H = c.get("horizon_s") or 100.0
+    rest = c.get("rest_v_tol")
+    docked_means = f"in the box from the recovery time to {H:g} s" + (f" and |v| < {1000 * rest:g} mm/s at the end" if rest else "")
+    lines = [f"# The docking ladder (experiments/ladder.py, conf/{c.get('_config_name', 'ladder')}.yaml)", "",
              "Cumulative: each rung adds one change to the rung above. Nominal scenario, deterministic policy, one episode per seed "
-             f"(the seeds of a rung: n in 'nominal docked k/n'); held-out robustness: {R['episodes']} draws per scenario and seed (seed {R['seed']}), "
-             "docked for good at 100 s, pooled over the seeds, Wilson 95%. Recovery / bound over the seeds that docked "
-             "(a seed that did not dock counts as a failure, never dropped).", "",
-             "| rung | change | nominal docked | recovery / bound, median (worst) | overshoot median (worst) [m] | stochastic docked | "
-             + " | ".join(f"{s} docked" for s in scen) + " | peak force / force TV / largest step, worst [N] | policy std | train time [s] |",
-             "|---|---|---|---|---|---|" + "---|" * len(scen) + "---|---|---|"]
+             f"(the seeds of a rung: n in 'nominal docked k/n'), docked = {docked_means}. Held-out robustness: {R['episodes']} distinct draws "
+             f"per scenario (seed {R['seed']}), the same draws for every seed, pooled over the seeds; Wilson 95% on the {R['episodes']} distinct draws. "
+             "Recovery / bound over the seeds that docked (a seed that did not dock counts as a failure, never dropped); the bound is the "
+             "time-optimal one inside the velocity envelope, 'free' the one under the actuator limits alone.", ""]
+    head = ["rung", "change", "nominal docked", "recovery / bound, median (worst)", "recovery / free bound, median", "above envelope, worst [% of steps]",
+            "envelope excess, worst [mm/s]", "overshoot median (worst) [m]", "rest x, worst abs [m]", "stochastic docked"]
+    head += [f"{s} docked" for s in scen]
+    if any(x["measure"] == "docked_in_envelope" for x in rob):
+        head += [f"{s} docked inside the envelope" for s in scen if s.startswith("compound")]
+    head += ["peak force / force TV / largest step, worst [N]", "policy std", "train time [s]"]
+    lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for group in dict.fromkeys(r["variant"] for r in rows):
         rr = [r for r in rows if r["variant"] == group]
         k = sum(r["docked"] for r in rr)
         ratio = np.array([r["recovery_over_bound"] for r in rr if r["docked"]])
+        free = np.array([r.get("recovery_over_bound_free", math.nan) for r in rr if r["docked"]])
         over = np.array([r["overshoot_m"] for r in rr])
         rat = f"{np.median(ratio):.3f} ({ratio.max():.3f})" if ratio.size else "-"
         if ratio.size and ratio.size < len(rr):
             rat += f", {len(rr) - ratio.size} not docked"
-        cells = []
-        for s in scen:
-            q = [x for x in rob if x["variant"] == group and x["scenario"] == s and x["measure"] == "docked"]
-            cells.append(_fmt_interval(sum(x["count"] for x in q), sum(x["episodes"] for x in q)))
-        lines.append(f"| {group} | {rr[0]['change'].replace('|', '')} | {k}/{len(rr)} | {rat} | {np.median(over):.3f} ({over.max():.3f}) | "
-                     f"{np.mean([r['stochastic_docked'] for r in rr]):.0%} | " + " | ".join(cells)
-                     + f" | {max(r['peak_force_N'] for r in rr):.0f} / {max(r['force_tv_N'] for r in rr):.0f} / {max(r['force_max_step_N'] for r in rr):.0f}"
-                     + f" | {np.mean([r['policy_std'] for r in rr]):.2f} | {np.mean([r['train_time_s'] for r in rr]):.0f} |")
+        cells = [group, rr[0]["change"].replace("|", ""), f"{k}/{len(rr)}", rat, f"{np.median(free):.3f}" if free.size else "-",
+                 f"{100 * max(r['envelope_time_share'] for r in rr):.1f}", f"{1000 * max(0.0, max(float(r.get('envelope_excess_mps', math.nan)) for r in rr)):.2f}",
+                 f"{np.median(over):.3f} ({over.max():.3f})", f"{max(abs(float(r.get('rest_x_m', math.nan))) for r in rr):.3f}",
+                 f"{np.mean([r['stochastic_docked'] for r in rr]):.0%}"]
+        cells += [_pooled(rob, group, s, "docked") for s in scen]
+        if any(x["measure"] == "docked_in_envelope" for x in rob):
+            cells += [_pooled(rob, group, s, "docked_in_envelope") for s in scen if s.startswith("compound")]
+        cells += [f"{max(r['peak_force_N'] for r in rr):.0f} / {max(r['force_tv_N'] for r in rr):.0f} / {max(r['force_max_step_N'] for r in rr):.0f}",
+                  f"{np.mean([r['policy_std'] for r in rr]):.2f}", f"{np.mean([r['train_time_s'] for r in rr]):.0f}"]
+        lines.append("| " + " | ".join(cells) + " |")
+    classical = [x for x in rob if x["variant"] not in {r["variant"] for r in rows} and x.get("draws", "heldout") == "heldout"]
+    if classical:  # the classical controllers on the same held-out draws, and the ceilings
+        lines += ["", f"On the same held-out draws ({R['episodes']} per scenario, {H:g} s):", "",
+                  "| controller | " + " | ".join(f"{s} docked" for s in scen) + " | " + " | ".join(f"{s} docked inside the envelope" for s in scen if s.startswith("compound")) + " |",
+                  "|---|" + "---|" * (len(scen) + sum(s.startswith("compound") for s in scen))]
+        for name in dict.fromkeys(x["variant"] for x in classical):
+            lines.append(f"| {name} | " + " | ".join(_pooled(rob, name, s, "docked") for s in scen) + " | "
+                         + " | ".join(_pooled(rob, name, s, "docked_in_envelope") for s in scen if s.startswith("compound")) + " |")
+        first = {s: next(x for x in rob if x["scenario"] == s and x.get("draws", "heldout") == "heldout") for s in scen}
+        lines.append("| ceiling: docking possible inside the envelope (bound <= horizon) | " + " | ".join(f"{first[s]['docking_possible']:.1%}" for s in scen) + " | |")
+        lines.append("| ceiling: docking possible under the actuator limits alone | " + " | ".join(f"{first[s]['docking_possible_free']:.1%}" for s in scen) + " | |")
     return "\n".join(lines) + "\n"
 
 
 def _write(path: Path, rows: list[dict]) -> None:
+    fields = list(dict.fromkeys(k for r in rows for k in r))
     with open(path, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w = csv.DictWriter(f, fieldnames=fields, restval="")
         w.writeheader()
         w.writerows(rows)
 
 
-def evaluate(c: dict, runs_dir: Path, out: Path) -> None:
-    params = from_dict(c["env"])
-    out.mkdir(parents=True, exist_ok=True)
+def _finished_runs(c: dict, runs_dir: Path, skip_missing: bool):
     names, actors, info = [], {}, {}
     for v in variants(c):
         for seed in v["seeds"]:
             d = runs_dir / f"{v['name']}_seed{seed}"
             if not (d / "summary.json").is_file():
+                if skip_missing:
+                    print(f"not yet trained: {d}", flush=True)
+                    continue
                 raise ConfigError(f"runs_dir: run {d} is missing or unfinished (no summary.json); `python experiments/ladder.py stage=train` trains it")
             name = d.name
             names.append(name)
             actors[name] = load_actor(d)[0]
             info[name] = {"variant": v["name"], "kind": v["kind"], "seed": seed, "change": v["change"],
                           "overrides": " ".join(v["overrides"]), **run_metrics(d)}
+    return names, actors, info
+
+
+def validate(c: dict, runs_dir: Path, out: Path) -> None:
+    """stage=validation: every finished run on the nominal plant and the validation draws only
+    (what variants are chosen on); the held-out draws are not computed. -> validation.csv"""
+    if not c.get("validation"):
+        raise ConfigError("validation: stage=validation needs validation draws (seed, episodes, scenarios)")
+    params = from_dict(c["env"])
+    out.mkdir(parents=True, exist_ok=True)
+    names, actors, info = _finished_runs(c, runs_dir, skip_missing=True)
+    m, rob, _ = evaluate_all(names, actors, params, c, heldout=False)
+    _write(out / "validation.csv", [{**info[n], **m[n]} for n in names])
+    for n in names:
+        r = m[n]
+        print(f"{n}: nominal docked {r['docked']}, recovery / bound {r['recovery_over_bound']:.3f}, above envelope {r['envelope_time_share']:.2%}, "
+              f"excess {1000 * max(0.0, r['envelope_excess_mps']):.2f} mm/s; validation " + ", ".join(f"{k} {v:.1%}" for k, v in r.items() if k.startswith("val_")))
+    print(f"wrote {out}/validation.csv")
+
+
+def evaluate(c: dict, runs_dir: Path, out: Path) -> None:
+    params = from_dict(c["env"])
+    out.mkdir(parents=True, exist_ok=True)
+    names, actors, info = _finished_runs(c, runs_dir, skip_missing=False)
+    if c.get("classical"):  # the classical controllers of conf/compare.yaml on the same held-out draws
+        c = {**c, "_classical": OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "compare.yaml"))["controllers"]}
     m, rob, traj = evaluate_all(names, actors, params, c)
     rows = [{**info[n], **m[n]} for n in names]
     for r in rob:
-        r["variant"] = info[r["policy"]]["variant"]
+        r["variant"] = info[r["policy"]]["variant"] if r["policy"] in info else r["policy"]
     curves = []
     for n in names:
         with open(runs_dir / n / "iterations.csv", newline="") as f:
             curves += [{"variant": info[n]["variant"], "seed": info[n]["seed"], "episodes": int(r["episodes"]),
                         "return": float(r["charts/episodic_return"]), "success_rate": float(r["charts/success_rate"]),
-                        "policy_std": float(r["charts/policy_std"])} for r in csv.DictReader(f)]
+                        "policy_std": float(r["charts/policy_std"]),
+                        **({"episode_cost": float(r["charts/episode_cost"]), "lagrange_multiplier": float(r["charts/lagrange_multiplier"])}
+                           if "charts/episode_cost" in r else {})} for r in csv.DictReader(f)]
     _write(out / "variants.csv", rows)
     _write(out / "robustness.csv", [{**r, "rate": r["count"] / r["episodes"], "wilson_lo": wilson_interval(r["count"], r["episodes"])[0],
                                      "wilson_hi": wilson_interval(r["count"], r["episodes"])[1]} for r in rob])
     _write(out / "learning_curves.csv", curves)
     lowest = {v["name"]: min(v["seeds"]) for v in variants(c)}
     first = {n: t for n, t in traj.items() if info[n]["seed"] == lowest[info[n]["variant"]]}  # each variant's lowest seed
-    T = params.episode.max_steps
+    T = max(len(t["x"]) for t in first.values())
     cols = {"t_s": np.arange(1, T + 1) * params.episode.dt}
     for n, t in first.items():
         cols.update({f"{info[n]['variant']}.{k}": s for k, s in t.items()})
     np.savetxt(out / "trajectories.csv", np.column_stack(list(cols.values())), delimiter=",", header=",".join(cols), comments="", fmt="%.8g")
     (out / "ladder.md").write_text(ladder_md([r for r in rows if r["kind"] == "rung"], rob, c))
     for r in rows:
-        print(f"{r['variant']}_seed{r['seed']}: docked {r['docked']}, recovery / bound {r['recovery_over_bound']:.3f}, overshoot {r['overshoot_m']:.3f} m")
+        print(f"{r['variant']}_seed{r['seed']}: docked {r['docked']}, recovery / bound {r['recovery_over_bound']:.3f}, overshoot {r['overshoot_m']:.3f} m, "
+              f"above envelope {r['envelope_time_share']:.2%}")
     print(f"wrote {out}/variants.csv, ladder.md, robustness.csv, learning_curves.csv, trajectories.csv")
+
+
+def export(c: dict, runs_dir: Path) -> None:
+    """stage=export: the final actor of every seed of the rungs in ``export`` ({rung: name}) as a
+    small committed policy, policies/<name>_seed<k>.pt (actor weights + the run's config: what
+    load_actor, evaluate.py and compare.py read) and .ts (the TorchScript policy), and
+    policies/index.md (what each is, the command that trained it, the commit)."""
+    import shutil
+
+    from wsr_ppo.run import checkpoint
+    from wsr_ppo.run.train import CHECKPOINT, POLICIES
+
+    head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, cwd=ROOT).stdout.strip() or "unknown"
+    POLICIES.mkdir(exist_ok=True)
+    lines = ["# Committed policies", "", "Each `<name>.pt` holds the final actor of one training run and the run's config (no optimiser",
+             "state, no critic): `python experiments/compare.py +policies.x=<name>` and `python experiments/evaluate.py checkpoint=<name>`",
+             "load it by name; `<name>.ts` is the same deterministic policy as TorchScript (state [x m, v m/s] in, force N out).",
+             f"Written by `python experiments/ladder.py --config-name {c.get('_config_name', 'ladder')} stage=export` at commit {head}.", "",
+             "| name | what | trained by | size |", "|---|---|---|---|"]
+    for v in variants(c):
+        if v["name"] not in (c.get("export") or {}):
+            continue
+        for seed in v["seeds"]:
+            d = runs_dir / f"{v['name']}_seed{seed}"
+            state = checkpoint.load(d / CHECKPOINT)
+            name = f"{c['export'][v['name']]}_seed{seed}"
+            checkpoint.save(POLICIES / f"{name}.pt", {"config": state["config"], "actor": state["actor"], "episodes": state["episodes"]})
+            shutil.copyfile(d / "policy.ts", POLICIES / f"{name}.ts")
+            size = (POLICIES / f"{name}.pt").stat().st_size + (POLICIES / f"{name}.ts").stat().st_size
+            cmd = "python experiments/train.py " + " ".join(v["overrides"] + [f"seed={seed}"])
+            lines.append(f"| `{name}` | {v['name']}: {v['change'].replace('|', '')} | `{cmd}` | {size / 1024:.0f} KiB |")
+            print(f"exported {d} -> {POLICIES / name}.pt, .ts")
+    (POLICIES / "index.md").write_text("\n".join(lines) + "\n")
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="ladder")
 @clean_errors
 def main(cfg: DictConfig) -> None:
     c = OmegaConf.to_container(cfg, resolve=True)
-    if c["stage"] not in ("all", "train", "evaluate"):
-        raise ConfigError(f"stage: must be 'all', 'train' or 'evaluate', got {c['stage']!r}")
+    if c["stage"] not in ("all", "train", "validation", "evaluate", "export"):
+        raise ConfigError(f"stage: must be 'all', 'train', 'validation', 'evaluate' or 'export', got {c['stage']!r}")
+    c["_config_name"] = HydraConfig.get().job.config_name
     require_int(c, "jobs", 1)
     variants(c)
     runs_dir, out = Path(c["runs_dir"]), Path(c["out_dir"])
     if c["stage"] in ("all", "train"):
         train(c, runs_dir)
+    if c["stage"] == "validation":
+        validate(c, runs_dir, out)
     if c["stage"] in ("all", "evaluate"):
         evaluate(c, runs_dir, out)
+    if c["stage"] == "export":
+        export(c, runs_dir)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,86 @@
+# experiments/ladder.py --config-name ladder_safe: from experiment=docking to a learned controller
+# that docks *inside* the velocity envelope (make ladder-safe; docs/reproduction.md, "Safe docking").
+#   python experiments/ladder.py --config-name ladder_safe stage=train        # train what is missing (2 at a time)
+#   python experiments/ladder.py --config-name ladder_safe stage=validation   # choose: nominal + validation draws only
+#   python experiments/ladder.py --config-name ladder_safe stage=evaluate     # the held-out draws, once the choice is made
+# Protocol (issue 19): the held-out seed (conf/ladder.yaml: heldout) was committed alone before any
+# variant here was trained; choices are made on the validation draws below (validation.csv, committed),
+# never on the held-out ones; every variant trained is listed (rungs and probes), failures included.
+defaults:
+  - ladder
+  - _self_
+
+runs_dir: outputs/ladder_safe
+out_dir: docs/results/safe_docking
+horizon_s: 200.0            # every controller is evaluated to 200 s (training keeps 100 s episodes)
+rest_v_tol: 0.001           # m/s: docked = in the box from the recovery time on and |v| < 1 mm/s at 200 s
+classical: true             # KEDT+PID and the envelope tracker on the same held-out draws
+export:                     # stage=export: the committed policies behind the headline numbers (policies/index.md)
+  docking: docking
+  envelope_constraint: safe_docking
+validation:                 # what the choices are made on: distinct from training and from the held-out draws
+  seed: 4242
+  episodes: 200
+  scenarios: [compound]
+robustness:                 # held out: 1000 distinct draws per scenario, the same for every policy and seed
+  episodes: ${heldout.episodes}
+  seed: ${heldout.seed}
+  scenarios: [initial_position, initial_velocity, compound, compound_tied]
+
+rungs:
+  - name: docking
+    change: "experiment=docking as committed (the top of conf/ladder.yaml), retrained, evaluated to 200 s on the new draws"
+    overrides: [experiment=docking]
+  - name: capped_stop_point
+    change: "the reward's stop point with the speed capped at the envelope (env.reward.stop_speed_cap): a breach buys no stop-point reward"
+    overrides: [env.reward.stop_speed_cap=envelope]
+  - name: envelope_constraint
+    change: "the envelope as a constraint: PPO-Lagrangian on the per-step envelope excess (algo=safe_docking) = experiment=safe_docking"
+    overrides: [algo=safe_docking]
+
+# The choice (written before the held-out draws were evaluated): among the variants whose seed-0
+# policy docks on the nominal plant inside the envelope (<= 0.5% of the steps above it, <= 0.5 mm/s
+# over), the highest share of validation compound draws docked inside the envelope
+# (val_compound_docked_in_envelope in validation.csv); ties within 2 points go to the lower nominal
+# recovery / bound.
+probes:                     # seed 0, chosen between on the validation draws (validation.csv)
+  - name: probe_lagrangian
+    change: "capped stop point + PPO-Lagrangian, OmniSafe's Lagrange (Adam ascent on lambda, lr 0.035)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, algo.constraint.method=lagrangian]
+  - name: probe_pid_lagrangian
+    change: "capped stop point + PPO-Lagrangian, PID Lagrangian (Stooke et al. 2020; OmniSafe's CPPO-PID gains 0.1 / 0.01 / 0.01)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, algo.constraint.method=pid_lagrangian]
+  - name: probe_lagrangian_limit10
+    change: "probe_lagrangian with a cost limit of 10 per episode (the stochastic policy's exploration noise alone breaches a limit of 1)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, algo.constraint.method=lagrangian, algo.constraint.cost_limit=10.0]
+  - name: probe_lagrangian_limit10_std037
+    change: "probe_lagrangian_limit10 with log_std_init -1 (sigma 0.37 at the start): less exploration noise for the constraint to pay for"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, algo.constraint.method=lagrangian, algo.constraint.cost_limit=10.0, algo.log_std_init=-1.0]
+  - name: probe_lagrangian_limit25_std037
+    change: "probe_lagrangian_limit10_std037 with a cost limit of 25 (OmniSafe's usual): on the compound draws the stochastic policy keeps ~20 of cost near the dock, so a limit of 10 winds lambda up for the whole run"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, algo.constraint.method=lagrangian, algo.constraint.cost_limit=25.0, algo.log_std_init=-1.0]
+  - name: probe_lagrangian_limit10_std037_nominal
+    change: "probe_lagrangian_limit10_std037 trained on the nominal plant (no domain randomisation): what the constraint costs where it can always be met"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, algo.constraint.method=lagrangian, algo.constraint.cost_limit=10.0, algo.log_std_init=-1.0, scenario=nominal]
+  - name: probe_lagrangian_limit25_std037_4200
+    change: "probe_lagrangian_limit25_std037 with the paper's 4200 episodes (the penalised advantage is divided by 1 + lambda ~ 2.5: learning is slower)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, algo.constraint.method=lagrangian, algo.constraint.cost_limit=25.0, algo.log_std_init=-1.0, total_episodes=4200]
+  - name: probe_lagrangian_limit25_std022
+    change: "probe_lagrangian_limit25_std037 with log_std_init -1.5 (sigma 0.22)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, algo.constraint.method=lagrangian, algo.constraint.cost_limit=25.0, algo.log_std_init=-1.5]
+  - name: probe_lagrangian_4200
+    change: "probe_lagrangian (cost limit 1, sigma 1 at the start) with 4200 episodes"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, algo.constraint.method=lagrangian, total_episodes=4200]
+  - name: probe_lagrangian_std037_4200
+    change: "probe_lagrangian (cost limit 1) with log_std_init -1 and 4200 episodes"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, algo.constraint.method=lagrangian, algo.log_std_init=-1.0, total_episodes=4200]
