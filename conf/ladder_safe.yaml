@@ -35,14 +35,18 @@ rungs:
     change: "the reward's stop point with the speed capped at the envelope (env.reward.stop_speed_cap): a breach buys no stop-point reward"
     overrides: [env.reward.stop_speed_cap=envelope]
   - name: envelope_constraint
-    change: "the envelope as a constraint: PPO-Lagrangian on the per-step envelope excess (algo=safe_docking) = experiment=safe_docking"
-    overrides: [algo=safe_docking]
+    change: "the envelope as a constraint: PPO-Lagrangian on the per-step envelope excess (algo=safe_docking), and 4200 episodes = experiment=safe_docking"
+    overrides: [algo=safe_docking, total_episodes=4200]
 
 # The choice (written before the held-out draws were evaluated): among the variants whose seed-0
 # policy docks on the nominal plant inside the envelope (<= 0.5% of the steps above it, <= 0.5 mm/s
 # over), the highest share of validation compound draws docked inside the envelope
 # (val_compound_docked_in_envelope in validation.csv); ties within 2 points go to the lower nominal
 # recovery / bound.
+# Chosen by that rule: probe_lagrangian_4200 (51.5% of the validation compound draws docked inside the
+# envelope; the next, probe_lagrangian, 40.0%). experiment=safe_docking is its config, so the rung
+# envelope_constraint's seed 0 *is* that probe's run (the same config and code; training is
+# deterministic on one machine): it was copied, not trained twice.
 probes:                     # seed 0, chosen between on the validation draws (validation.csv)
   - name: probe_lagrangian
     change: "capped stop point + PPO-Lagrangian, OmniSafe's Lagrange (Adam ascent on lambda, lr 0.035)"

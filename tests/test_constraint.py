@@ -242,3 +242,85 @@ def test_stop_speed_cap_changes_the_reward_only_where_the_speed_is_above_the_env
     env = ArrestingGearVectorEnv(3, capped)
     xs, vs = np.full(3, 1.5), np.array([-0.051, -0.06, -0.09])
     np.testing.assert_array_equal(env._stop_point(xs, vs), CoastModel.nominal(capped).stop_point(xs, np.full(3, -0.05)))
+
+
+# ---------------------------------------------------------------------------- configs
+def _compose(*overrides):
+    from hydra import compose, initialize_config_dir
+    from omegaconf import OmegaConf
+
+    import wsr_ppo.run.cli  # noqa: F401 - the resolvers conf/config.yaml uses
+
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        c = OmegaConf.to_container(compose(config_name="config", overrides=list(overrides)), resolve=False)
+    c.pop("hydra", None)
+    return c
+
+
+from pathlib import Path  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def test_the_safe_ladder_ends_at_experiment_safe_docking_and_starts_at_docking():
+    from omegaconf import OmegaConf
+
+    ladder = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe.yaml"))
+    assert ladder["rungs"][0]["overrides"] == ["experiment=docking"]
+    overrides = [o for r in ladder["rungs"] for o in r["overrides"]]
+    assert _compose(*overrides) == _compose("experiment=safe_docking")
+
+
+def test_the_constraint_switches_are_off_everywhere_but_safe_docking():
+    for exp in ("paper", "docking", "domain_randomization", "smoke"):
+        c = _compose(f"experiment={exp}")
+        assert c["algo"]["constraint"] is None and c["env"]["reward"]["stop_speed_cap"] == "none", exp
+    c = _compose("experiment=safe_docking")
+    assert c["algo"]["constraint"]["method"] in ("lagrangian", "pid_lagrangian") and c["env"]["reward"]["stop_speed_cap"] == "envelope"
+    # safe_docking differs from docking only in the constraint, the stop-point cap and what the chosen probe set
+    d = _compose("experiment=docking")
+    a, b = dict(c["algo"]), dict(d["algo"])
+    for k in ("name", "constraint", "log_std_init"):
+        a.pop(k), b.pop(k)
+    assert a == b
+
+
+@pytest.mark.parametrize("override,key", [("algo.constraint.method=newton", "algo.constraint.method"),
+                                          ("algo.constraint.cost_limit=-1", "algo.constraint.cost_limit"),
+                                          ("algo.constraint.pid_delta_p_ema_alpha=1.0", "algo.constraint.pid_delta_p_ema_alpha"),
+                                          ("+algo.constraint.typo=1", "algo.constraint.typo"),
+                                          ("env.reward.stop_speed_cap=always", "env.reward.stop_speed_cap"),
+                                          ("env.reward.cost_unit=0", "env.reward.cost_unit")])
+def test_bad_constraint_values_are_refused_naming_the_key(override, key):
+    from envs import ConfigError
+    from wsr_ppo.run.config import settings
+
+    with pytest.raises(ConfigError, match=rf"^{key.replace('.', chr(92) + '.')}"):
+        settings(_compose("experiment=safe_docking", override))
+
+
+# ---------------------------------------------------------------------------- learning
+@pytest.mark.slow
+def test_on_a_cheap_budget_the_constrained_variant_keeps_the_envelope_where_the_docking_variant_breaks_it(tmp_path):
+    """600 episodes of 40 s on the nominal plant, then the deterministic policy for 40 s. Measured
+    (seed 0): experiment=docking rides above the envelope for 27.5% of the steps, up to 5.8 mm/s over;
+    experiment=safe_docking (the same budget) for none of them. A constrained update that does not
+    learn the constraint (lambda held at 0) rides above it like the docking variant."""
+    from omegaconf import OmegaConf
+
+    from envs.closed_loop import run
+    from wsr_ppo.analysis.evaluation import episode_metrics, force_policy
+    from wsr_ppo.run.train import load_actor, train
+
+    cheap = ("total_episodes=600", "algo.batch_episodes=10", "env.episode.max_steps=400", "scenario=nominal", "eval.episodes=1",
+             "checkpoint_every=1000", "progress=false", "seed=0")
+    plant = load_preset("towing", **{"episode.max_steps": 400, "episode.terminate_on_success": False})
+    out = {}
+    for exp in ("docking", "safe_docking"):
+        train(OmegaConf.to_container(OmegaConf.create(_compose(f"experiment={exp}", f"run_dir={tmp_path / exp}", *cheap)), resolve=True))
+        actor, s = load_actor(tmp_path / exp)
+        m = episode_metrics(run(plant, force_policy(actor, s.env), 1), plant)
+        out[exp] = {k: float(m[k][0]) for k in ("envelope_time_share", "envelope_excess_mps", "final_abs_x_m")}
+    assert out["docking"]["envelope_time_share"] > 0.1 and out["docking"]["envelope_excess_mps"] > 0.002, out
+    assert out["safe_docking"]["envelope_time_share"] <= 0.005 and out["safe_docking"]["envelope_excess_mps"] <= 0.0005, out
+    assert out["safe_docking"]["final_abs_x_m"] < 1.2, out  # it still moves toward the dock (from 2.5 m)

@@ -7,10 +7,15 @@ defaults:
   - docking
 name: safe_docking
 constraint:
-  method: pid_lagrangian    # lagrangian (OmniSafe's Lagrange: Adam ascent on lambda) | pid_lagrangian (Stooke et al. 2020)
+  # lagrangian (OmniSafe's Lagrange: Adam ascent on lambda) | pid_lagrangian (Stooke et al. 2020). Chosen on the
+  # validation draws (docs/results/safe_docking/validation.csv): the PID Lagrangian with OmniSafe's gains winds
+  # lambda up to ~70 within 20 iterations (the untrained policy's cost is ~500 against a limit of 1) and the
+  # policy never docks on the nominal plant; Adam's step of ~lambda_lr per iteration does not overshoot.
+  method: lagrangian
   # Per episode, in cost units (env.reward.cost_unit = 1 mm/s of excess over the envelope, summed
   # over the steps). 1.0 = e.g. 2 steps at 0.5 mm/s over: the target allows at most 0.5 mm/s above
-  # and 0.5% of the steps; the deterministic policy sees less than the stochastic one trained on.
+  # and 0.5% of the steps. Limits of 10 and 25 were measured too (validation.csv): less robust inside
+  # the envelope on the validation draws (33-36% against 51.5% at 4200 episodes).
   cost_limit: 1.0
   lambda_init: 0.0
   lambda_lr: 0.035          # lagrangian: OmniSafe's PPOLag default

@@ -31,6 +31,8 @@ critic_hidden: [128, 64]    # Table 2
 features: null              # null | stop_point: append the nominal stop point x_s / x_max (envs/braking.py)
                             # to the observation inside both networks (wsr_ppo/algos/features.py)
 anneal_lr: false            # true: both learning rates fall linearly to 0 over the run (CleanRL's anneal_lr)
+constraint: null            # null | a cost constraint on info["cost"] (PPO-Lagrangian, wsr_ppo/algos/lagrange.py;
+                            # conf/algo/safe_docking.yaml documents every key)
 # Conventions of CleanRL / Stable-Baselines3 (conf/algo/cleanrl.yaml sets them, for the matched
 # validation of make validate); the values here are the paper trainer's own:
 adv_norm_scope: batch       # batch: normalise the advantages once over the batch | minibatch: per minibatch
