@@ -13,7 +13,7 @@ TORCH_PIP_ARGS ?=
 STAMP := $(VENV)/.installed
 
 .DEFAULT_GOAL := help
-.PHONY: help install run smoke test test-fast mutation bench validate model-figures simulate tune compare figures ladder reproduce clean
+.PHONY: help install run smoke test test-fast mutation bench validate model-figures simulate tune compare figures ladder ladder-safe reproduce clean
 
 help: ## list the targets
 	@grep -E '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | awk 'BEGIN {FS = ":.*## "}; {printf "  make %-14s %s\n", $$1, $$2}'
@@ -109,6 +109,17 @@ ladder: $(STAMP) ## the docking ladder: train (45 runs, ~2.5 h on 2 cores, re-en
 	$(PIN)
 	$(PY) experiments/ladder.py runs_dir=$(LADDER_RUNS)
 	$(PY) experiments/compare.py out_dir=docs/results/docking/compare $(foreach s,$(DOCKING_SEEDS),+policies.docking_seed$(s)=$(LADDER_RUNS)/stop_point_feature_seed$(s))
+	$(PY) experiments/figures.py
+
+# The safe-docking ladder (conf/ladder_safe.yaml): experiment=docking -> capped stop point -> the envelope
+# as a constraint (experiment=safe_docking), 5 seeds each, and the probes; choose on the validation
+# draws (stage=validation -> validation.csv), then the held-out draws; into docs/results/safe_docking/.
+SAFE_RUNS ?= outputs/ladder_safe
+ladder-safe: $(STAMP) ## the safe-docking ladder: train (26 runs, ~1.5 h on 2 cores, re-entrant), validate, evaluate on held-out draws, plot -> docs/results/safe_docking/
+	$(PIN)
+	$(PY) experiments/ladder.py --config-name ladder_safe stage=train runs_dir=$(SAFE_RUNS)
+	$(PY) experiments/ladder.py --config-name ladder_safe stage=validation runs_dir=$(SAFE_RUNS)
+	$(PY) experiments/ladder.py --config-name ladder_safe stage=evaluate runs_dir=$(SAFE_RUNS)
 	$(PY) experiments/figures.py
 
 model-figures: $(STAMP) ## regenerate the open-loop figures of docs/model.md

@@ -80,7 +80,7 @@ def main(cfg: DictConfig) -> None:
           f"(bound {fmt_time(r0['bound_s'])}), under the actuator limits alone {r0['docking_possible_free']:.1%} (bound {fmt_time(r0['bound_free_s'])})")
     for r in rows:
         ratio = "-" if r["recovery_over_bound"] != r["recovery_over_bound"] else f"{r['recovery_over_bound']:.3f}"
-        print(f"{r['controller']:<24} docked {r['docked']:>4.0%}  recovery {fmt_time(r['recovery_time_s']):>8} (/ in-envelope bound {ratio})  "
+        print(f"{r['controller']:<24} docked {r['docked']:>4.0%} ({r['docked_in_envelope']:.0%} inside the envelope)  recovery {fmt_time(r['recovery_time_s']):>8} (/ in-envelope bound {ratio})  "
               f"above envelope {r['envelope_time_share']:.2%} of steps, excess {1000 * max(0.0, r['envelope_excess_mps']):.2f} mm/s  "
               f"rest x {r['rest_x_m']:+.3f} m, |v| {1000 * r['final_abs_v_mps']:.2f} mm/s"
               + (f"  [{r['docked_impossible_in_envelope']:.1%} docked where impossible inside the envelope]" if r["docked_impossible_in_envelope"] else ""))

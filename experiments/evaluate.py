@@ -17,7 +17,7 @@ from omegaconf import DictConfig, OmegaConf
 from envs.closed_loop import run
 from wsr_ppo.analysis import plots
 from wsr_ppo.analysis.evaluation import fmt_time, force_policy, summarize
-from wsr_ppo.run.train import load_actor
+from wsr_ppo.run.train import load_actor, resolve_policy
 from wsr_ppo.run.cli import clean_errors, require_bool, require_int
 from envs import ConfigError
 
@@ -45,8 +45,8 @@ def main(cfg: DictConfig) -> None:
     overrides = c["env_overrides"]
     if overrides is not None and not isinstance(overrides, dict):
         raise ConfigError(f"env_overrides: must be a mapping of dotted env parameters, e.g. {{episode.x0: 2.3}}, got {overrides!r}")
-    if not (Path(c["checkpoint"]).is_file() or Path(c["checkpoint"]).is_dir()):
-        raise ConfigError(f"checkpoint: {c['checkpoint']} is neither a run directory nor a checkpoint file")
+    if not resolve_policy(c["checkpoint"]).exists():
+        raise ConfigError(f"checkpoint: {c['checkpoint']} is neither a run directory, a checkpoint file nor a committed policy (policies/index.md)")
     outdir = Path(c["out_dir"] or Path("outputs") / "evaluate" / time.strftime("%Y-%m-%d_%H-%M-%S"))
     s = evaluate_checkpoint(c["checkpoint"], outdir, overrides or None, episodes, seed, deterministic)
     print(f"success {s['success_rate']:.0%}, recovery {fmt_time(s['recovery_time_s'])}, peak |v| {s['peak_speed_mps']:.3f} m/s, final |x| {s['final_abs_x_m']:.3f} m")

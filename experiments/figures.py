@@ -297,6 +297,8 @@ def main(results: Path, out: Path) -> None:
 
     if has_docking:
         ladder_figures(dock, out, p)
+    if (results / "safe_docking" / "variants.csv").is_file():
+        safe_ladder_figure(results / "safe_docking", out, p)
 
 
 def ladder_figures(dock: Path, out: Path, p) -> None:
@@ -361,6 +363,70 @@ def ladder_figures(dock: Path, out: Path, p) -> None:
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     save(fig, out / "fig_docking_learning.png")
+
+
+def safe_ladder_figure(safe: Path, out: Path, p) -> None:
+    """The safe-docking ladder (conf/ladder_safe.yaml): what the constraint costs in recovery time
+    and buys in envelope share, and the held-out compound draws beside the classical controllers
+    and both ceilings."""
+    rows = [r for r in read(safe / "variants.csv") if r["kind"] == "rung"]
+    rob = read(safe / "robustness.csv")
+    rungs = list(dict.fromkeys(r["variant"] for r in rows))
+    fig, axes = plt.subplots(1, 4, figsize=(20, 6.2), gridspec_kw={"width_ratios": [1.1, 1.0, 1.1, 1.0]})
+    y = np.arange(len(rungs))[::-1]
+    for yi, name in zip(y, rungs):
+        rr = [r for r in rows if r["variant"] == name]
+        ratios = [float(r["recovery_over_bound"]) for r in rr if r["docked"] == "True"]
+        axes[0].plot(ratios, [yi] * len(ratios), "o", color="C0", alpha=0.8)
+        axes[0].text(1.235, yi + 0.15, f"{len(ratios)}/{len(rr)} docked", fontsize=8, ha="right")
+        share = [100 * float(r["envelope_time_share"]) for r in rr]
+        axes[1].plot(share, [yi] * len(share), "s", color="C3", alpha=0.8)
+    axes[0].axvline(1.0, color="k", lw=1, label="time-optimal bound inside the envelope")
+    axes[0].axvline(1.05, color="C3", ls="--", lw=1, label="target 1.05")
+    axes[0].axvline(1.02, color="C2", ls=":", lw=1, label="goal 1.02")
+    free = float(rows[0]["bound_free_s"]) / float(rows[0]["bound_s"])
+    axes[0].axvline(free, color="0.5", ls="-.", lw=1, label=f"bound without the envelope ({free:.3f})")
+    axes[0].set(xlim=(0.9, 1.24), xlabel="recovery / in-envelope bound\n(nominal, 200 s; one dot per docked seed)", title="(a) recovery time")
+    axes[1].axvline(0.5, color="C3", ls="--", lw=1, label="target: at most 0.5% of the steps")
+    axes[1].set(xlim=(-0.3, 6.5), xlabel="steps above the velocity envelope [% of 2000]\n(nominal; one square per seed)", title="(b) the envelope")
+    for ax in axes[:2]:
+        ax.set_yticks(y, [f"{i}. {n}" for i, n in enumerate(rungs)], fontsize=9)
+        ax.set_ylim(-0.6, len(rungs) + 0.4)
+        ax.grid(alpha=0.3, axis="x")
+        ax.legend(fontsize=7, loc="upper center", ncol=2, framealpha=0.95)
+    # (c) held-out compound draws: docked, and docked inside the envelope, rungs and classical controllers
+    probes = {r["variant"] for r in read(safe / "variants.csv") if r["kind"] == "probe"}
+    held = [r for r in rob if r.get("draws", "heldout") == "heldout" and r["scenario"] == "compound" and r["variant"] not in probes]
+    names = list(dict.fromkeys(r["variant"] for r in held))
+    yy = np.arange(len(names))[::-1]
+    for yi, name in zip(yy, names):
+        for j, (measure, color) in enumerate((("docked", "C0"), ("docked_in_envelope", "C2"))):
+            q = [r for r in held if r["variant"] == name and r["measure"] == measure]
+            k, n, d = sum(int(r["count"]) for r in q), sum(int(r["episodes"]) for r in q), int(q[0]["episodes"])
+            lo, hi = wilson_interval(k * d / n, d)
+            axes[2].barh(yi + (0.18 if j == 0 else -0.18), 100 * k / n, 0.34, color=color, xerr=[[100 * (k / n - lo)], [100 * (hi - k / n)]], capsize=2,
+                         label=("docked" if j == 0 else "docked inside the envelope") if yi == yy[0] else None)
+    pos = float(held[0]["docking_possible"])
+    free_pos = float(held[0]["docking_possible_free"])
+    axes[2].axvline(100 * pos, color="k", ls="--", lw=1, label=f"possible inside the envelope {100 * pos:.1f}%")
+    axes[2].axvline(100 * free_pos, color="0.5", ls="-.", lw=1, label=f"possible under actuator limits {100 * free_pos:.1f}%")
+    axes[2].set_yticks(yy, names, fontsize=8)
+    axes[2].set(xlim=(0, 135), ylim=(-0.6, len(names) + 1.6), xlabel="held-out compound +-10% draws [%]\n(rungs: 5 seeds pooled; Wilson 95% per distinct draw)",
+                title="(c) robustness, 200 s (classical: nominal tuning)")
+    axes[2].legend(fontsize=7, loc="upper center", ncol=2, framealpha=0.95)
+    axes[2].grid(alpha=0.3, axis="x")
+    # (d) speed against position, seed 0 of each rung, beside the envelope
+    T = columns(safe / "trajectories.csv")
+    for name in rungs:
+        if f"{name}.x" in T:
+            axes[3].plot(T[f"{name}.x"], -1000 * T[f"{name}.v"], lw=1.2, label=name)
+    xs = np.linspace(0.0, 2.5, 400)
+    axes[3].plot(xs, 1000 * velocity_limit(xs, p.reward), "k--", lw=1, label="velocity envelope")
+    axes[3].set(xlim=(2.55, -0.05), ylim=(0, 62), xlabel="position x [m] (dock at 0)", ylabel="approach speed -v [mm/s]", title="(d) nominal approach, seed 0")
+    axes[3].legend(fontsize=7, loc="lower center", framealpha=0.9)
+    axes[3].grid(alpha=0.3)
+    fig.suptitle("Safe docking (conf/ladder_safe.yaml): experiment=docking (top) to the envelope as a constraint (bottom), 5 seeds each, evaluated to 200 s")
+    save(fig, out / "fig_safe_docking.png")
 
 
 if __name__ == "__main__":

@@ -116,12 +116,6 @@ def run_metrics(run_dir: Path) -> dict:
             "episodes": summary["episodes"], "scenario_trained": _scenario_name(s.env)}
 
 
-#: the envelope counts as respected in an episode when |v| exceeds it by at most this [m/s] at every step ...
-ENVELOPE_TOL = 0.0005
-#: ... and on at most this share of the steps (issue 19's targets)
-ENVELOPE_SHARE = 0.005
-
-
 def _draws(names: list[str], params, c: dict, R: dict, what: str, classical: dict | None = None) -> tuple[list[dict], dict]:
     """Every run (and classical controller) on the draws of ``R`` (seed, episodes, scenarios):
     (count rows per policy, scenario and measure, {name: {"<scen>_docked": rate}})."""
@@ -136,7 +130,7 @@ def _draws(names: list[str], params, c: dict, R: dict, what: str, classical: dic
         possible, possible_free = per["bound"] <= horizon, per["bound_free"] <= horizon
         for r in rows:
             e = per[r["controller"]]
-            inside = (e["envelope_excess_mps"] <= ENVELOPE_TOL) & (e["envelope_time_share"] <= ENVELOPE_SHARE)
+            inside = compare.keeps_envelope(e)
             counts = {"success": e["success"], "docked": e["docked"], "docked_in_envelope": e["docked"] & inside,
                       "docked_impossible_in_envelope": e["docked"] & ~possible}
             for measure, hit in counts.items():
@@ -245,7 +239,7 @@ def ladder_md(rows: list[dict], rob: list[dict], c: dict) -> str:
         lines.append("| " + " | ".join(cells) + " |")
     classical = [x for x in rob if x["variant"] not in {r["variant"] for r in rows} and x.get("draws", "heldout") == "heldout"]
     if classical:  # the classical controllers on the same held-out draws, and the ceilings
-        lines += ["", f"On the same held-out draws ({R['episodes']} per scenario, {H:g} s):", "",
+        lines += ["", f"The probes (seed 0) and the classical controllers (conf/compare.yaml) on the same held-out draws ({R['episodes']} per scenario, {H:g} s):", "",
                   "| controller | " + " | ".join(f"{s} docked" for s in scen) + " | " + " | ".join(f"{s} docked inside the envelope" for s in scen if s.startswith("compound")) + " |",
                   "|---|" + "---|" * (len(scen) + sum(s.startswith("compound") for s in scen))]
         for name in dict.fromkeys(x["variant"] for x in classical):

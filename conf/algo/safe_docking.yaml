@@ -21,7 +21,7 @@ constraint:
   lambda_lr: 0.035          # lagrangian: OmniSafe's PPOLag default
   lambda_max: 100.0         # cap: the penalised advantage is divided by 1 + lambda, so beyond ~100 the reward is ignored
   # pid_lagrangian (Stooke et al. 2020; OmniSafe's CPPOPID defaults are kp 0.1, ki 0.01, kd 0.01 for costs
-  # of ~25 per episode). Ours start near 400 (experiment=docking, nominal): ki 0.01 would reach lambda ~ 1
+  # of ~25 per episode). Ours start near 500 (the untrained policy): ki 0.01 would reach lambda ~ 1
   # within ~2 iterations, which is the responsiveness wanted; kp damps the overshoot of the integral.
   pid_kp: 0.1
   pid_ki: 0.01

@@ -31,9 +31,21 @@ BOUND_COLUMNS = {
     "recovery_over_bound_free": "recovery time / bound without the envelope, per docked episode, mean [-]",
     "docking_possible": "share of the draws for which docking inside the velocity envelope is possible (bound <= horizon)",
     "docking_possible_free": "share of the draws for which docking is possible under the actuator limits alone (free bound <= horizon)",
+    "docked_in_envelope": "share of the draws docked while keeping the envelope (<= 0.5 mm/s over it at every step, above it on <= 0.5% of the steps)",
     "docked_impossible_in_envelope": "share of the draws docked although the bound says docking inside the envelope is impossible",
     "impossible_excess_mps": "largest envelope excess of those docked-but-impossible episodes [m/s] (nan: none)",
 }
+
+
+#: an episode keeps the envelope when |v| exceeds it by at most ENVELOPE_TOL [m/s] at every step and
+#: on at most ENVELOPE_SHARE of the steps (issue 19's targets; "docked_in_envelope")
+ENVELOPE_TOL = 0.0005
+ENVELOPE_SHARE = 0.005
+
+
+def keeps_envelope(m: dict) -> np.ndarray:
+    """(n,) bool: the episodes of ``episode_metrics`` that keep the velocity envelope."""
+    return (m["envelope_excess_mps"] <= ENVELOPE_TOL) & (m["envelope_time_share"] <= ENVELOPE_SHARE)
 
 
 def bounds(params: EnvParams, episodes: int, seed: int) -> tuple[np.ndarray, np.ndarray, time_optimal.Solution]:
@@ -92,6 +104,7 @@ def compare(params: EnvParams, policies: dict, episodes: int = 1, seed: int = 0,
         row["recovery_over_bound_free"] = float((m["recovery_time_s"][okf] / free[okf]).mean()) if okf.any() else math.nan
         row["docking_possible"] = float((bound <= horizon).mean())
         row["docking_possible_free"] = float((free <= horizon).mean())
+        row["docked_in_envelope"] = float((m["docked"] & keeps_envelope(m)).mean())
         flagged = m["docked"] & ~(bound <= horizon)  # docked where the envelope says it cannot be
         row["docked_impossible_in_envelope"] = float(flagged.mean())
         row["impossible_excess_mps"] = float(m["envelope_excess_mps"][flagged].max()) if flagged.any() else math.nan
@@ -103,7 +116,7 @@ def compare(params: EnvParams, policies: dict, episodes: int = 1, seed: int = 0,
 COLUMNS = ("controller", "success", "docked", "first_entry_s", "recovery_time_s", "bound_s", "recovery_over_bound",
            "bound_free_s", "recovery_over_bound_free", "overshoot_m", "peak_speed_mps", "envelope_time_share", "envelope_excess_mps", "peak_force_N",
            "force_tv_N", "force_max_step_N", "hydraulic_energy_J", "final_abs_x_m", "final_abs_v_mps", "at_rest", "rest_x_m", "return",
-           "docking_possible", "docking_possible_free", "docked_impossible_in_envelope", "impossible_excess_mps", "episodes")
+           "docked_in_envelope", "docking_possible", "docking_possible_free", "docked_impossible_in_envelope", "impossible_excess_mps", "episodes")
 
 
 def write_csv(rows: list[dict], path: str | Path) -> Path:
@@ -119,7 +132,7 @@ def _fmt(key: str, v) -> str:
         return v
     if isinstance(v, float) and math.isnan(v):
         return NO_RECOVERY if key in ("first_entry_s", "recovery_time_s", "recovery_over_bound", "recovery_over_bound_free") else "-"
-    if key in ("success", "docked", "at_rest", "docking_possible", "docking_possible_free", "docked_impossible_in_envelope"):
+    if key in ("success", "docked", "at_rest", "docked_in_envelope", "docking_possible", "docking_possible_free", "docked_impossible_in_envelope"):
         return f"{100 * v:.0f}%"
     if key == "envelope_time_share":
         return f"{100 * v:.1f}%"

@@ -178,9 +178,22 @@ def make_agent(s: Settings):
     return SACAgent(s) if s.algo["kind"] == "sac" else PPOAgent(s)
 
 
-def load_actor(run_or_checkpoint: str | Path) -> tuple[Actor, Settings]:
-    """The trained actor and settings of a run directory (or of a checkpoint file in one)."""
+#: the committed policies (policies/index.md): an actor and its config each, loadable by name
+POLICIES = Path(__file__).resolve().parents[2] / "policies"
+
+
+def resolve_policy(run_or_checkpoint: str | Path) -> Path:
+    """A run directory, a checkpoint file, or the name of a committed policy (policies/<name>.pt)."""
     path = Path(run_or_checkpoint)
+    if not path.exists() and (POLICIES / f"{run_or_checkpoint}.pt").is_file():
+        return POLICIES / f"{run_or_checkpoint}.pt"
+    return path
+
+
+def load_actor(run_or_checkpoint: str | Path) -> tuple[Actor, Settings]:
+    """The trained actor and settings of a run directory, a checkpoint file, or a committed
+    policy's name (policies/<name>.pt, e.g. ``safe_docking_seed0``)."""
+    path = resolve_policy(run_or_checkpoint)
     ckpt = path if path.is_file() else path / CHECKPOINT
     state = checkpoint.load(ckpt)
     s = settings(state["config"])
