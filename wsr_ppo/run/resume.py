@@ -68,8 +68,9 @@ def check_command_line(args: list[str], groups: set[str]) -> list[str]:
     ``key=value`` that differs from the run's saved config.yaml (a key the default config does not
     have, such as a Gymnasium run's ``env.id`` without ``experiment=gym`` repeated, would otherwise
     stop Hydra with a raw "not in struct" error). Group choices (``groups``: experiment, algo, ...)
-    are left to ``resolve``, which compares what they set. Returns the arguments without the
-    overrides that repeat a saved value (no change: the saved config defines the run); raises
+    are left to ``resolve``, which compares what they set. Returns the arguments with every
+    override that repeats a saved value forced (``++key=value``: no change, the saved config
+    defines the run, and Hydra accepts it whether or not the default config has the key); raises
     ConfigError naming the first key that would change it."""
     from hydra.core.override_parser.overrides_parser import OverridesParser
 
@@ -93,7 +94,7 @@ def check_command_line(args: list[str], groups: set[str]) -> list[str]:
         if was is _MISSING or was != asked:
             raise ConfigError(_refusal(path, resume, None if was is _MISSING else was, asked))
         repeats.add(arg)
-    return [a for a in args if a not in repeats]
+    return ["++" + a.lstrip("+") if a in repeats else a for a in args]
 
 
 def resolve(cfg, overrides: list[str] | None = None) -> tuple[dict, dict | None]:
