@@ -325,3 +325,29 @@ def test_on_a_cheap_budget_the_constrained_variant_keeps_the_envelope_where_the_
     assert out["docking"]["envelope_time_share"] > 0.1 and out["docking"]["envelope_excess_mps"] > 0.002, out
     assert out["safe_docking"]["envelope_time_share"] <= 0.005 and out["safe_docking"]["envelope_excess_mps"] <= 0.0005, out
     assert out["safe_docking"]["final_abs_x_m"] < 1.2, out  # it still moves toward the dock (from 2.5 m)
+
+
+@pytest.mark.slow
+def test_a_constrained_run_stopped_and_resumed_equals_the_uninterrupted_run(tmp_path):
+    """The cost critic, its optimiser and the multiplier are in the checkpoint: the resumed run logs
+    the same episode costs and multipliers, and ends with the same weights. (Starting at 0.06 m/s,
+    above the envelope, so that the cost and lambda are not zero.)"""
+    from omegaconf import OmegaConf
+
+    from wsr_ppo.run.train import CHECKPOINT, train
+
+    def cfg(name):
+        return OmegaConf.to_container(OmegaConf.create(_compose("experiment=safe_docking", "total_episodes=12", "algo.batch_episodes=4",
+                                                                "env.episode.max_steps=100", "env.episode.v0=-0.06", "eval.episodes=1", "checkpoint_every=1",
+                                                                "progress=false", f"run_dir={tmp_path / name}")), resolve=True)
+
+    train(cfg("full"))
+    train(cfg("cut"), stop_after_iterations=1)
+    train({"resume": str(tmp_path / "cut")}, overrides=["resume"])
+    for f in ("iterations.csv", "episodes.csv"):
+        assert (tmp_path / "full" / f).read_bytes() == (tmp_path / "cut" / f).read_bytes(), f
+    assert "charts/lagrange_multiplier" in (tmp_path / "full" / "iterations.csv").read_text().splitlines()[0]
+    a, b = (torch.load(tmp_path / d / CHECKPOINT, weights_only=True) for d in ("full", "cut"))
+    for part in ("actor", "critic", "cost_critic"):
+        assert all(torch.equal(a[part][k], b[part][k]) for k in a[part]), part
+    assert a["multiplier"]["lambda"] == b["multiplier"]["lambda"] > 0
