@@ -115,7 +115,7 @@ ladder: $(STAMP) ## the docking ladder: train (45 runs, ~2.5 h on 2 cores, re-en
 # as a constraint (experiment=safe_docking), 5 seeds each, and the probes; choose on the validation
 # draws (stage=validation -> validation.csv), then the held-out draws; into docs/results/safe_docking/.
 SAFE_RUNS ?= outputs/ladder_safe
-ladder-safe: $(STAMP) ## the safe-docking ladder: train (26 runs, ~1.5 h on 2 cores, re-entrant), validate, evaluate on held-out draws, plot -> docs/results/safe_docking/
+ladder-safe: $(STAMP) ## the safe-docking ladder: train (25 runs, ~1 h two at a time, re-entrant), validate and evaluate (~25 min), validate, evaluate on held-out draws, plot -> docs/results/safe_docking/
 	$(PIN)
 	$(PY) experiments/ladder.py --config-name ladder_safe stage=train runs_dir=$(SAFE_RUNS)
 	$(PY) experiments/ladder.py --config-name ladder_safe stage=validation runs_dir=$(SAFE_RUNS)

@@ -219,9 +219,10 @@ class ArrestingGearVectorEnv(VectorEnv):
         terminated = (success & e.terminate_on_success) | unsafe
         truncated = (self.steps >= e.max_steps) & ~terminated
         x_stop = self._stop_point(x, v) if self._coast is not None else None
-        r_base, r_pbrs, r_final, rew, self._phi = reward.reward_terms(self._phi, x, v, success, terminated, p.reward, x_stop)
+        excess = reward.envelope_excess(x, v, p.reward)  # read by the k2 penalty and by the cost
+        r_base, r_pbrs, r_final, rew, self._phi = reward.reward_terms(self._phi, x, v, success, terminated, p.reward, x_stop, excess)
         info = dict(out, x=x, v=v, force_cmd=force_cmd, success=success,
-                    r_base=r_base, r_pbrs=r_pbrs, r_final=r_final, cost=reward.envelope_cost(x, v, p.reward))
+                    r_base=r_base, r_pbrs=r_pbrs, r_final=r_final, cost=reward.envelope_cost(x, v, p.reward, excess))
         self._check_finite(x_prev, a)
         done = terminated | truncated
         obs = self._obs()

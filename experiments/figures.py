@@ -386,6 +386,8 @@ def safe_ladder_figure(safe: Path, out: Path, p) -> None:
     axes[0].axvline(1.02, color="C2", ls=":", lw=1, label="goal 1.02")
     free = float(rows[0]["bound_free_s"]) / float(rows[0]["bound_s"])
     axes[0].axvline(free, color="0.5", ls="-.", lw=1, label=f"bound without the envelope ({free:.3f})")
+    paper = PAPER["recovery_s"] / float(rows[0]["bound_s"])
+    axes[0].plot([paper], [len(rungs) - 0.55], **PAPER_STYLE, label=f"paper's WSR-E-PPO: {PAPER['recovery_s']:.0f} s ({paper:.3f})")
     axes[0].set(xlim=(0.9, 1.24), xlabel="recovery / in-envelope bound\n(nominal, 200 s; one dot per docked seed)", title="(a) recovery time")
     axes[1].axvline(0.5, color="C3", ls="--", lw=1, label="target: at most 0.5% of the steps")
     axes[1].set(xlim=(-0.3, 6.5), xlabel="steps above the velocity envelope [% of 2000]\n(nominal; one square per seed)", title="(b) the envelope")

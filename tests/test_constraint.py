@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import copy
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -19,6 +20,8 @@ from wsr_ppo.algos.lagrange import Lagrange, PIDLagrange
 from wsr_ppo.algos.networks import Actor, Critic
 from wsr_ppo.algos.ppo import Batch, PPOSettings, make_batch, update
 from wsr_ppo.rollout.episodes import Rollout
+
+ROOT = Path(__file__).resolve().parent.parent
 
 
 # ---------------------------------------------------------------------------- the cost signal
@@ -256,10 +259,6 @@ def _compose(*overrides):
     c.pop("hydra", None)
     return c
 
-
-from pathlib import Path  # noqa: E402
-
-ROOT = Path(__file__).resolve().parent.parent
 
 
 def test_the_safe_ladder_ends_at_experiment_safe_docking_and_starts_at_docking():

@@ -37,24 +37,26 @@ def test_every_committed_policy_is_indexed_and_small():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", _committed())
-def test_a_committed_policy_reproduces_its_nominal_comparison_row(name):
-    """By name, as compare.py and evaluate.py take it. Recovery times are whole steps (0.1 s); another
-    CPU's float kernels may move an episode by float rounding only (no training here), so the row is
-    matched to one step and the envelope share to one step in 2000."""
+def test_the_committed_policies_reproduce_their_nominal_comparison_rows():
+    """By name, as compare.py and evaluate.py take them, in one comparison (the bound is computed
+    once, as the ladder did). Recovery times are whole steps (0.1 s); another CPU's float kernels may
+    move an episode by float rounding only (no training here), so each row is matched to one step
+    and the envelope share to one step in 2000."""
     from envs import load_preset
     from wsr_ppo.analysis import compare
     from wsr_ppo.analysis.evaluation import force_policy
     from wsr_ppo.run.train import load_actor
 
-    prefix, _, seed = name.rpartition("_seed")
-    want = _rows()[(RUNGS[prefix], int(seed))]
-    actor, s = load_actor(name)
     p = load_preset("towing")
-    row = compare.compare(p, {name: force_policy(actor, p, True)}, 1, 0, horizon_s=200.0, rest_v_tol=0.001)[0][0]
-    assert (row["docked"] == 1.0) == (want["docked"] == "True")
-    if want["docked"] == "True":
-        assert abs(row["recovery_time_s"] - float(want["recovery_time_s"])) <= 0.1 + 1e-9
-    assert abs(row["envelope_time_share"] - float(want["envelope_time_share"])) <= 1 / 2000 + 1e-12
-    w = float(want["rest_x_m"])
-    assert math.isclose(row["rest_x_m"], w, abs_tol=1e-3)
+    names = _committed()
+    policies = {name: force_policy(load_actor(name)[0], p, True) for name in names}
+    rows = {r["controller"]: r for r in compare.compare(p, policies, 1, 0, horizon_s=200.0, rest_v_tol=0.001)[0]}
+    committed = _rows()
+    for name in names:
+        prefix, _, seed = name.rpartition("_seed")
+        want, row = committed[(RUNGS[prefix], int(seed))], rows[name]
+        assert (row["docked"] == 1.0) == (want["docked"] == "True"), name
+        if want["docked"] == "True":
+            assert abs(row["recovery_time_s"] - float(want["recovery_time_s"])) <= 0.1 + 1e-9, name
+        assert abs(row["envelope_time_share"] - float(want["envelope_time_share"])) <= 1 / 2000 + 1e-12, name
+        assert math.isclose(row["rest_x_m"], float(want["rest_x_m"]), abs_tol=1e-3), name

@@ -13,8 +13,8 @@ moved once per iteration from the batch's mean episode cost, by one of:
                    common/pid_lagrange.py): the integral term alone is the plain Lagrangian; the
                    proportional and derivative terms damp its oscillation.
 
-Both are torch-free apart from Adam (a one-parameter optimiser), and keep all their state in
-``state_dict`` so a resumed run continues exactly.
+``Lagrange`` uses torch only for Adam (a one-parameter optimiser); ``PIDLagrange`` is plain
+Python. Both keep all their state in ``state_dict``, so a resumed run continues exactly.
 """
 
 from __future__ import annotations
@@ -23,7 +23,6 @@ from collections import deque
 
 import torch
 
-from wsr_ppo.algos.hyperparams import LAGRANGE_METHODS as METHODS  # noqa: F401  (torch-free, for the config check)
 
 
 class Lagrange:
