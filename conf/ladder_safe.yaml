@@ -18,6 +18,7 @@ classical: true             # KEDT+PID and the envelope tracker on the same held
 export:                     # stage=export: the committed policies behind the headline numbers (policies/index.md)
   docking: docking
   envelope_constraint: safe_docking
+  sensors: safe_sensors
 validation:                 # what the choices are made on: distinct from training and from the held-out draws
   seed: 4242
   episodes: 200
@@ -37,6 +38,9 @@ rungs:
   - name: envelope_constraint
     change: "the envelope as a constraint: PPO-Lagrangian on the per-step envelope excess (algo=safe_docking), and 4200 episodes = experiment=safe_docking"
     overrides: [algo=safe_docking, total_episodes=4200]
+  - name: sensors
+    change: "trained on the sensors and valve of scenario=field (issue 24): the compound draws read with 2 mm / 1 mm/s noise, 0.2 s late, a drift of up to 0.25 mm/s, and the command 0.2 s late at the valve (conf/scenario/field.yaml)"
+    overrides: [scenario=field]
 
 # The choice (written before the held-out draws were evaluated): among the variants whose seed-0
 # policy docks on the nominal plant inside the envelope (<= 0.5% of the steps above it, <= 0.5 mm/s

@@ -11,10 +11,14 @@ State (per environment): x [m], v [m/s], spool x_v [A], load pressure P_L [Pa].
     x > 0 on the run-out side, dock at x = 0; v > 0 moving away from the dock.
 
 Observation: Box(2,) float32, [x / x_max, v / v_max] (paper 5.1; x_max = 2.5 m, v_max = 0.05 m/s),
-    unbounded: the step that leaves the safe range reports the state reached past it.
+    unbounded: the step that leaves the safe range reports the state reached past it. With the
+    sensor switches of ``scenario`` (envs/sensors.py: noise, drift, latency) it is the *measured*
+    state ``x_meas``, ``v_meas``; the reward, the cost and the info keep the true state.
 
 Action: Box(1,) in [-1, 1], the command force F_cmd = (a + 1) / 2 * F_max [N] (a cable cannot
-    push, so -1 is zero force). Out-of-range actions are clipped; non-finite ones raise.
+    push, so -1 is zero force). Out-of-range actions are clipped; non-finite ones raise. With
+    ``scenario.command_delay`` D > 0 the valve receives the command of D steps earlier (info
+    "force_cmd" is the command the valve acts on).
 
 Reward: paper 4.2, see envs/reward.py; per-term breakdown in info.
 
@@ -45,7 +49,7 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from envs import friction, geometry, hydraulics, hydrodynamics, reward, scenarios
+from envs import friction, geometry, hydraulics, hydrodynamics, reward, scenarios, sensors
 from envs.braking import CoastModel
 from envs.params import EnvParams, load_preset
 
@@ -124,6 +128,8 @@ class ArrestingGearVectorEnv(VectorEnv):
         d = p.drive
         self._loop = dict(K_q=d.K_q, K_ce=d.K_c + d.C_tm, D_m=d.D_m, eta_m=d.eta_m, drum_radius=d.drum_radius, current_max=d.current_max)
         self._rngs = scenarios.env_generators(None, self._indices())
+        self._sensors = sensors.Sensors(p.scenario, n, e.max_steps, e.dt) if sensors.active(p.scenario) else None
+        self.x_meas, self.v_meas = self.x, self.v  # what the controller sees [m], [m/s]
         self._needs_reset = True
         reads_stop = "stop_point" in (r.penalty_position, r.pbrs_position)
         self._coast = CoastModel.nominal(p) if reads_stop else None  # the reward's stop point (nominal plant)
@@ -186,6 +192,8 @@ class ArrestingGearVectorEnv(VectorEnv):
         self.x_v[idx] = 0.0
         self.P[idx] = 0.0
         self.steps[idx] = 0
+        if self._sensors is not None:
+            self._sensors.reset(idx, self._rngs, self.x, self.v)
         r = self.params.reward
         x_pot = self._stop_point(self.x[idx], self.v[idx]) if r.pbrs_position == "stop_point" else self.x[idx]
         self._phi[idx] = reward.potential(x_pot, r)
@@ -197,8 +205,11 @@ class ArrestingGearVectorEnv(VectorEnv):
         return self._coast.stop_point(x, v, reward.velocity_limit(x, r) if r.stop_speed_cap == "envelope" else None)
 
     def _obs(self) -> np.ndarray:
+        """The normalised measured state; sets ``x_meas``, ``v_meas`` (the true state when no
+        sensor switch is on)."""
         r = self.params.reward
-        return np.stack((self.x / r.x_max, self.v / r.v_max), axis=1).astype(np.float32)
+        self.x_meas, self.v_meas = (self.x, self.v) if self._sensors is None else self._sensors.read(self.steps)
+        return np.stack((self.x_meas / r.x_max, self.v_meas / r.v_max), axis=1).astype(np.float32)
 
     def step(self, actions):
         if self._needs_reset:
@@ -209,9 +220,13 @@ class ArrestingGearVectorEnv(VectorEnv):
             raise ValueError(f"non-finite action in environments {bad[:10].tolist()}: {a[bad[:10]].tolist()}")
         p = self.params
         force_cmd = (np.clip(a, -1.0, 1.0) + 1.0) * (0.5 * p.drive.force_max)
+        if self._sensors is not None:
+            force_cmd = self._sensors.command(force_cmd)
         x_prev = self.x
         out = self._physics(force_cmd)
         self.steps += 1
+        if self._sensors is not None:
+            self._sensors.push(self.x, self.v)
         x, v = self.x, self.v
         e = p.episode
         success = (np.abs(x) < e.success_x_tol) & (np.abs(v) < e.success_v_tol)

@@ -1,6 +1,7 @@
 """Run a force policy on the batched simulator: the one loop every evaluation uses.
 
-A policy maps the state arrays (x [m], v [m/s], each of shape (n,)) to command forces [N];
+A policy maps the state arrays (x [m], v [m/s], each of shape (n,): what the sensors read, the
+true state unless a sensor switch of ``env.scenario`` is on) to command forces [N];
 controllers, trained actors (wsr_ppo.analysis.evaluation) and open-loop profiles all fit it. A policy
 with a ``reset(n)`` method (a stateful controller) is reset before the first step.
 """
@@ -32,7 +33,7 @@ def run(params: EnvParams, policy, n: int, steps: int | None = None, seed: int =
     success = np.zeros(n, dtype=bool)
     log: dict[str, list] = {k: [] for k in SERIES}
     for t in range(steps):
-        force = np.clip(policy(env.x, env.v), 0.0, fmax)
+        force = np.clip(policy(env.x_meas, env.v_meas), 0.0, fmax)
         _, rew, term, trunc, info = env.step((2.0 * force / fmax - 1.0)[:, None])
         info = dict(info, reward=rew)
         for k in SERIES:

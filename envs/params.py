@@ -151,12 +151,20 @@ class EpisodeParams:
 class ScenarioParams:
     """Per-episode draws (paper 5.3). x0_range [m], v0_range [m/s]: half-widths of uniform
     draws around episode.x0, v0; perturb: dotted name -> relative half-width r (the value is
-    multiplied by U(1-r, 1+r)); thrust: ``independent`` or ``tied`` (thrust := c u_w^2)."""
+    multiplied by U(1-r, 1+r)); thrust: ``independent`` or ``tied`` (thrust := c u_w^2).
+    What the controller measures and when its command acts (envs.sensors, off at 0): x_noise [m]
+    and v_noise [m/s] reading noise (standard deviations), x_drift [m/s] half-width of the
+    per-episode drift rate of the x reading, sensor_latency and command_delay [steps]."""
 
     x0_range: float
     v0_range: float
     perturb: Mapping[str, float] = field(default_factory=dict)
     thrust: str = "independent"
+    x_noise: float = 0.0
+    v_noise: float = 0.0
+    x_drift: float = 0.0
+    sensor_latency: int = 0
+    command_delay: int = 0
 
 
 @dataclass(frozen=True)
@@ -341,6 +349,9 @@ def validate(p: EnvParams) -> None:
         ("reward.k4", p.reward.k4), ("reward.k_overshoot", p.reward.k_overshoot), ("reward.cost_margin", p.reward.cost_margin),
         ("scenario.x0_range", p.scenario.x0_range),
         ("scenario.v0_range", p.scenario.v0_range),
+        ("scenario.x_noise", p.scenario.x_noise), ("scenario.v_noise", p.scenario.v_noise),
+        ("scenario.x_drift", p.scenario.x_drift), ("scenario.sensor_latency", p.scenario.sensor_latency),
+        ("scenario.command_delay", p.scenario.command_delay),
     ]
     for key, val in nonneg:
         _require(val >= 0, key, f"must be >= 0, got {val}")

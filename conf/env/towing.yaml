@@ -118,5 +118,12 @@ episode:
 scenario:                   # nominal: no draws (paper 5.3 scenarios live in conf/scenario/)
   x0_range: 0.0             # m
   v0_range: 0.0             # m/s
+  # Beyond the paper: what the controller measures and when its command acts (envs/sensors.py;
+  # conf/scenario/sensor_*.yaml give the values and their reasons). 0 = perfect, instant (the paper).
+  x_noise: 0.0              # m, standard deviation of the x reading's noise
+  v_noise: 0.0              # m/s, standard deviation of the v reading's noise
+  x_drift: 0.0              # m/s, half-width of the per-episode drift rate of the x reading
+  sensor_latency: 0         # steps: the controller sees the reading of this many steps ago
+  command_delay: 0          # steps: the command reaches the valve this many steps late
   perturb: {}               # dotted name -> relative half-width, e.g. {friction.mu_s: 0.1}
   thrust: independent       # independent | tied (thrust := drag_coeff * rel_water_speed^2)
