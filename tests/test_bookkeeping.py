@@ -114,3 +114,99 @@ def test_evaluation_statistics_equal_hand_computation(terminate, seed):
     if terminate:  # each episode ends at its first success: the time of success is its end
         np.testing.assert_allclose(recovery_time(out, 0.1), first_s)
         np.testing.assert_allclose(m["return"], [h["return"] for h in hand], rtol=1e-9)
+
+
+# ----------------------------------------------------------------------------- the fast tier
+class _ScriptedBackend:
+    """A backend whose environments report a made-up script: per step t (1-based) and env b,
+    (reward, terminated, truncated, success, cost); after an env's episode ended it keeps writing
+    (as an autoreset env would), which the collector must not count."""
+
+    def __init__(self, script):
+        from wsr_ppo.rollout.worker import ROWS
+
+        self.script, self.t = script, 0
+        self.block = np.zeros((len(ROWS), len(script[0])))
+
+    def reset(self, seed):
+        self.t = 0
+
+    def step(self):
+        from wsr_ppo.rollout.worker import ROW
+
+        row = self.script[self.t]
+        self.t += 1
+        for b, (rew, term, trunc, succ, cost) in enumerate(row):
+            for name, v in (("reward", rew), ("terminated", term), ("truncated", trunc), ("success", succ), ("cost", cost),
+                            ("r_base", rew / 2), ("r_pbrs", rew / 4), ("r_final", rew / 4), ("obs_x", 0.1 * self.t), ("obs_v", 0.0)):
+                self.block[ROW[name], b] = v
+
+
+#: env 0 enters the box at step 2, stays in it (running on) and ends at step 3; what it writes
+#: at steps 4-5 is the next episode's. Env 1 leaves the safe range at step 5 (terminated,
+#: never in the box); env 2 is truncated at step 4 after passing through the box at step 3.
+SCRIPT = [
+    [(1.0, 0, 0, 0, 0.5), (10.0, 0, 0, 0, 0.0), (-1.0, 0, 0, 0, 1.0)],
+    [(2.0, 0, 0, 1, 0.0), (20.0, 0, 0, 0, 2.0), (-2.0, 0, 0, 0, 0.0)],
+    [(3.0, 1, 0, 1, 0.0), (30.0, 0, 0, 0, 0.0), (-3.0, 0, 0, 1, 0.0)],
+    [(100.0, 0, 0, 1, 9.0), (40.0, 0, 0, 0, 0.0), (-4.0, 0, 1, 0, 0.0)],
+    [(100.0, 0, 0, 1, 9.0), (50.0, 1, 0, 0, 3.0), (9.0, 0, 0, 1, 9.0)],
+]
+
+
+class _ZeroActor:
+    def sample(self, obs, generator=None):
+        return torch.zeros(obs.shape[0], 1)
+
+
+def _scripted_rollout():
+    from wsr_ppo.rollout.episodes import Collector
+
+    return Collector(_ScriptedBackend(SCRIPT), max_steps=5).collect(_ZeroActor(), 0, torch.Generator())
+
+
+def test_a_made_up_batch_is_counted_by_hand():
+    ro = _scripted_rollout()
+    assert ro.lengths.tolist() == [3, 5, 4]
+    assert ro.returns.tolist() == [6.0, 150.0, -10.0]  # env 0's steps 4-5 (100 each) are the next episode's
+    assert ro.success.tolist() == [True, False, True]  # success is the box, not `terminated` (env 1 terminated outside it)
+    assert ro.first_success.tolist() == [2, 0, 3]  # the step that reached the box, 1-based
+    assert ro.cost_returns.tolist() == [0.5, 5.0, 1.0]
+    assert ro.parts["r_base"].tolist() == [3.0, 75.0, -5.0]
+    assert ro.valid.numpy().astype(int).T.tolist() == [[1, 1, 1, 0, 0], [1, 1, 1, 1, 1], [1, 1, 1, 1, 0]]
+    assert ro.rewards[3:, 0].tolist() == [0.0, 0.0] and ro.costs[4, 2].item() == 0.0  # masked past each end
+    assert ro.terminated[:, 1].tolist() == [False] * 4 + [True] and ro.truncated[:, 2].tolist() == [False] * 3 + [True, False]
+
+
+def test_the_logged_charts_and_episode_rows_of_a_made_up_batch_by_hand():
+    from wsr_ppo.run.bookkeeping import batch_charts, episode_rows
+
+    ro, dt = _scripted_rollout(), 0.1
+    c = batch_charts(ro, dt)
+    assert c["charts/episodic_return"] == pytest.approx(146.0 / 3)
+    assert (c["charts/episodic_return_min"], c["charts/episodic_return_max"]) == (-10.0, 150.0)
+    assert c["charts/episodic_length"] == 4.0 and c["charts/success_rate"] == pytest.approx(2 / 3)
+    assert c["charts/recovery_time"] == pytest.approx((0.2 + 0.3) / 2)  # the two that entered the box, at their first entry
+    assert c["charts/return_base"] == pytest.approx(73.0 / 3)
+    rows = episode_rows(ro, dt, first=30, iteration=10, costs=True)
+    assert [(r["episode"], r["iteration"], r["env"], r["length"], r["success"]) for r in rows] == [(30, 10, 0, 3, True), (31, 10, 1, 5, False), (32, 10, 2, 4, True)]
+    assert [r["recovery_time"] for r in rows] == [pytest.approx(0.2), "", pytest.approx(0.3)]
+    assert [r["cost"] for r in rows] == [0.5, 5.0, 1.0] and "cost" not in episode_rows(ro, dt, 0, 0)[0]
+    nothing = _scripted_rollout()
+    nothing.success[:] = False
+    assert math.isnan(batch_charts(nothing, dt)["charts/recovery_time"])
+
+
+def test_the_annealed_learning_rate_follows_the_linear_schedule_and_continues_after_a_resume():
+    from wsr_ppo.algos.ppo import anneal_lr
+
+    algo = {"actor_lr": 3e-4, "critic_lr": 1e-3}
+    net = torch.nn.Linear(1, 1)
+    opts = torch.optim.Adam(net.parameters(), lr=algo["actor_lr"]), torch.optim.Adam(net.parameters(), lr=algo["critic_lr"])
+    for it in (0, 3, 6, 9):  # one run, iteration by iteration
+        anneal_lr(*opts, algo, it, 10)
+        assert opts[0].param_groups[0]["lr"] == pytest.approx((1 - it / 10) * 3e-4, rel=1e-12)
+        assert opts[1].param_groups[0]["lr"] == pytest.approx((1 - it / 10) * 1e-3, rel=1e-12)
+    resumed = torch.optim.Adam(net.parameters(), lr=algo["actor_lr"]), torch.optim.Adam(net.parameters(), lr=algo["critic_lr"])
+    anneal_lr(*resumed, algo, 6, 10)  # a run resumed at iteration 6 (fresh optimisers at the configured rates)
+    assert resumed[0].param_groups[0]["lr"] == pytest.approx(0.4 * 3e-4, rel=1e-12)

@@ -81,3 +81,33 @@ def test_env_reward_is_the_sum_of_its_terms(run):
     # PBRS telescopes: sum_t gamma Phi(x_t) - Phi(x_{t-1}) over the episode so far
     phi = R.potential(np.concatenate([[2.5], out["x"][:, 0]]), load_preset("towing").reward)
     np.testing.assert_allclose(out["r_pbrs"][:, 0], 0.98 * phi[1:] - phi[:-1], atol=1e-12)
+
+
+def test_run_on_episodes_pay_k4_on_every_step_in_the_box_not_only_at_the_end():
+    """experiment=docking (episodes run on after docking, k4 = 3): the in-box reward is paid per step,
+    also when the UUV leaves the box and comes back; `terminated` plays no part in it."""
+    p = load_preset("towing", **{"reward.k4": 3.0, "episode.terminate_on_success": False}).reward
+    success = np.array([False, True, True, False, True, True])
+    x = np.where(success, 0.05, 0.2)
+    _, _, final, total, _ = R.reward_terms(np.zeros(6), x, np.zeros(6), success, np.zeros(6, dtype=bool), p)
+    assert final.tolist() == [0.0, 3.0, 3.0, 0.0, 3.0, 3.0]
+    base, pbrs, _, _, _ = R.reward_terms(np.zeros(6), x, np.zeros(6), success, np.zeros(6, dtype=bool), p)
+    np.testing.assert_array_equal(total, base + pbrs + final)
+
+    # in the env: a UUV put at rest inside the box drifts out under its 100 N thrust margin with no
+    # tension (about 21 s), then is pulled back in; every step in the box pays k4, none outside
+    from envs import ArrestingGearVectorEnv
+
+    q = load_preset("towing", **{"reward.k4": 3.0, "episode.terminate_on_success": False, "drive.model": "ideal"})
+    env = ArrestingGearVectorEnv(1, q, autoreset_mode="disabled")
+    env.reset(seed=0, options={"state": {"x": 0.06, "v": 0.0}})
+    inside, finals, entries = [], [], 0
+    for t in range(900):
+        a = -1.0 if (t < 250 or env.x[0] < 0.07) else 1.0  # slack until it has left the box, then 1800 N while beyond 0.07 m
+        _, _, term, _, info = env.step(np.array([[a]]))
+        assert not term[0]
+        inside.append(bool(info["success"][0]))
+        finals.append(float(info["r_final"][0]))
+        entries += int(len(inside) > 1 and inside[-1] and not inside[-2])
+    assert entries >= 1 and not all(inside) and sum(inside) > 10  # in, out and back in again
+    assert finals == [3.0 if s else 0.0 for s in inside]

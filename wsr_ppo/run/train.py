@@ -26,7 +26,6 @@ environment index). Same seed and config give bitwise-identical runs for any rol
 from __future__ import annotations
 
 import json
-import math
 import os
 import time
 from pathlib import Path
@@ -45,6 +44,7 @@ from wsr_ppo.analysis.evaluation import evaluate
 from wsr_ppo.algos.features import feature_layer
 from wsr_ppo.algos.lagrange import make_multiplier
 from wsr_ppo.run.export import export_onnx, export_torchscript, onnx_available
+from wsr_ppo.run.bookkeeping import batch_charts, episode_rows
 from wsr_ppo.run.logger import EPISODE_FIELDS, RunLogger
 from wsr_ppo.run.provenance import versions
 from wsr_ppo.algos.networks import Actor, Critic
@@ -289,26 +289,10 @@ def train(cfg, stop_after_iterations: int | None = None, overrides: list[str] | 
             steps = int(ro.lengths.sum())
             env_steps += steps
             elapsed += t2 - t0
-            rec = ro.first_success[ro.success] * dt  # first entry into the box (ends the episode unless it runs on)
-            metrics = {
-                "iteration": it, "episodes": episodes, "charts/env_steps": env_steps,
-                "charts/episodic_return": float(ro.returns.mean()),
-                "charts/episodic_return_min": float(ro.returns.min()),
-                "charts/episodic_return_max": float(ro.returns.max()),
-                "charts/episodic_length": float(ro.lengths.mean()),
-                "charts/success_rate": float(ro.success.mean()),
-                "charts/recovery_time": float(rec.mean()) if rec.size else math.nan,
-                **{f"charts/return_{k[2:]}": float(v.mean()) for k, v in ro.parts.items()},
-                **losses,
-                "charts/SPS": steps / (t2 - t0), "time/elapsed_s": elapsed,
-            }
+            metrics = {"iteration": it, "episodes": episodes, "charts/env_steps": env_steps, **batch_charts(ro, dt), **losses,
+                       "charts/SPS": steps / (t2 - t0), "time/elapsed_s": elapsed}
             logger.iteration(episodes, metrics)
-            logger.episodes([
-                {"episode": first + b, "iteration": it, "env": b, "return": float(ro.returns[b]), "length": int(ro.lengths[b]),
-                 "success": bool(ro.success[b]), "recovery_time": float(ro.first_success[b] * dt) if ro.success[b] else "",
-                 **{k: float(v[b]) for k, v in ro.parts.items()}, **({"cost": float(ro.cost_returns[b])} if agent_costs else {})}
-                for b in range(B)
-            ])
+            logger.episodes(episode_rows(ro, dt, first, it, costs=bool(agent_costs)))
             it += 1
             if it % top["checkpoint_every"] == 0 or it == s.num_iterations:
                 save_checkpoint()
