@@ -13,7 +13,7 @@ TORCH_PIP_ARGS ?=
 STAMP := $(VENV)/.installed
 
 .DEFAULT_GOAL := help
-.PHONY: help install run smoke test test-fast mutation bench validate model-figures simulate tune compare figures ladder ladder-safe reproduce clean
+.PHONY: help install run smoke test test-fast mutation bench validate model-figures simulate tune robustness compare figures ladder ladder-safe reproduce clean
 
 help: ## list the targets
 	@grep -E '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | awk 'BEGIN {FS = ":.*## "}; {printf "  make %-14s %s\n", $$1, $$2}'
@@ -67,8 +67,15 @@ validate: $(STAMP) ## our PPO vs Stable-Baselines3 on Gymnasium tasks -> docs/re
 	$(PY) -m pip install -q -e ".[dev,validate]"
 	$(PY) experiments/validate.py $(VALIDATE_ARGS)
 
-tune: $(STAMP) ## grid search of the classical controllers on the nominal scenario -> docs/results/tuning/ (~10 s)
+tune: $(STAMP) ## the classical controllers' tunings -> docs/results/tuning/: the nominal grid (~10 s), the robust Optuna search (~8 min)
 	$(PY) experiments/tune.py out_dir=docs/results/tuning
+	$(PY) experiments/tune.py mode=robust out_dir=docs/results/tuning
+
+# Every controller (committed policies, classical controllers in both tunings) on the same held-out
+# draws of every scenario, the sensor scenarios included; no training.
+robustness: $(STAMP) ## the fair robustness table, its headline and Fig 16 from the committed policies -> docs/results/robustness/ (~25 min)
+	$(PY) experiments/robustness.py
+	$(PY) experiments/figures.py
 
 # Trained agents of the committed results live in RUNS/<algo>_seed<k> (ignored). Each is trained
 # once with the paper's settings (experiment=paper); a run cut short is resumed, a finished one reused.

@@ -43,6 +43,23 @@ controllers:
     kind: envelope
     margin: 1.0             # fraction of the time-optimal braking curve tracked (best of 0.8-1.0)
     k: 2.0                  # 1/s speed-error feedback (best of 0-5, tied with 5; 0.5-5 within 0.1 s)
+  # The same two controllers tuned with the learned controllers' chance (issue 24): on the compound
+  # +-10% draws they train on (seed 31415, 100 draws, 200 s), by Optuna's TPE sampler, for the most
+  # draws docked inside the envelope, then docked, then the shortest recovery / bound
+  # (`python experiments/tune.py mode=robust`, conf/tune.yaml: robust). Each value is the best trial
+  # over every search of that controller (docs/results/tuning/robust_<name>*.csv, 200 trials each).
+  kedt_pid_robust:          # robust_kedt_pid.csv trial 164: 75% docked, 75% inside the envelope, 1.912 x bound
+    kind: kedt_pid          #   (its nominal tuning on the same draws: 64%, 49%, 1.268)
+    v_c: 0.0241676388566963     # m/s
+    x_b: 1.841012487101274      # m
+    kp: 81527.31594458972       # N s/m
+    ki: 106924.70910491783      # N/m
+    kd: 300.54549064146147      # N s^2/m
+    tf: 0.5                     # s (fixed)
+  envelope_tracking_robust: # robust_envelope_tracking_second.csv trial 141: 97% docked, 81% inside, 1.564 x bound
+    kind: envelope          #   (its nominal tuning on the same draws: 76%, 32%, 1.068)
+    margin: 0.554929051265258   # -
+    k: 9.253548931887273        # 1/s
 
 policies: {}                # name: a run directory or checkpoint of experiments/train.py
 

@@ -1,12 +1,13 @@
-# experiments/tune.py: the documented grid search behind the classical controllers' values in
-# conf/compare.yaml, on the nominal scenario (one episode per combination, all in one batch).
-#   python experiments/tune.py                       # writes <out_dir>/<kind>.csv, best first
-#   make tune                                        # into docs/results/tuning/
+# experiments/tune.py: the tunings behind the classical controllers' values in conf/compare.yaml.
+#   python experiments/tune.py                       # nominal: the grid below, one episode each -> <out_dir>/<kind>.csv, best first
+#   python experiments/tune.py mode=robust           # robust: Optuna on the learned controller's training draws -> <out_dir>/robust_<kind>.csv
+#   make tune                                        # both, into docs/results/tuning/
 defaults:
   - env: towing
   - _self_
   - override hydra/job_logging: none
 
+mode: nominal               # nominal (the grid) | robust (the Optuna search below)
 seed: 0
 out_dir: null               # null: the Hydra run directory (outputs/tune/<time>)
 grids:
@@ -24,6 +25,44 @@ grids:
   envelope:
     margin: [0.8, 0.85, 0.9, 0.93, 0.95, 0.97, 0.99, 1.0]
     k: [0.0, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0]
+
+# Robust tuning (issue 24): the same chance as the learned controller. experiment=docking and
+# experiment=safe_docking train on the compound +-10% draws (conf/scenario/compound.yaml), so the
+# classical controllers are tuned on compound draws too, under a seed of their own (used by no
+# training, validation or held-out set), to the comparison's horizon and rest condition
+# (conf/compare.yaml). Objective, lexicographic (wsr_ppo.controllers.tuning.robust_score): draws
+# docked inside the velocity envelope (the paper's pseudo-hard constraint, which these controllers
+# are designed to keep), then draws docked, then the mean recovery / time-optimal bound. The first
+# trial is the nominal tuning of conf/compare.yaml, so the search can only improve on it.
+# conf/compare.yaml's <name>_robust is the best trial over every search of that controller
+# (robust_<name>*.csv: the searches before a range was widened are kept and count).
+# Budget: 200 trials x 100 draws = 20,000 episodes per controller, against 4200 for one training
+# run of experiment=safe_docking (and ~46,000 for the 11 variants its choice was made between).
+robust:
+  scenario: compound        # conf/scenario/: the learned controllers' training distribution
+  seed: 31415               # the tuning draws' seed (used by nothing else)
+  draws: 100                # episodes per trial, the same draws for every trial
+  trials: 200
+  sampler_seed: 0           # Optuna's TPESampler (multivariate); trials run one after another
+  horizon_s: 200.0          # s, as conf/compare.yaml
+  rest_v_tol: 0.001         # m/s, as conf/compare.yaml
+  controllers:              # conf/compare.yaml entry -> search space ([low, high] or [low, high, log]) and fixed values
+    kedt_pid:
+      space:
+        v_c: [0.02, 0.05]         # m/s cruise
+        x_b: [0.25, 2.5]          # m braking distance
+        kp: [1.0e3, 1.0e6, log]   # N s/m
+        ki: [1.0, 1.0e6, log]     # N/m (a first search over [1, 1e5] ended at 7e4, near its edge: robust_kedt_pid_first.csv)
+        kd: [1.0e2, 1.0e6, log]   # N s^2/m
+      fixed: {tf: 0.5}            # s derivative filter (as the nominal tuning)
+    envelope_tracking:
+      space:
+        margin: [0.3, 1.0]        # fraction of the time-optimal braking curve tracked
+        k: [0.0, 40.0]            # 1/s speed-error feedback
+        # Widened twice, each time a search ended at an edge: margin [0.6, 1.0], k [0, 10] ended at
+        # margin 0.616 (robust_envelope_tracking_first.csv); margin [0.3, 1.0], k [0, 10] at k 9.25
+        # (robust_envelope_tracking_second.csv).
+      fixed: {}
 
 # out_dir= is where the results go: Hydra then makes no folder of its own (no .hydra/ among results)
 hydra:

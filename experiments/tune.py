@@ -1,10 +1,13 @@
-"""Grid search of the classical controllers on the nominal scenario (conf/tune.yaml).
+"""Tuning of the classical controllers (conf/tune.yaml).
 
-    python experiments/tune.py                      # outputs/tune/<time>/<kind>.csv
+    python experiments/tune.py                      # nominal grid: outputs/tune/<time>/<kind>.csv
+    python experiments/tune.py mode=robust          # robust Optuna search: .../robust_<name>.csv
     python experiments/tune.py out_dir=docs/results/tuning
 
-Each CSV ranks every combination (best first, wsr_ppo.controllers.tuning.rank); the first row
-of each is what conf/compare.yaml uses.
+Nominal: each CSV ranks every combination of the grid on the nominal scenario (best first,
+wsr_ppo.controllers.tuning.rank); the first row of each is what conf/compare.yaml uses.
+Robust: every trial of the Optuna search on the learned controller's training draws, in trial
+order (wsr_ppo.controllers.tuning.robust_search); the best is ``<name>_robust`` in conf/compare.yaml.
 """
 
 from __future__ import annotations
@@ -17,26 +20,67 @@ import hydra
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
-from envs import from_dict
-from wsr_ppo.controllers.tuning import grid_search
+from envs import ConfigError, from_dict
+from wsr_ppo.controllers.tuning import grid_search, robust_search
 from wsr_ppo.run.cli import clean_errors, require_int
 from wsr_ppo.analysis.evaluation import fmt_time
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _write(rows: list[dict], path: Path) -> None:
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        # a run that never docked has no recovery time: nan, as in every other CSV
+        w.writerows({k: (math.nan if isinstance(v, float) and math.isinf(v) else v) for k, v in r.items()} for r in rows)
+
+
+def robust(c: dict, params, outdir: Path) -> None:
+    """mode=robust: Optuna's search of every controller in ``robust.controllers`` on the
+    training draws, starting from its nominal tuning in conf/compare.yaml."""
+    import sys
+
+    from omegaconf import OmegaConf as OC
+
+    sys.path.insert(0, str(ROOT / "experiments"))
+    from reproduce import scenario_params
+    from wsr_ppo.analysis.compare import horizon_params
+
+    r = c["robust"]
+    for key, low in (("seed", 0), ("draws", 1), ("trials", 1), ("sampler_seed", 0)):
+        require_int({f"robust.{key}": r.get(key)}, f"robust.{key}", low)
+    nominal = OC.to_container(OC.load(ROOT / "conf" / "compare.yaml"))["controllers"]
+    p = horizon_params(scenario_params(params, r["scenario"]), r["horizon_s"])
+    for name, spec in r["controllers"].items():
+        if name not in nominal:
+            raise ConfigError(f"robust.controllers.{name}: not a controller of conf/compare.yaml (known: {sorted(nominal)})")
+        start = {k: v for k, v in nominal[name].items() if k != "kind"}
+        rows = robust_search(nominal[name]["kind"], spec["space"], spec.get("fixed") or {}, start, p, r["draws"], r["seed"],
+                             r["trials"], r["sampler_seed"], r["rest_v_tol"])
+        _write(rows, outdir / f"robust_{name}.csv")
+        best = max(rows, key=lambda row: row["score"])
+        print(f"{name:<18} best of {len(rows)} trials (#{best['trial']}): " + ", ".join(f"{k}={best[k]:.4g}" for k in list(spec["space"]) + list(spec.get("fixed") or {}))
+              + f"  -> docked {best['docked']:.0%}, inside the envelope {best['docked_in_envelope']:.0%}, recovery / bound {best['recovery_over_bound']:.3f}"
+              + f"  (nominal tuning, trial 0: {rows[0]['docked']:.0%}, {rows[0]['docked_in_envelope']:.0%}, {rows[0]['recovery_over_bound']:.3f})")
+    print(f"wrote {', '.join(str(outdir / f'robust_{name}.csv') for name in r['controllers'])}")
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="tune")
 @clean_errors
 def main(cfg: DictConfig) -> None:
-    require_int(OmegaConf.to_container(cfg, resolve=True), "seed")
-    params = from_dict(OmegaConf.to_container(cfg.env, resolve=True))
+    c = OmegaConf.to_container(cfg, resolve=True)
+    require_int(c, "seed")
+    if c["mode"] not in ("nominal", "robust"):
+        raise ConfigError(f"mode: must be 'nominal' or 'robust', got {c['mode']!r}")
+    params = from_dict(c["env"])
     outdir = Path(cfg.out_dir or HydraConfig.get().runtime.output_dir)
     outdir.mkdir(parents=True, exist_ok=True)
+    if c["mode"] == "robust":
+        return robust(c, params, outdir)
     for kind, grid in OmegaConf.to_container(cfg.grids, resolve=True).items():
         rows = grid_search(kind, {k: [float(v) for v in vals] for k, vals in grid.items()}, params, seed=int(cfg.seed))
-        with open(outdir / f"{kind}.csv", "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(rows[0]))
-            w.writeheader()
-            # a run that never docked has no recovery time: nan, as in every other CSV
-            w.writerows({k: (math.nan if isinstance(v, float) and math.isinf(v) else v) for k, v in r.items()} for r in rows)
+        _write(rows, outdir / f"{kind}.csv")
         best = rows[0]
         print(f"{kind:<9} best of {len(rows):>4}: " + ", ".join(f"{k}={best[k]:g}" for k in grid)
               + f"  -> docked={best['docked']}, recovery {fmt_time(best['recovery_time_s'])}, final |x|={best['final_abs_x_m']:.3f} m")

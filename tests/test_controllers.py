@@ -19,7 +19,7 @@ from wsr_ppo import controllers
 from wsr_ppo.controllers import time_optimal
 from wsr_ppo.controllers.kedt_pid import PID
 from wsr_ppo.controllers.model import PlantModel
-from wsr_ppo.controllers.tuning import grid_search, rank
+from wsr_ppo.controllers.tuning import grid_search, rank, robust_score, robust_search
 from wsr_ppo.analysis.evaluation import episode_metrics
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -180,9 +180,69 @@ def test_rank_orders_docked_then_inside_envelope_then_time_or_distance():
     assert rank(success, excess, time_s, final).tolist() == [3, 2, 1, 4, 0]
 
 
+def test_robust_score_orders_docked_inside_the_envelope_then_docked_then_speed():
+    n = 10
+    a = robust_score(3, 9, 1.10, n)   # 3 inside the envelope beats ...
+    b = robust_score(2, 10, 1.00, n)  # ... 2 inside with every draw docked at the bound
+    c = robust_score(2, 9, 1.00, n)
+    d = robust_score(2, 9, 1.25, n)
+    e = robust_score(2, 0, float("nan"), n)
+    assert a > b > c > d > e
+    assert a == 3 * 11 + 9 + 1 / 1.10 and e == 2 * 11  # by hand
+    assert robust_score(0, 1, 0.5, n) == 2.0  # 1 / ratio is capped at 1: it never outweighs one more docked draw
+
+
+def test_robust_search_starts_from_the_nominal_tuning_and_repeats_itself(towing):
+    p = towing.replace(**{"episode.terminate_on_success": False, "scenario.x0_range": 0.2, "scenario.perturb": {"uuv.mass": 0.1}})
+    space, start = {"margin": [0.6, 1.0], "k": [0.0, 10.0]}, {"margin": 0.9, "k": 2.0}
+    rows = robust_search("envelope", space, {}, start, p, draws=3, seed=5, trials=3, sampler_seed=1)
+    assert [r["trial"] for r in rows] == [0, 1, 2]
+    assert (rows[0]["margin"], rows[0]["k"]) == (0.9, 2.0)
+    assert all(0.6 <= r["margin"] <= 1.0 and 0.0 <= r["k"] <= 10.0 for r in rows[1:])
+    assert any(r["docked"] > 0 for r in rows)
+    assert str(rows) == str(robust_search("envelope", space, {}, start, p, draws=3, seed=5, trials=3, sampler_seed=1))  # nan == nan
+    for r in rows:
+        assert r["score"] == robust_score(round(3 * r["docked_in_envelope"]), round(3 * r["docked"]), r["recovery_over_bound"], 3)
+    with pytest.raises(ConfigError, match="k: expected"):
+        robust_search("envelope", {"k": [5.0, 1.0]}, {}, None, p, draws=1, seed=0, trials=1, sampler_seed=0)
+
+
+@pytest.mark.parametrize("name", [n for n in COMPARE["controllers"] if n.endswith("_robust")])
+def test_robustly_tuned_controllers_are_the_best_trial_of_their_committed_search(name):
+    base = name.removesuffix("_robust")
+    searches = sorted((ROOT / "docs" / "results" / "tuning").glob(f"robust_{base}*.csv"))
+    rows = [r for f in searches for r in csv.DictReader(open(f))]
+    spec = TUNE["robust"]["controllers"][base]
+    assert len(rows) == TUNE["robust"]["trials"] * len(searches)
+    best = max(rows, key=lambda r: float(r["score"]))  # over every search of the controller
+    for key in list(spec["space"]) + list(spec["fixed"]):
+        assert COMPARE["controllers"][name][key] == pytest.approx(float(best[key]), rel=1e-3), key
+    nominal = COMPARE["controllers"][name.removesuffix("_robust")]
+    assert all(float(rows[0][k]) == nominal[k] for k in spec["space"])  # the search started from the nominal tuning
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", [n for n in COMPARE["controllers"] if n.endswith("_robust")])
+def test_the_committed_best_trial_is_what_its_controller_does_on_the_tuning_draws(name):
+    sys.path.insert(0, str(ROOT / "experiments"))
+    from reproduce import scenario_params
+
+    r = TUNE["robust"]
+    base = name.removesuffix("_robust")
+    rows = [row for f in sorted((ROOT / "docs" / "results" / "tuning").glob(f"robust_{base}*.csv")) for row in csv.DictReader(open(f))]
+    best = max(rows, key=lambda row: float(row["score"]))
+    p = compare.horizon_params(scenario_params(load_preset("towing"), r["scenario"]), r["horizon_s"])
+    spec = {k: v for k, v in COMPARE["controllers"][name].items()}
+    m = episode_metrics(run(p, controllers.make(spec, p), r["draws"], seed=r["seed"]), p, r["rest_v_tol"])
+    assert m["docked"].mean() == pytest.approx(float(best["docked"]), abs=1.5 / r["draws"])
+    assert (m["docked"] & compare.keeps_envelope(m)).mean() == pytest.approx(float(best["docked_in_envelope"]), abs=1.5 / r["draws"])
+
+
 @pytest.mark.slow
 def test_configured_controllers_are_the_best_of_the_documented_search(towing):
     for name, spec in COMPARE["controllers"].items():
+        if name.endswith("_robust"):
+            continue  # the robust search's: test_robustly_tuned_controllers_are_the_best_trial_of_their_committed_search
         kind = spec["kind"]
         best = grid_search(kind, TUNE["grids"][kind], towing)[0]
         for key, val in spec.items():
@@ -191,6 +251,20 @@ def test_configured_controllers_are_the_best_of_the_documented_search(towing):
 
 
 # ----------------------------------------------------------------------------- harness
+def test_bounds_solve_draws_with_the_same_plant_and_start_once_and_equal_the_full_solve(towing):
+    p = towing.replace(**{"scenario.x_noise": 0.002, "scenario.x0_range": 0.0})  # draws differ only in their noise
+    b, free, sol = compare.bounds(p, 4, seed=3)
+    one = time_optimal.solve(PlantModel.nominal(p), 2.5, 0.0, p)
+    assert np.array_equal(b, np.full(4, one.time[0])) and np.array_equal(sol.speed[:, 3], one.speed[:, 0], equal_nan=True)
+    q = towing.replace(**COMPOUND)  # every draw distinct: the same numbers as solving the batch as it is
+    b, free, sol = compare.bounds(q, 5, seed=3)
+    env = ArrestingGearVectorEnv(5, q, autoreset_mode="disabled")
+    env.reset(seed=3)
+    full = time_optimal.solve(PlantModel.of_env(env), env.x, env.v, q)
+    assert np.array_equal(b, full.time) and np.array_equal(sol.x, full.x, equal_nan=True)
+    assert np.array_equal(free, time_optimal.bound(PlantModel.of_env(env), env.x, env.v, q, envelope=False))
+
+
 @pytest.mark.slow
 def test_compare_cli_writes_one_deterministic_table_with_every_metric(tmp_path):
     from tests.test_trainer import compose_cfg

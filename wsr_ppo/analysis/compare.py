@@ -50,12 +50,18 @@ def keeps_envelope(m: dict) -> np.ndarray:
 
 def bounds(params: EnvParams, episodes: int, seed: int) -> tuple[np.ndarray, np.ndarray, time_optimal.Solution]:
     """(bound with envelope, bound without, solution) for each draw of the scenario, with each
-    draw's true constants and initial state (the same draws closed_loop.run makes)."""
+    draw's true constants and initial state (the same draws closed_loop.run makes). Draws with
+    the same plant and start (a scenario that only draws sensor noise) are solved once."""
     env = ArrestingGearVectorEnv(episodes, params, autoreset_mode="disabled")
     env.reset(seed=seed)
     model = PlantModel.of_env(env)
-    sol = time_optimal.solve(model, env.x, env.v, params, envelope=True)
-    free = time_optimal.bound(model, env.x, env.v, params, envelope=False)
+    key = np.column_stack([env.x, env.v] + [model.values[k] for k in sorted(model.values)])
+    _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    inverse = inverse.reshape(-1)
+    m, x, v = model.take(first), env.x[first], env.v[first]
+    s = time_optimal.solve(m, x, v, params, envelope=True)
+    sol = time_optimal.Solution(time=s.time[inverse], x=s.x[:, inverse], speed=s.speed[:, inverse], braking=s.braking[:, inverse], k_exit=s.k_exit[inverse])
+    free = time_optimal.bound(m, x, v, params, envelope=False)[inverse]
     return sol.time, free, sol
 
 
@@ -69,21 +75,23 @@ def horizon_params(params: EnvParams, horizon_s: float | None) -> EnvParams:
 
 
 def compare(params: EnvParams, policies: dict, episodes: int = 1, seed: int = 0, horizon_s: float | None = None,
-            rest_v_tol: float | None = None, per_episode: dict | None = None):
+            rest_v_tol: float | None = None, per_episode: dict | None = None, solved: tuple | None = None, keep_runs: bool = True):
     """Run every ``name: policy(x, v) -> force`` on the same draws for ``horizon_s`` [s] (None:
     the episode's max_steps). ``rest_v_tol`` [m/s]: docked also needs |v| below it at the end.
     Returns (rows, runs, solution): one table row per policy, {name: closed_loop.run result}, the
     bound's solution. ``per_episode``, if given, receives {name: episode metrics} and the draws'
-    bounds under "bound" and "bound_free"."""
+    bounds under "bound" and "bound_free". ``solved``: the ``bounds`` of these draws, if already
+    computed; ``keep_runs`` false: runs is empty (a run of 1000 draws to 200 s is ~0.2 GB)."""
     params = horizon_params(params, horizon_s)
     horizon = params.episode.max_steps * params.episode.dt
-    bound, free, sol = bounds(params, episodes, seed)
+    bound, free, sol = solved or bounds(params, episodes, seed)
     if per_episode is not None:
         per_episode.update(bound=bound, bound_free=free)
     rows, runs = [], {}
     for name, policy in policies.items():
         out = run(params, policy, episodes, seed=seed)
-        runs[name] = out
+        if keep_runs:
+            runs[name] = out
         m = episode_metrics(out, params, rest_v_tol)
         if per_episode is not None:
             per_episode[name] = m

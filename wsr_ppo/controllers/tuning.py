@@ -1,10 +1,17 @@
-"""Grid search of a controller's parameters on one scenario, the whole grid as one batch.
+"""Tuning of the classical controllers: a grid search on one scenario (the whole grid as one
+batch), and a robust search by Optuna over a fixed set of scenario draws.
 
-Each candidate runs the whole episode (``episode.terminate_on_success`` off), measured as in the
+Grid: each candidate runs the whole episode (``episode.terminate_on_success`` off), measured as in the
 comparison (wsr_ppo.analysis.evaluation.episode_metrics). Ranking (best first): docked for good by the
 time limit; inside the velocity envelope (largest excess <= 0); then the shortest recovery time
 (first entry into the box for good), or, for those that never dock, the smallest final distance. Used by experiments/tune.py; the chosen values are written into
 conf/compare.yaml with a pointer to the search's CSV.
+
+Robust (``robust_search``): Optuna's TPE sampler proposes parameter sets; each is run on the same
+``draws`` episodes of the scenario (the learned controller's training distribution, a seed of
+its own) to the comparison's horizon, and scored lexicographically: the number of draws docked
+inside the velocity envelope, then the number docked, then the mean recovery / time-optimal
+bound of the docked draws (``robust_score``).
 """
 
 from __future__ import annotations
@@ -14,7 +21,7 @@ import itertools
 import numpy as np
 
 from envs.closed_loop import run
-from envs.params import EnvParams
+from envs.params import ConfigError, EnvParams
 from wsr_ppo.controllers import KINDS
 from wsr_ppo.analysis.evaluation import episode_metrics
 
@@ -38,3 +45,53 @@ def grid_search(kind: str, grid: dict[str, list[float]], params: EnvParams, seed
     keep = ("docked", "recovery_time_s", "first_entry_s", "envelope_excess_mps", "final_abs_x_m", "final_abs_v_mps",
             "peak_force_N", "force_tv_N")
     return [{**{k: float(combos[i, j]) for j, k in enumerate(names)}, **{k: m[k][i].item() for k in keep}} for i in order]
+
+
+def robust_score(in_envelope: int, docked: int, mean_ratio: float, n: int) -> float:
+    """Lexicographic score of one candidate on n draws (larger is better): the draws docked
+    inside the envelope first, then the draws docked, then 1 / (mean recovery / bound) in
+    (0, 1] (0 if none docked). in_envelope (n + 1) + docked + 1 / ratio keeps the order exact."""
+    q = 1.0 / mean_ratio if docked and np.isfinite(mean_ratio) and mean_ratio > 0 else 0.0
+    return in_envelope * (n + 1.0) + docked + min(q, 1.0)
+
+
+def _suggest(trial, name: str, spec: list) -> float:
+    """One parameter from ``[low, high]`` (uniform) or ``[low, high, log]`` (log-uniform)."""
+    if not (isinstance(spec, (list, tuple)) and len(spec) in (2, 3) and all(isinstance(v, (int, float)) for v in spec[:2])
+            and spec[0] < spec[1] and (len(spec) == 2 or spec[2] == "log")):
+        raise ConfigError(f"{name}: expected [low, high] or [low, high, log] with low < high, got {spec!r}")
+    return trial.suggest_float(name, float(spec[0]), float(spec[1]), log=len(spec) == 3)
+
+
+def robust_search(kind: str, space: dict, fixed: dict, start: dict | None, params: EnvParams, draws: int, seed: int,
+                  trials: int, sampler_seed: int, rest_v_tol: float | None = None) -> list[dict]:
+    """Optuna's TPE search of ``kind``'s parameters in ``space`` (name -> [low, high(, log)]),
+    with ``fixed`` (name -> value) held, over ``draws`` episodes of the scenario of ``params``
+    (seeded by ``seed``; the same draws for every trial) run for the whole episode. ``start``,
+    if given, is the first trial (the nominal tuning). Returns one row per trial in trial order:
+    the parameters, the rates, the mean recovery / bound, the score; deterministic for a given
+    ``sampler_seed`` (trials run one after another)."""
+    import optuna
+
+    from wsr_ppo.analysis.compare import bounds, keeps_envelope
+
+    bound = bounds(params, draws, seed)[0]
+    rows: list[dict] = []
+
+    def objective(trial) -> float:
+        values = {**{k: _suggest(trial, k, v) for k, v in space.items()}, **fixed}
+        m = episode_metrics(run(params, KINDS[kind](params, **values), draws, seed=seed), params, rest_v_tol)
+        docked, inside = m["docked"], m["docked"] & keeps_envelope(m)
+        ok = docked & np.isfinite(bound)
+        ratio = float((m["recovery_time_s"][ok] / bound[ok]).mean()) if ok.any() else float("nan")
+        score = robust_score(int(inside.sum()), int(docked.sum()), ratio, draws)
+        rows.append({"trial": trial.number, **values, "docked_in_envelope": float(inside.mean()), "docked": float(docked.mean()),
+                     "recovery_over_bound": ratio, "envelope_time_share": float(m["envelope_time_share"].mean()), "score": score})
+        return score
+
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    study = optuna.create_study(direction="maximize", sampler=optuna.samplers.TPESampler(seed=sampler_seed, multivariate=True))
+    if start:
+        study.enqueue_trial({k: float(start[k]) for k in space})
+    study.optimize(objective, n_trials=trials)
+    return rows
