@@ -47,7 +47,7 @@ controllers:
   # +-10% draws they train on (seed 31415, 100 draws, 200 s), by Optuna's TPE sampler, for the most
   # draws docked inside the envelope, then docked, then the shortest recovery / bound
   # (`python experiments/tune.py mode=robust`, conf/tune.yaml: robust). Each value is the best trial
-  # over every search of that controller (docs/results/tuning/robust_<name>*.csv, 200 trials each).
+  # over every search of that controller (robust.searches; docs/results/tuning/robust_<search>.csv, 200 trials each).
   kedt_pid_robust:          # robust_kedt_pid.csv trial 164: 75% docked, 75% inside the envelope, 1.912 x bound
     kind: kedt_pid          #   (its nominal tuning on the same draws: 64%, 49%, 1.268)
     v_c: 0.0241676388566963     # m/s

@@ -6,6 +6,7 @@ defaults:
   - _self_
   - override hydra/job_logging: none
 
+stage: all                  # all: collect the runs into out_dir | export: the policies of `export` -> policies/
 runs_dir: outputs/runs      # <algo>_seed<k>/ and dr_wsr_e_ppo_seed<k>/, as make reproduce names them
 out_dir: docs/results/reproduce
 # trained agents: run-name prefix -> seeds (Fig 15 and the ablations over the same 5 seeds;
@@ -17,6 +18,8 @@ agents:
   vanilla_ppo: [0, 1, 2, 3, 4]
   sac: [0, 1, 2]
   dr_wsr_e_ppo: [0, 1, 2]
+export:                    # stage=export: run-name prefix -> committed policy name (policies/<name>_seed<k>)
+  wsr_e_ppo: paper
 robustness:                 # Fig 16: Monte Carlo of paper 5.3 on held-out draws
   episodes: 200             # per scenario and policy
   seed: 20261212            # draws no training iteration uses (training: SeedSequence([seed, i]))

@@ -1,6 +1,7 @@
 # experiments/tune.py: the tunings behind the classical controllers' values in conf/compare.yaml.
 #   python experiments/tune.py                       # nominal: the grid below, one episode each -> <out_dir>/<kind>.csv, best first
-#   python experiments/tune.py mode=robust           # robust: Optuna on the learned controller's training draws -> <out_dir>/robust_<kind>.csv
+#   python experiments/tune.py mode=robust           # robust: Optuna on the learned controller's training draws -> <out_dir>/robust_<search>.csv
+#   python experiments/tune.py mode=robust 'robust.only=[kedt_pid]'   # one search
 #   make tune                                        # both, into docs/results/tuning/
 defaults:
   - env: towing
@@ -34,8 +35,6 @@ grids:
 # docked inside the velocity envelope (the paper's pseudo-hard constraint, which these controllers
 # are designed to keep), then draws docked, then the mean recovery / time-optimal bound. The first
 # trial is the nominal tuning of conf/compare.yaml, so the search can only improve on it.
-# conf/compare.yaml's <name>_robust is the best trial over every search of that controller
-# (robust_<name>*.csv: the searches before a range was widened are kept and count).
 # Budget: 200 trials x 100 draws = 20,000 episodes per controller, against 4200 for one training
 # run of experiment=safe_docking (and ~46,000 for the 11 variants its choice was made between).
 robust:
@@ -46,22 +45,46 @@ robust:
   sampler_seed: 0           # Optuna's TPESampler (multivariate); trials run one after another
   horizon_s: 200.0          # s, as conf/compare.yaml
   rest_v_tol: 0.001         # m/s, as conf/compare.yaml
-  controllers:              # conf/compare.yaml entry -> search space ([low, high] or [low, high, log]) and fixed values
-    kedt_pid:
+  only: null                # null: every search below; or a list of search names
+  # Every search that was run, each its own study and file (robust_<search>.csv); a search is
+  # kept when a later one widens its ranges (two ended at an edge of theirs), and conf/compare.yaml's
+  # <controller>_robust is the best trial over every search of that controller.
+  searches:                 # search -> the conf/compare.yaml controller, its space ([low, high] or [low, high, log]), fixed values
+    kedt_pid_first:
+      controller: kedt_pid
       space:
         v_c: [0.02, 0.05]         # m/s cruise
         x_b: [0.25, 2.5]          # m braking distance
         kp: [1.0e3, 1.0e6, log]   # N s/m
-        ki: [1.0, 1.0e6, log]     # N/m (a first search over [1, 1e5] ended at 7e4, near its edge: robust_kedt_pid_first.csv)
+        ki: [1.0, 1.0e5, log]     # N/m (ended at 7e4, near the edge: widened below)
         kd: [1.0e2, 1.0e6, log]   # N s^2/m
       fixed: {tf: 0.5}            # s derivative filter (as the nominal tuning)
-    envelope_tracking:
+    kedt_pid:
+      controller: kedt_pid
       space:
-        margin: [0.3, 1.0]        # fraction of the time-optimal braking curve tracked
-        k: [0.0, 40.0]            # 1/s speed-error feedback
-        # Widened twice, each time a search ended at an edge: margin [0.6, 1.0], k [0, 10] ended at
-        # margin 0.616 (robust_envelope_tracking_first.csv); margin [0.3, 1.0], k [0, 10] at k 9.25
-        # (robust_envelope_tracking_second.csv).
+        v_c: [0.02, 0.05]
+        x_b: [0.25, 2.5]
+        kp: [1.0e3, 1.0e6, log]
+        ki: [1.0, 1.0e6, log]
+        kd: [1.0e2, 1.0e6, log]
+      fixed: {tf: 0.5}
+    envelope_tracking_first:
+      controller: envelope_tracking
+      space:
+        margin: [0.6, 1.0]        # fraction of the time-optimal braking curve tracked (ended at 0.616: widened)
+        k: [0.0, 10.0]            # 1/s speed-error feedback
+      fixed: {}
+    envelope_tracking_second:
+      controller: envelope_tracking
+      space:
+        margin: [0.3, 1.0]
+        k: [0.0, 10.0]            # ended at 9.25: widened
+      fixed: {}
+    envelope_tracking:
+      controller: envelope_tracking
+      space:
+        margin: [0.3, 1.0]
+        k: [0.0, 40.0]
       fixed: {}
 
 # out_dir= is where the results go: Hydra then makes no folder of its own (no .hydra/ among results)

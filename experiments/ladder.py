@@ -125,7 +125,7 @@ def _draws(names: list[str], params, c: dict, R: dict, what: str, classical: dic
         pols = {n: force_policy(c["_actors"][n], p, True) for n in names}
         pols.update({k: controllers.make(spec, p, k) for k, spec in (classical or {}).items()})
         per = {}
-        rows = compare.compare(p, pols, R["episodes"], R["seed"], c.get("horizon_s"), c.get("rest_v_tol"), per_episode=per)[0]
+        rows = compare.compare(p, pols, R["episodes"], R["seed"], c.get("horizon_s"), c.get("rest_v_tol"), per_episode=per, keep_runs=False)[0]
         horizon = compare.horizon_params(p, c.get("horizon_s")).episode.max_steps * p.episode.dt
         possible, possible_free = per["bound"] <= horizon, per["bound_free"] <= horizon
         for r in rows:
@@ -332,35 +332,22 @@ def evaluate(c: dict, runs_dir: Path, out: Path) -> None:
 
 def export(c: dict, runs_dir: Path) -> None:
     """stage=export: the final actor of every seed of the rungs in ``export`` ({rung: name}) as a
-    small committed policy, policies/<name>_seed<k>.pt (actor weights + the run's config: what
-    load_actor, evaluate.py and compare.py read) and .ts (the TorchScript policy), and
-    policies/index.md (what each is, the command that trained it, the commit)."""
-    import shutil
-
-    from wsr_ppo.run import checkpoint
-    from wsr_ppo.run.train import CHECKPOINT, POLICIES
+    small committed policy, policies/<name>_seed<k>.pt and .ts, with its row in policies/index.md
+    (what it is, the command that trained it, the commit; wsr_ppo.run.export.commit_policy)."""
+    from wsr_ppo.run.export import commit_policy
+    from wsr_ppo.run.train import POLICIES
 
     head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, cwd=ROOT).stdout.strip() or "unknown"
-    POLICIES.mkdir(exist_ok=True)
-    lines = ["# Committed policies", "", "Each `<name>.pt` holds the final actor of one training run and the run's config (no optimiser",
-             "state, no critic): `python experiments/compare.py +policies.x=<name>` and `python experiments/evaluate.py checkpoint=<name>`",
-             "load it by name; `<name>.ts` is the same deterministic policy as TorchScript (state [x m, v m/s] in, force N out).",
-             f"Written by `python experiments/ladder.py --config-name {c.get('_config_name', 'ladder')} stage=export` at commit {head}.", "",
-             "| name | what | trained by | size |", "|---|---|---|---|"]
+    by = f"`experiments/ladder.py --config-name {c.get('_config_name', 'ladder')} stage=export` at {head}"
     for v in variants(c):
         if v["name"] not in (c.get("export") or {}):
             continue
         for seed in v["seeds"]:
             d = runs_dir / f"{v['name']}_seed{seed}"
-            state = checkpoint.load(d / CHECKPOINT)
             name = f"{c['export'][v['name']]}_seed{seed}"
-            checkpoint.save(POLICIES / f"{name}.pt", {"config": state["config"], "actor": state["actor"], "episodes": state["episodes"]})
-            shutil.copyfile(d / "policy.ts", POLICIES / f"{name}.ts")
-            size = (POLICIES / f"{name}.pt").stat().st_size + (POLICIES / f"{name}.ts").stat().st_size
             cmd = "python experiments/train.py " + " ".join(v["overrides"] + [f"seed={seed}"])
-            lines.append(f"| `{name}` | {v['name']}: {v['change'].replace('|', '')} | `{cmd}` | {size / 1024:.0f} KiB |")
+            commit_policy(d, POLICIES, name, f"{v['name']}: {v['change']}", cmd, by)
             print(f"exported {d} -> {POLICIES / name}.pt, .ts")
-    (POLICIES / "index.md").write_text("\n".join(lines) + "\n")
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="ladder")

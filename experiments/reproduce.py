@@ -1,6 +1,7 @@
 """Collect the reproduction runs into small result files (conf/reproduce.yaml), for `make figures`.
 
     python experiments/reproduce.py            # reads outputs/runs/, writes docs/results/reproduce/
+    python experiments/reproduce.py stage=export   # the paper-settings runs behind Fig 16 -> policies/paper_seed<k>
 
 Writes, all small enough for git:
   runs.csv             one row per trained run: final return (last 10 iterations), evaluation
@@ -137,12 +138,38 @@ def summary_md(runs: list[dict], rob: list[dict], episodes: int) -> str:
     return "\n".join(lines) + "\n"
 
 
+def export(c: dict, runs_dir: Path) -> None:
+    """stage=export: the final actors of the agents in ``export`` ({run-name prefix: policy name}),
+    every seed of ``agents``, as committed policies (policies/<name>_seed<k>; wsr_ppo.run.export)."""
+    import subprocess
+
+    from wsr_ppo.run.export import commit_policy
+    from wsr_ppo.run.train import POLICIES
+
+    head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, cwd=ROOT).stdout.strip() or "unknown"
+    for prefix, name in (c.get("export") or {}).items():
+        if prefix not in c["agents"]:
+            raise ConfigError(f"export.{prefix}: not an agent of `agents` (known: {sorted(c['agents'])})")
+        for seed in c["agents"][prefix]:
+            d = runs_dir / f"{prefix}_seed{seed}"
+            if not (d / "summary.json").is_file():
+                raise ConfigError(f"runs_dir: run {d} is missing or unfinished (no summary.json); `make reproduce` trains it")
+            cmd = f"python experiments/train.py experiment=paper algo={prefix} seed={seed}"
+            commit_policy(d, POLICIES, f"{name}_seed{seed}", f"{prefix} with the paper's settings (Table 4, 4200 episodes): behind Fig 16 and docs/results/reproduce",
+                          cmd, f"`experiments/reproduce.py stage=export` at {head}")
+            print(f"exported {d} -> {POLICIES / name}_seed{seed}.pt, .ts")
+
+
 @hydra.main(version_base="1.3", config_path="../conf", config_name="reproduce")
 @clean_errors
 def main(cfg: DictConfig) -> None:
     c = OmegaConf.to_container(cfg, resolve=True)
     params = from_dict(c["env"])
     runs_dir, out = Path(c["runs_dir"]), Path(c["out_dir"])
+    if c["stage"] not in ("all", "export"):
+        raise ConfigError(f"stage: must be 'all' or 'export', got {c['stage']!r}")
+    if c["stage"] == "export":
+        return export(c, runs_dir)
     out.mkdir(parents=True, exist_ok=True)
     runs, curves, actors = collect_runs(runs_dir, c["agents"])
     _write(out / "runs.csv", runs)

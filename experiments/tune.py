@@ -1,13 +1,14 @@
 """Tuning of the classical controllers (conf/tune.yaml).
 
     python experiments/tune.py                      # nominal grid: outputs/tune/<time>/<kind>.csv
-    python experiments/tune.py mode=robust          # robust Optuna search: .../robust_<name>.csv
+    python experiments/tune.py mode=robust          # robust Optuna searches: .../robust_<search>.csv
     python experiments/tune.py out_dir=docs/results/tuning
 
 Nominal: each CSV ranks every combination of the grid on the nominal scenario (best first,
 wsr_ppo.controllers.tuning.rank); the first row of each is what conf/compare.yaml uses.
 Robust: every trial of the Optuna search on the learned controller's training draws, in trial
-order (wsr_ppo.controllers.tuning.robust_search); the best is ``<name>_robust`` in conf/compare.yaml.
+order (wsr_ppo.controllers.tuning.robust_search), one file per search; the best trial over the
+searches of a controller is ``<controller>_robust`` in conf/compare.yaml.
 """
 
 from __future__ import annotations
@@ -37,8 +38,9 @@ def _write(rows: list[dict], path: Path) -> None:
 
 
 def robust(c: dict, params, outdir: Path) -> None:
-    """mode=robust: Optuna's search of every controller in ``robust.controllers`` on the
-    training draws, starting from its nominal tuning in conf/compare.yaml."""
+    """mode=robust: Optuna's search of every entry of ``robust.searches`` (or those in
+    ``robust.only``) on the training draws, each starting from its controller's nominal tuning in
+    conf/compare.yaml -> robust_<search>.csv."""
     import sys
 
     from omegaconf import OmegaConf as OC
@@ -50,20 +52,31 @@ def robust(c: dict, params, outdir: Path) -> None:
     r = c["robust"]
     for key, low in (("seed", 0), ("draws", 1), ("trials", 1), ("sampler_seed", 0)):
         require_int({f"robust.{key}": r.get(key)}, f"robust.{key}", low)
+    searches = r["searches"] or {}
+    only = r.get("only")
+    for name in only or []:
+        if name not in searches:
+            raise ConfigError(f"robust.only: {name!r} is not a search of robust.searches (known: {sorted(searches)})")
     nominal = OC.to_container(OC.load(ROOT / "conf" / "compare.yaml"))["controllers"]
+    for name, spec in searches.items():
+        if spec.get("controller") not in nominal or nominal[spec["controller"]]["kind"] == "constant":
+            raise ConfigError(f"robust.searches.{name}.controller: not a tunable controller of conf/compare.yaml, got {spec.get('controller')!r}")
     p = horizon_params(scenario_params(params, r["scenario"]), r["horizon_s"])
-    for name, spec in r["controllers"].items():
-        if name not in nominal:
-            raise ConfigError(f"robust.controllers.{name}: not a controller of conf/compare.yaml (known: {sorted(nominal)})")
-        start = {k: v for k, v in nominal[name].items() if k != "kind"}
-        rows = robust_search(nominal[name]["kind"], spec["space"], spec.get("fixed") or {}, start, p, r["draws"], r["seed"],
+    done = []
+    for name, spec in searches.items():
+        if only and name not in only:
+            continue
+        ctrl = nominal[spec["controller"]]
+        start = {k: v for k, v in ctrl.items() if k != "kind"}
+        rows = robust_search(ctrl["kind"], spec["space"], spec.get("fixed") or {}, start, p, r["draws"], r["seed"],
                              r["trials"], r["sampler_seed"], r["rest_v_tol"])
         _write(rows, outdir / f"robust_{name}.csv")
+        done.append(outdir / f"robust_{name}.csv")
         best = max(rows, key=lambda row: row["score"])
-        print(f"{name:<18} best of {len(rows)} trials (#{best['trial']}): " + ", ".join(f"{k}={best[k]:.4g}" for k in list(spec["space"]) + list(spec.get("fixed") or {}))
+        print(f"{name:<26} best of {len(rows)} trials (#{best['trial']}): " + ", ".join(f"{k}={best[k]:.4g}" for k in list(spec["space"]) + list(spec.get("fixed") or {}))
               + f"  -> docked {best['docked']:.0%}, inside the envelope {best['docked_in_envelope']:.0%}, recovery / bound {best['recovery_over_bound']:.3f}"
-              + f"  (nominal tuning, trial 0: {rows[0]['docked']:.0%}, {rows[0]['docked_in_envelope']:.0%}, {rows[0]['recovery_over_bound']:.3f})")
-    print(f"wrote {', '.join(str(outdir / f'robust_{name}.csv') for name in r['controllers'])}")
+              + f"  (nominal tuning, trial 0: {rows[0]['docked']:.0%}, {rows[0]['docked_in_envelope']:.0%}, {rows[0]['recovery_over_bound']:.3f})", flush=True)
+    print(f"wrote {', '.join(str(d) for d in done)}")
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="tune")

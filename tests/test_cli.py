@@ -33,6 +33,15 @@ def _cases(tmp: Path):
         ("ladder", ["--config-name", "ladder_safe", "stage=validation", f"runs_dir={tmp / 'nowhere'}", "validation=null", f"out_dir={tmp / 'lad'}"],
          r"validation: stage=validation needs validation draws"),
         ("tune", ["seed=-1"], r"seed: must be an integer >= 0"),
+        ("tune", ["mode=fast"], r"mode: must be 'nominal' or 'robust'"),
+        ("tune", ["mode=robust", "robust.trials=0"], r"robust\.trials: must be an integer >= 1"),
+        ("tune", ["mode=robust", "+robust.searches.pid={controller:pid,space:{kp:[1,2]}}"], r"robust\.searches\.pid\.controller: not a tunable controller"),
+        ("tune", ["mode=robust", "robust.only=[nope]"], r"robust\.only: 'nope' is not a search"),
+        ("robustness", ["scenarios=[nope]", f"out_dir={tmp / 'rob'}"], r"scenarios: unknown scenario 'nope'"),
+        ("robustness", ["classical=[pid]", f"out_dir={tmp / 'rob'}"], r"classical\.pid: not a controller of conf/compare\.yaml"),
+        ("robustness", ["episodes=0", f"out_dir={tmp / 'rob'}"], r"episodes: must be an integer >= 1"),
+        ("robustness", ["learned.docking=[no_such_policy]", f"out_dir={tmp / 'rob'}"], r"no_such_policy"),
+        ("reproduce", ["stage=fly", f"out_dir={tmp / 'rep'}"], r"stage: must be 'all' or 'export'"),
         ("simulate", ["env.friction.mu_s=0.1"], r"env\.friction\.mu_s"),
         ("reproduce", [f"runs_dir={tmp / 'nowhere'}", f"out_dir={tmp / 'rep'}"], r"runs_dir: run .*nowhere"),
         ("ladder", ["stage=fly", f"out_dir={tmp / 'lad'}"], r"stage: must be"),
@@ -95,7 +104,7 @@ def test_a_multirun_job_with_its_own_run_dir_writes_hydra_files_there(tmp_path):
     assert [r["status"] for r in csv.DictReader(open(tmp_path / "sweep2" / "multirun_report.csv"))] == ["SKIPPED"]
 
 
-@pytest.mark.parametrize("script", ["train", "evaluate", "compare", "tune", "simulate", "reproduce", "ladder", "validate", "figures", "bench", "model_figures"])
+@pytest.mark.parametrize("script", ["train", "evaluate", "compare", "tune", "robustness", "simulate", "reproduce", "ladder", "validate", "figures", "bench", "model_figures"])
 def test_every_entry_point_has_help(script, tmp_path):
     args = ["--help"]
     p = _run(script, *args, cwd=tmp_path)

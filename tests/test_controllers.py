@@ -210,15 +210,17 @@ def test_robust_search_starts_from_the_nominal_tuning_and_repeats_itself(towing)
 @pytest.mark.parametrize("name", [n for n in COMPARE["controllers"] if n.endswith("_robust")])
 def test_robustly_tuned_controllers_are_the_best_trial_of_their_committed_search(name):
     base = name.removesuffix("_robust")
-    searches = sorted((ROOT / "docs" / "results" / "tuning").glob(f"robust_{base}*.csv"))
-    rows = [r for f in searches for r in csv.DictReader(open(f))]
-    spec = TUNE["robust"]["controllers"][base]
-    assert len(rows) == TUNE["robust"]["trials"] * len(searches)
+    searches = {k: v for k, v in TUNE["robust"]["searches"].items() if v["controller"] == base}
+    assert searches
+    nominal, rows = COMPARE["controllers"][base], []
+    for search, spec in searches.items():
+        mine = list(csv.DictReader(open(ROOT / "docs" / "results" / "tuning" / f"robust_{search}.csv")))
+        assert len(mine) == TUNE["robust"]["trials"], search
+        assert all(float(mine[0][k]) == nominal[k] for k in spec["space"]), search  # each search started from the nominal tuning
+        rows += mine
     best = max(rows, key=lambda r: float(r["score"]))  # over every search of the controller
     for key in list(spec["space"]) + list(spec["fixed"]):
-        assert COMPARE["controllers"][name][key] == pytest.approx(float(best[key]), rel=1e-3), key
-    nominal = COMPARE["controllers"][name.removesuffix("_robust")]
-    assert all(float(rows[0][k]) == nominal[k] for k in spec["space"])  # the search started from the nominal tuning
+        assert COMPARE["controllers"][name][key] == float(best[key]), key
 
 
 @pytest.mark.slow
@@ -229,7 +231,8 @@ def test_the_committed_best_trial_is_what_its_controller_does_on_the_tuning_draw
 
     r = TUNE["robust"]
     base = name.removesuffix("_robust")
-    rows = [row for f in sorted((ROOT / "docs" / "results" / "tuning").glob(f"robust_{base}*.csv")) for row in csv.DictReader(open(f))]
+    rows = [row for search, spec in r["searches"].items() if spec["controller"] == base
+            for row in csv.DictReader(open(ROOT / "docs" / "results" / "tuning" / f"robust_{search}.csv"))]
     best = max(rows, key=lambda row: float(row["score"]))
     p = compare.horizon_params(scenario_params(load_preset("towing"), r["scenario"]), r["horizon_s"])
     spec = {k: v for k, v in COMPARE["controllers"][name].items()}

@@ -1,5 +1,6 @@
 """The committed policies (policies/index.md) reload and reproduce the committed nominal comparison
-rows of docs/results/safe_docking/variants.csv, without training."""
+rows they stand behind, without training: docs/results/safe_docking/variants.csv (the docking and
+safe-docking variants, 200 s) and docs/results/reproduce/nominal.csv (the paper-settings seeds, 100 s)."""
 
 from __future__ import annotations
 
@@ -12,8 +13,11 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 POLICIES = ROOT / "policies"
 SAFE = ROOT / "docs" / "results" / "safe_docking"
+REPRODUCE = ROOT / "docs" / "results" / "reproduce"
 #: policy name prefix -> rung of conf/ladder_safe.yaml (its `export`)
-RUNGS = {"docking": "docking", "safe_docking": "envelope_constraint"}
+RUNGS = {"docking": "docking", "safe_docking": "envelope_constraint", "safe_sensors": "sensors"}
+#: policy name prefix -> agent of conf/reproduce.yaml (its `export`)
+AGENTS = {"paper": "wsr_e_ppo"}
 
 
 def _rows():
@@ -33,7 +37,7 @@ def test_every_committed_policy_is_indexed_and_small():
     for n in names:
         assert f"`{n}`" in index and (POLICIES / f"{n}.ts").is_file(), n
         total += (POLICIES / f"{n}.pt").stat().st_size + (POLICIES / f"{n}.ts").stat().st_size
-    assert total < 3 * 2**20  # the README states the size
+    assert total < 4 * 2**20  # the README states the size (20 policies, 3.1 MiB)
 
 
 @pytest.mark.slow
@@ -48,7 +52,8 @@ def test_the_committed_policies_reproduce_their_nominal_comparison_rows():
     from wsr_ppo.run.train import load_actor
 
     p = load_preset("towing")
-    names = _committed()
+    names = [n for n in _committed() if n.rpartition("_seed")[0] in RUNGS]
+    assert len(names) == 5 * len(RUNGS)
     policies = {name: force_policy(load_actor(name)[0], p, True) for name in names}
     rows = {r["controller"]: r for r in compare.compare(p, policies, 1, 0, horizon_s=200.0, rest_v_tol=0.001)[0]}
     committed = _rows()
@@ -60,3 +65,26 @@ def test_the_committed_policies_reproduce_their_nominal_comparison_rows():
             assert abs(row["recovery_time_s"] - float(want["recovery_time_s"])) <= 0.1 + 1e-9, name
         assert abs(row["envelope_time_share"] - float(want["envelope_time_share"])) <= 1 / 2000 + 1e-12, name
         assert math.isclose(row["rest_x_m"], float(want["rest_x_m"]), abs_tol=1e-3), name
+
+
+@pytest.mark.slow
+def test_the_committed_paper_settings_policies_reproduce_their_rows_of_the_reproduction():
+    """The seeds behind Fig 16 as reproduced (make reproduce): the nominal comparison at 100 s."""
+    from envs import load_preset
+    from wsr_ppo.analysis import compare
+    from wsr_ppo.analysis.evaluation import force_policy
+    from wsr_ppo.run.train import load_actor
+
+    p = load_preset("towing")
+    names = [n for n in _committed() if n.rpartition("_seed")[0] in AGENTS]
+    assert len(names) == 5
+    rows = {r["controller"]: r for r in compare.compare(p, {n: force_policy(load_actor(n)[0], p, True) for n in names}, 1, 0)[0]}
+    with open(REPRODUCE / "nominal.csv", newline="") as f:
+        committed = {r["controller"]: r for r in csv.DictReader(f)}
+    for name in names:
+        prefix, _, seed = name.rpartition("_seed")
+        want, row = committed[f"{AGENTS[prefix]}_seed{seed}"], rows[name]
+        assert row["success"] == float(want["success"]), name
+        assert math.isclose(row["final_abs_x_m"], float(want["final_abs_x_m"]), abs_tol=1e-3), name
+        assert math.isclose(row["peak_speed_mps"], float(want["peak_speed_mps"]), abs_tol=1e-4), name
+        assert math.isclose(row["return"], float(want["return"]), rel_tol=1e-3), name

@@ -132,3 +132,38 @@ def _quiet():
             yield
     finally:
         logging.disable(before)
+
+
+# ---------------------------------------------------------------------------- committed policies
+INDEX_HEAD = ["# Committed policies", "",
+              "Each `<name>.pt` holds the final actor of one training run and the run's config (no optimiser",
+              "state, no critic): `python experiments/compare.py +policies.x=<name>`, `python experiments/evaluate.py checkpoint=<name>`",
+              "and `python experiments/robustness.py` load it by name; `<name>.ts` is the same deterministic policy as TorchScript",
+              "(state [x m, v m/s] in, force N out). Each row says what wrote it, at which commit.", "",
+              "| name | what | trained by | exported by | size |", "|---|---|---|---|---|"]
+
+
+def commit_policy(run_dir: str | Path, policies: str | Path, name: str, what: str, command: str, exported_by: str) -> int:
+    """Write the final actor of the training run ``run_dir`` as ``<policies>/<name>.pt`` (actor
+    weights, the run's config and episodes: what ``load_actor`` reads) and ``<name>.ts`` (its
+    policy.ts), and put its row into ``<policies>/index.md`` (rows of other names are kept).
+    Returns the two files' size [bytes]."""
+    import shutil
+
+    from wsr_ppo.run import checkpoint
+
+    run_dir, policies = Path(run_dir), Path(policies)
+    policies.mkdir(parents=True, exist_ok=True)
+    state = checkpoint.load(run_dir / checkpoint.IN_RUN)
+    checkpoint.save(policies / f"{name}.pt", {"config": state["config"], "actor": state["actor"], "episodes": state["episodes"]})
+    shutil.copyfile(run_dir / "policy.ts", policies / f"{name}.ts")
+    size = (policies / f"{name}.pt").stat().st_size + (policies / f"{name}.ts").stat().st_size
+    index = policies / "index.md"
+    rows = {}
+    if index.is_file():
+        for line in index.read_text().splitlines():
+            if line.startswith("| `"):
+                rows[line.split("`")[1]] = line
+    rows[name] = f"| `{name}` | {what.replace('|', '')} | `{command}` | {exported_by} | {size / 1024:.0f} KiB |"
+    index.write_text("\n".join(INDEX_HEAD + [rows[k] for k in sorted(rows)]) + "\n")
+    return size

@@ -1,0 +1,33 @@
+# experiments/robustness.py: every controller on the same held-out draws of every scenario, the
+# sensor scenarios included (issue 24): the fair table, its headline and Fig 16. No training.
+#   python experiments/robustness.py                 # = make robustness (~25 min on 2 cores)
+#   python experiments/robustness.py scenarios=[sensors] episodes=100 out_dir=/tmp/rob
+defaults:
+  - env: towing
+  - _self_
+  - override hydra/job_logging: none
+
+out_dir: docs/results/robustness
+# The held-out draws of issue 19 (conf/ladder.yaml: heldout), committed before any variant they
+# judge was trained; never used for a choice. The sensor scenarios draw their noise streams and
+# drift rates from the same per-draw generators.
+seed: 20261216
+episodes: 1000              # distinct draws per scenario, the same for every controller and seed
+horizon_s: 200.0            # s, as conf/compare.yaml
+rest_v_tol: 0.001           # m/s, as conf/compare.yaml
+scenarios: [initial_position, initial_velocity, compound, compound_tied,            # paper 5.3 (Fig 16)
+            sensor_noise, sensor_latency, command_delay, sensor_drift, sensors, field]   # sensors and valve (conf/scenario/)
+# conf/compare.yaml's classical controllers, in both tunings (*_robust: experiments/tune.py mode=robust)
+classical: [kedt_pid, kedt_pid_robust, envelope_tracking, envelope_tracking_robust]
+learned:                    # group -> committed policies (policies/index.md)
+  paper: [paper_seed0, paper_seed1, paper_seed2, paper_seed3, paper_seed4]
+  docking: [docking_seed0, docking_seed1, docking_seed2, docking_seed3, docking_seed4]
+  safe_docking: [safe_docking_seed0, safe_docking_seed1, safe_docking_seed2, safe_docking_seed3, safe_docking_seed4]
+  safe_sensors: [safe_sensors_seed0, safe_sensors_seed1, safe_sensors_seed2, safe_sensors_seed3, safe_sensors_seed4]
+
+hydra:
+  run:
+    dir: ${out_dir}
+  output_subdir: null
+  job:
+    chdir: false

@@ -1,0 +1,197 @@
+"""Every controller on the same held-out draws of every scenario, the sensor scenarios included:
+the fair robustness table and Fig 16 (conf/robustness.yaml; issue 24). No training: the learned
+controllers are the committed policies (policies/, by name), the classical ones are those of
+conf/compare.yaml in both tunings (nominal grid, robust Optuna search on the training draws).
+
+    python experiments/robustness.py                     # = make robustness -> docs/results/robustness/
+    python experiments/robustness.py scenarios=[sensors] episodes=100 out_dir=/tmp/rob
+
+Per scenario the draws are the held-out set (``seed``, ``episodes`` distinct draws; the same for
+every controller and seed), every controller runs to ``horizon_s`` and "docked" needs the UUV at
+rest at the end (``rest_v_tol``), as in experiments/compare.py. Both ceilings are computed per draw
+on the true plant: docking possible inside the velocity envelope, and under the actuator limits
+alone (the sensors do not change what the plant can do). Rates of a group of seeds are pooled;
+their Wilson 95% intervals count the *distinct* draws (``episodes``), not seeds x draws.
+Writes to out_dir:
+  robustness.csv   one row per scenario, controller (group and member) and measure
+  table.md         per scenario: every group's docked and docked-inside-envelope rate, recovery / bound,
+                   envelope share; the ceilings
+  headline.md      per scenario: the best learned group, the best classical controller of each tuning, the ceilings
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import sys
+from pathlib import Path
+
+import hydra
+import numpy as np
+from omegaconf import DictConfig, OmegaConf
+
+from envs import ConfigError, from_dict
+from wsr_ppo import controllers
+from wsr_ppo.analysis import compare
+from wsr_ppo.analysis.evaluation import force_policy
+from wsr_ppo.analysis.stats import wilson_interval
+from wsr_ppo.run.cli import clean_errors, require_int
+from wsr_ppo.run.train import load_actor
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "experiments"))
+from reproduce import scenario_params  # noqa: E402
+
+MEASURES = ("success", "docked", "docked_in_envelope")  # success: entered the box at least once (the paper's Fig 16 measure)
+COLUMNS = ("scenario", "group", "member", "tuning", "measure", "episodes", "count", "rate", "wilson_lo", "wilson_hi", "recovery_over_bound",
+           "envelope_time_share", "envelope_excess_mps", "rest_x_m", "docking_possible", "docking_possible_free", "bound_s", "bound_free_s")
+
+
+def members(c: dict) -> dict[str, list[tuple[str, str]]]:
+    """group -> [(member name, tuning)]: the classical controllers are groups of one ("nominal" or
+    "robust" tuning, by the ``_robust`` suffix of conf/compare.yaml), the learned groups their policies."""
+    nominal = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "compare.yaml"))["controllers"]
+    out = {}
+    for name in c["classical"] or []:
+        if name not in nominal:
+            raise ConfigError(f"classical.{name}: not a controller of conf/compare.yaml (known: {sorted(nominal)})")
+        out[name] = [(name, "robust" if name.endswith("_robust") else "nominal")]
+    for group, names in (c["learned"] or {}).items():
+        if group in out:
+            raise ConfigError(f"learned.{group}: the name is a classical controller's")
+        out[group] = [(n, "learned") for n in names]
+    if not out:
+        raise ConfigError("classical, learned: nothing to evaluate")
+    return out
+
+
+def interval(k: int, n: int, distinct: int) -> tuple[float, float]:
+    """Wilson 95% of a rate k / n pooled over n / distinct seeds, counting the distinct draws."""
+    return wilson_interval(k * distinct / n, distinct)
+
+
+def evaluate(c: dict, params) -> list[dict]:
+    groups = members(c)
+    spec = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "compare.yaml"))["controllers"]
+    actors = {n: load_actor(n)[0] for g in groups.values() for n, tuning in g if tuning == "learned"}
+    n, rows = c["episodes"], []
+    for scen in c["scenarios"]:
+        p = compare.horizon_params(scenario_params(params, scen), c["horizon_s"])
+        solved = compare.bounds(p, n, c["seed"])
+        bound, free = solved[0], solved[1]
+        horizon = p.episode.max_steps * p.episode.dt
+        ceil = {"docking_possible": float((bound <= horizon).mean()), "docking_possible_free": float((free <= horizon).mean()),
+                "bound_s": float(bound[np.isfinite(bound)].mean()), "bound_free_s": float(free[np.isfinite(free)].mean())}
+        for group, mems in groups.items():
+            pooled = {m: 0 for m in MEASURES}
+            for name, tuning in mems:
+                pol = force_policy(actors[name], p) if tuning == "learned" else controllers.make(spec[name], p, f"controllers.{name}")
+                pe: dict = {}
+                (row,), _, _ = compare.compare(p, {name: pol}, n, c["seed"], None, c["rest_v_tol"], per_episode=pe, solved=solved, keep_runs=False)
+                m = pe[name]
+                counts = {"success": int(m["success"].sum()), "docked": int(m["docked"].sum()),
+                          "docked_in_envelope": int((m["docked"] & compare.keeps_envelope(m)).sum())}
+                for measure in MEASURES:
+                    pooled[measure] += counts[measure]
+                    lo, hi = wilson_interval(counts[measure], n)
+                    rows.append({"scenario": scen, "group": group, "member": name, "tuning": tuning, "measure": measure, "episodes": n,
+                                 "count": counts[measure], "rate": counts[measure] / n, "wilson_lo": lo, "wilson_hi": hi,
+                                 **{k: row[k] for k in ("recovery_over_bound", "envelope_time_share", "envelope_excess_mps", "rest_x_m")}, **ceil})
+            if len(mems) > 1:  # the group pooled over its seeds
+                mine = [r for r in rows if r["scenario"] == scen and r["group"] == group]
+                for measure in MEASURES:
+                    k, tot = pooled[measure], n * len(mems)
+                    lo, hi = interval(k, tot, n)
+                    rows.append({"scenario": scen, "group": group, "member": "pooled", "tuning": "learned", "measure": measure, "episodes": tot,
+                                 "count": k, "rate": k / tot, "wilson_lo": lo, "wilson_hi": hi,
+                                 **{key: float(np.nanmean([r[key] for r in mine if r["measure"] == measure])) for key in
+                                    ("recovery_over_bound", "envelope_time_share", "envelope_excess_mps", "rest_x_m")}, **ceil})
+            best = next(r for r in _group_rows(rows, scen, "docked_in_envelope") if r["group"] == group)
+            print(f"{scen:<16} {group:<26} docked inside the envelope {best['rate']:6.1%} [{best['wilson_lo']:.1%}, {best['wilson_hi']:.1%}]"
+                  f"  (ceiling {ceil['docking_possible']:.1%})", flush=True)
+    return rows
+
+
+def _group_rows(rows: list[dict], scen: str, measure: str) -> list[dict]:
+    """One row per group of a scenario: the pooled row of a learned group, the row of a classical one."""
+    out: dict[str, dict] = {}
+    for r in rows:
+        if r["scenario"] == scen and r["measure"] == measure and (r["member"] == "pooled" or r["group"] not in out):
+            out[r["group"]] = r
+    return list(out.values())
+
+
+def pct(r: dict) -> str:
+    return f"{100 * r['rate']:.1f}% [{100 * r['wilson_lo']:.1f}, {100 * r['wilson_hi']:.1f}]"
+
+
+def tables(rows: list[dict], c: dict) -> tuple[str, str]:
+    what = f"{c['episodes']} held-out draws per scenario (seed {c['seed']}), {c['horizon_s']:g} s, docked = in the box from the recovery time on and |v| < {1000 * c['rest_v_tol']:g} mm/s at the end"
+    table = ["# Robustness of every controller on the same held-out draws", "", f"{what}. Learned groups: 5 seeds pooled, Wilson 95% per distinct draw.",
+             "Produced by `python experiments/robustness.py` (conf/robustness.yaml) from the committed policies; no training.", ""]
+    head = ["# Fair comparison: for each scenario the best learned controller, the best classical controller of each tuning, and the ceilings", "",
+            f"{what}. Best = most draws docked inside the velocity envelope (the paper's constraint); docked alone beside it. "
+            "Classical tunings: nominal = the grid on the nominal plant (docs/results/tuning/<kind>.csv), robust = Optuna on the learned "
+            "controllers' training draws (docs/results/tuning/robust_<name>.csv).", "",
+            "| scenario | ceiling inside the envelope | ceiling under actuator limits | best learned | docked in envelope | docked | best classical, nominal tuning | docked in envelope | docked | best classical, robust tuning | docked in envelope | docked |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for scen in c["scenarios"]:
+        env_rows, dock_rows = _group_rows(rows, scen, "docked_in_envelope"), {r["group"]: r for r in _group_rows(rows, scen, "docked")}
+        r0 = env_rows[0]
+        table += [f"## {scen}", "", f"Ceilings: docking possible inside the envelope {100 * r0['docking_possible']:.1f}% of the draws (bound {r0['bound_s']:.1f} s), "
+                  f"under the actuator limits alone {100 * r0['docking_possible_free']:.1f}% (bound {r0['bound_free_s']:.1f} s).", "",
+                  "| controller | tuning | docked inside the envelope | docked | recovery / in-envelope bound | steps above the envelope | largest excess [mm/s] | rest x [m] |",
+                  "|---|---|---|---|---|---|---|---|"]
+        for r in env_rows:
+            d = dock_rows[r["group"]]
+            rec = "-" if not math.isfinite(d["recovery_over_bound"]) else f"{d['recovery_over_bound']:.3f}"
+            table.append(f"| {r['group']} | {r['tuning']} | {pct(r)} | {pct(d)} | {rec} | {100 * d['envelope_time_share']:.2f}% | "
+                         f"{1000 * max(0.0, d['envelope_excess_mps']):.2f} | {d['rest_x_m']:+.3f} |")
+        table.append("")
+        cells = []
+        for tuning in ("learned", "nominal", "robust"):
+            cand = [r for r in env_rows if r["tuning"] == tuning]
+            if not cand:
+                cells += ["-", "-", "-"]
+                continue
+            b = max(cand, key=lambda r: (r["count"] / r["episodes"], dock_rows[r["group"]]["rate"]))
+            cells += [b["group"], pct(b), pct(dock_rows[b["group"]])]
+        head.append(f"| {scen} | {100 * r0['docking_possible']:.1f}% | {100 * r0['docking_possible_free']:.1f}% | " + " | ".join(cells) + " |")
+    return "\n".join(table) + "\n", "\n".join(head) + "\n"
+
+
+@hydra.main(version_base="1.3", config_path="../conf", config_name="robustness")
+@clean_errors
+def main(cfg: DictConfig) -> None:
+    c = OmegaConf.to_container(cfg, resolve=True)
+    require_int(c, "episodes", 1), require_int(c, "seed")
+    for key in ("horizon_s", "rest_v_tol"):
+        v = c.get(key)
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0:
+            raise ConfigError(f"{key}: must be a number > 0, got {v!r}")
+    if not c["scenarios"]:
+        raise ConfigError("scenarios: empty")
+    params = from_dict(c["env"])
+    for scen in c["scenarios"]:
+        if not (ROOT / "conf" / "scenario" / f"{scen}.yaml").is_file():
+            raise ConfigError(f"scenarios: unknown scenario {scen!r} (conf/scenario/)")
+    members(c)
+    for g in (c["learned"] or {}).values():
+        for name in g:
+            load_actor(name)  # a missing policy fails here, before any work
+    rows = evaluate(c, params)
+    out = Path(c["out_dir"])
+    out.mkdir(parents=True, exist_ok=True)
+    with open(out / "robustness.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(COLUMNS))
+        w.writeheader()
+        w.writerows(rows)
+    table, head = tables(rows, c)
+    (out / "table.md").write_text(table)
+    (out / "headline.md").write_text(head)
+    print(head)
+    print(f"wrote {out}/robustness.csv, table.md, headline.md")
+
+
+if __name__ == "__main__":
+    main()
