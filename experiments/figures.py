@@ -271,8 +271,9 @@ def main(results: Path, out: Path) -> None:
         ax.set(xlim=(0, 118), ylim=(y[-1] - 1.2, y[0] + 0.9), title=scen)
         ax.grid(alpha=0.3, axis="x")
     fig.supxlabel("success rate on held-out draws [%] (Wilson 95%); star: the paper's WSR-E-PPO; dashed: the time-optimal bound's share", fontsize=10)
-    fig.suptitle("Fig 16: robustness Monte Carlo, 200 held-out draws per scenario and policy (agents: seeds pooled)")
-    save(fig, out / "fig16_robustness.png")
+    fig.suptitle("Fig 16 as reproduced (make reproduce): 200 draws of seed 20261212 per scenario and policy, 100 s (agents: seeds pooled)\n"
+                 "the fair Fig 16 (both tunings, both ceilings, 1000 held-out draws, 200 s) is fig16_robustness.png")
+    save(fig, out / "fig16_reproduction.png")
 
     # --- beyond the paper: domain randomisation, per seed, on the same held-out compound draws
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
@@ -299,6 +300,8 @@ def main(results: Path, out: Path) -> None:
         ladder_figures(dock, out, p)
     if (results / "safe_docking" / "variants.csv").is_file():
         safe_ladder_figure(results / "safe_docking", out, p)
+    if (results / "robustness" / "robustness.csv").is_file():
+        fair_robustness_figures(results / "robustness", out)
 
 
 def ladder_figures(dock: Path, out: Path, p) -> None:
@@ -365,6 +368,78 @@ def ladder_figures(dock: Path, out: Path, p) -> None:
     save(fig, out / "fig_docking_learning.png")
 
 
+#: the fair robustness figures: group -> (label, colour)
+FAIR = {"paper": ("WSR-E-PPO, paper's settings", "C0"), "docking": ("docking variant", "C3"), "safe_docking": ("safe docking (PPO-Lagrangian)", "C2"),
+        "safe_sensors": ("safe docking, trained with sensors", "C4"), "kedt_pid": ("KEDT+PID, nominal tuning", "0.55"),
+        "kedt_pid_robust": ("KEDT+PID, robust tuning", "0.3"), "envelope_tracking": ("envelope tracking, nominal tuning", "C1"),
+        "envelope_tracking_robust": ("envelope tracking, robust tuning", "C5")}
+
+
+def fair_robustness_figures(rob: Path, out: Path) -> None:
+    """Fig 16 and its sensor counterpart from docs/results/robustness/robustness.csv
+    (experiments/robustness.py): every controller on the same 1000 held-out draws per scenario, the
+    classical controllers in both tunings, docked (light) and docked inside the envelope (dark),
+    both ceilings."""
+    rows = read(rob / "robustness.csv")
+    scen_all = list(dict.fromkeys(r["scenario"] for r in rows))
+
+    def row(scen, group, measure):
+        rr = [r for r in rows if r["scenario"] == scen and r["group"] == group and r["measure"] == measure]
+        pooled = [r for r in rr if r["member"] == "pooled"]
+        return (pooled or rr)[0] if rr else None
+
+    def panel(ax, scen, groups):
+        y = np.arange(len(groups))[::-1]
+        for yi, g in zip(y, groups):
+            color = FAIR.get(g, (g, "C7"))[1]
+            for j, (measure, alpha) in enumerate((("docked", 0.4), ("docked_in_envelope", 1.0))):
+                r = row(scen, g, measure)
+                v, lo, hi = (100 * float(r[k]) for k in ("rate", "wilson_lo", "wilson_hi"))
+                ax.barh(yi + (0.2 if j == 0 else -0.2), v, 0.38, color=color, alpha=alpha, xerr=[[v - lo], [hi - v]], capsize=2)
+                ax.text(min(hi + 1.5, 103), yi + (0.2 if j == 0 else -0.2), f"{v:.1f}%", va="center", fontsize=6.5,
+                        bbox=dict(facecolor="white", edgecolor="none", pad=0.3, alpha=0.85), zorder=7)
+        r0 = row(scen, groups[0], "docked")
+        pos, free = 100 * float(r0["docking_possible"]), 100 * float(r0["docking_possible_free"])
+        ax.axvline(pos, color="k", ls="--", lw=1.1)
+        ax.axvline(free, color="0.45", ls="-.", lw=1.1)
+        if scen in PAPER["robustness"]:
+            ax.plot([100 * PAPER["robustness"][scen]], [y[0] + 0.6], **PAPER_STYLE)
+        seeds = {g: sum(1 for r in rows if r["scenario"] == scen and r["group"] == g and r["measure"] == "docked" and r["member"] != "pooled") for g in groups}
+        ax.set_yticks(y, [FAIR.get(g, (g,))[0] + (f" ({seeds[g]} seeds)" if seeds[g] > 1 else "") for g in groups], fontsize=7.5)
+        ax.set(xlim=(0, 118), ylim=(y[-1] - 0.7, y[0] + 1.1))
+        ax.set_title(f"{scen}: possible {pos:.1f}% inside the envelope, {free:.1f}% under actuator limits", fontsize=8.5)
+        ax.grid(alpha=0.3, axis="x")
+
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    handles = [Patch(color="0.3", alpha=0.4, label="docked"), Patch(color="0.3", label="docked inside the velocity envelope"),
+               Line2D([], [], color="k", ls="--", label="docking possible inside the envelope (time-optimal bound <= 200 s)"),
+               Line2D([], [], color="0.45", ls="-.", label="possible under the actuator limits alone"),
+               Line2D([], [], **PAPER_STYLE, label="the paper's WSR-E-PPO (its success rate)")]
+    groups = [g for g in FAIR if any(r["group"] == g for r in rows)] + sorted({r["group"] for r in rows} - set(FAIR))
+    n = int(next(r for r in rows if r["member"] != "pooled")["episodes"])
+    for name, scens, shape, title in (
+            ("fig16_robustness.png", [s for s in ("initial_position", "initial_velocity", "compound", "compound_tied") if s in scen_all], (2, 2),
+             "Fig 16, fair: every controller on the same {n} held-out draws per scenario, 200 s; classical controllers in both tunings"),
+            ("fig_sensors.png", [s for s in ("sensor_noise", "sensor_latency", "command_delay", "sensor_drift", "sensors", "field") if s in scen_all], (2, 3),
+             "Sensors and valve (conf/scenario/): every controller on the same {n} held-out draws per scenario, 200 s")):
+        if not scens:
+            continue
+        fig, axes = plt.subplots(*shape, figsize=(6.4 * shape[1], 4.9 * shape[0] + 0.9), sharey=True, squeeze=False)
+        for ax, scen in zip(axes.flat, scens):
+            panel(ax, scen, groups)
+        for ax in list(axes.flat)[len(scens):]:
+            ax.axis("off")
+        fig.suptitle(title.format(n=n), fontsize=11)
+        fig.supxlabel("share of the held-out draws [%] (Wilson 95% per distinct draw; learned: seeds pooled); docked = in the box from the recovery time on, at rest at 200 s", fontsize=9)
+        fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=8, bbox_to_anchor=(0.5, 0.03), framealpha=0.95)
+        fig.tight_layout(rect=(0, 0.09, 1, 1))
+        fig.savefig(out / name, dpi=110)  # not save(): its tight_layout would drop the legend's margin
+        plt.close(fig)
+        print(f"wrote {out / name}")
+
+
 def safe_ladder_figure(safe: Path, out: Path, p) -> None:
     """The safe-docking ladder (conf/ladder_safe.yaml): what the constraint costs in recovery time
     and buys in envelope share, and the held-out compound draws beside the classical controllers
@@ -378,7 +453,7 @@ def safe_ladder_figure(safe: Path, out: Path, p) -> None:
         rr = [r for r in rows if r["variant"] == name]
         ratios = [float(r["recovery_over_bound"]) for r in rr if r["docked"] == "True"]
         axes[0].plot(ratios, [yi] * len(ratios), "o", color="C0", alpha=0.8)
-        axes[0].text(1.235, yi + 0.15, f"{len(ratios)}/{len(rr)} docked", fontsize=8, ha="right")
+        axes[0].text(1.295, yi + 0.15, f"{len(ratios)}/{len(rr)} docked", fontsize=8, ha="right")
         share = [100 * float(r["envelope_time_share"]) for r in rr]
         axes[1].plot(share, [yi] * len(share), "s", color="C3", alpha=0.8)
     axes[0].axvline(1.0, color="k", lw=1, label="time-optimal bound inside the envelope")
@@ -388,7 +463,7 @@ def safe_ladder_figure(safe: Path, out: Path, p) -> None:
     axes[0].axvline(free, color="0.5", ls="-.", lw=1, label=f"bound without the envelope ({free:.3f})")
     paper = PAPER["recovery_s"] / float(rows[0]["bound_s"])
     axes[0].plot([paper], [len(rungs) - 0.55], **PAPER_STYLE, label=f"paper's WSR-E-PPO: {PAPER['recovery_s']:.0f} s ({paper:.3f})")
-    axes[0].set(xlim=(0.9, 1.24), xlabel="recovery / in-envelope bound\n(nominal, 200 s; one dot per docked seed)", title="(a) recovery time")
+    axes[0].set(xlim=(0.9, 1.30), xlabel="recovery / in-envelope bound\n(nominal, 200 s; one dot per docked seed)", title="(a) recovery time")
     axes[1].axvline(0.5, color="C3", ls="--", lw=1, label="target: at most 0.5% of the steps")
     axes[1].set(xlim=(-0.3, 6.5), xlabel="steps above the velocity envelope [% of 2000]\n(nominal; one square per seed)", title="(b) the envelope")
     for ax in axes[:2]:
@@ -414,7 +489,7 @@ def safe_ladder_figure(safe: Path, out: Path, p) -> None:
     axes[2].axvline(100 * free_pos, color="0.5", ls="-.", lw=1, label=f"possible under actuator limits {100 * free_pos:.1f}%")
     axes[2].set_yticks(yy, names, fontsize=8)
     axes[2].set(xlim=(0, 135), ylim=(-0.6, len(names) + 1.6), xlabel="held-out compound +-10% draws [%]\n(rungs: 5 seeds pooled; Wilson 95% per distinct draw)",
-                title="(c) robustness, 200 s (classical: nominal tuning)")
+                title="(c) robustness, 200 s (classical: nominal and robust tuning)")
     axes[2].legend(fontsize=7, loc="upper center", ncol=2, framealpha=0.95)
     axes[2].grid(alpha=0.3, axis="x")
     # (d) speed against position, seed 0 of each rung, beside the envelope
