@@ -261,13 +261,15 @@ def _compose(*overrides):
 
 
 
-def test_the_safe_ladder_ends_at_experiment_safe_docking_and_starts_at_docking():
+def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_then_adds_the_sensors():
     from omegaconf import OmegaConf
 
     ladder = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe.yaml"))
-    assert ladder["rungs"][0]["overrides"] == ["experiment=docking"]
-    overrides = [o for r in ladder["rungs"] for o in r["overrides"]]
-    assert _compose(*overrides) == _compose("experiment=safe_docking")
+    names = [r["name"] for r in ladder["rungs"]]
+    assert ladder["rungs"][0]["overrides"] == ["experiment=docking"] and names[-2:] == ["envelope_constraint", "sensors"]
+    upto = [o for r in ladder["rungs"][: names.index("envelope_constraint") + 1] for o in r["overrides"]]
+    assert _compose(*upto) == _compose("experiment=safe_docking")
+    assert _compose(*upto, *ladder["rungs"][-1]["overrides"]) == _compose("experiment=safe_docking", "scenario=field")
 
 
 def test_the_constraint_switches_are_off_everywhere_but_safe_docking():
