@@ -168,6 +168,7 @@ def _scripted_rollout():
 def test_a_made_up_batch_is_counted_by_hand():
     ro = _scripted_rollout()
     assert ro.lengths.tolist() == [3, 5, 4]
+    assert ro.actions.dtype == torch.float32 and ro.obs.dtype == torch.float32 and ro.obs.shape == (6, 3, 2)
     assert ro.returns.tolist() == [6.0, 150.0, -10.0]  # env 0's steps 4-5 (100 each) are the next episode's
     assert ro.success.tolist() == [True, False, True]  # success is the box, not `terminated` (env 1 terminated outside it)
     assert ro.first_success.tolist() == [2, 0, 3]  # the step that reached the box, 1-based
@@ -192,6 +193,8 @@ def test_the_logged_charts_and_episode_rows_of_a_made_up_batch_by_hand():
     assert [(r["episode"], r["iteration"], r["env"], r["length"], r["success"]) for r in rows] == [(30, 10, 0, 3, True), (31, 10, 1, 5, False), (32, 10, 2, 4, True)]
     assert [r["recovery_time"] for r in rows] == [pytest.approx(0.2), "", pytest.approx(0.3)]
     assert [r["cost"] for r in rows] == [0.5, 5.0, 1.0] and "cost" not in episode_rows(ro, dt, 0, 0)[0]
+    assert [r["return"] for r in rows] == [6.0, 150.0, -10.0] and [r["r_base"] for r in rows] == [3.0, 75.0, -5.0]
+    assert set(rows[0]) == {"episode", "iteration", "env", "return", "length", "success", "recovery_time", "r_base", "r_pbrs", "r_final", "cost"}
     nothing = _scripted_rollout()
     nothing.success[:] = False
     assert math.isnan(batch_charts(nothing, dt)["charts/recovery_time"])

@@ -352,3 +352,35 @@ def test_a_constrained_run_stopped_and_resumed_equals_the_uninterrupted_run(tmp_
     for part in ("actor", "critic", "cost_critic"):
         assert all(torch.equal(a[part][k], b[part][k]) for k in a[part]), part
     assert a["multiplier"]["lambda"] == b["multiplier"]["lambda"] > 0
+
+
+def test_make_multiplier_builds_each_method_from_its_config_keys():
+    from wsr_ppo.algos.lagrange import make_multiplier
+
+    c = {"method": "lagrangian", "cost_limit": 3.0, "lambda_init": 0.25, "lambda_lr": 0.2, "lambda_max": 4.0,
+         "pid_kp": 0.3, "pid_ki": 0.07, "pid_kd": 0.11, "pid_d_delay": 4, "pid_delta_p_ema_alpha": 0.6, "pid_delta_d_ema_alpha": 0.7}
+    lag, ref = make_multiplier(c), Lagrange(3.0, 0.25, 0.2, 4.0)
+    assert type(lag) is Lagrange and (lag.cost_limit, lag.lambda_max, lag.value) == (3.0, 4.0, 0.25)
+    assert lag._opt.param_groups[0]["lr"] == 0.2
+    assert [lag.update(j) for j in (10.0, 0.0, 50.0, 50.0)] == [ref.update(j) for j in (10.0, 0.0, 50.0, 50.0)]
+    pid = make_multiplier({**c, "method": "pid_lagrangian"})
+    want = PIDLagrange(3.0, 0.25, 0.3, 0.07, 0.11, 4, 0.6, 0.7, 4.0)
+    assert type(pid) is PIDLagrange
+    assert (pid.cost_limit, pid.lambda_max, pid.kp, pid.ki, pid.kd, pid.d_delay, pid.alpha_p, pid.alpha_d, pid.integral, pid.lam) == \
+           (3.0, 4.0, 0.3, 0.07, 0.11, 4, 0.6, 0.7, 0.25, 0.25)
+    costs = (10.0, 0.0, 50.0, 1.0, 8.0, 2.0)
+    assert [pid.update(j) for j in costs] == [want.update(j) for j in costs]
+
+
+def test_pid_lagrange_defaults_are_omnisafes_and_its_output_is_capped_even_when_the_p_term_overshoots():
+    pid = PIDLagrange(cost_limit=1.0, lambda_init=0.5)
+    assert pid.value == 0.5  # before any update
+    assert (pid.kp, pid.ki, pid.kd, pid.d_delay, pid.alpha_p, pid.alpha_d, pid.lambda_max) == (0.1, 0.01, 0.01, 10, 0.95, 0.95, None)
+    big = PIDLagrange(cost_limit=0.0, kp=10.0, ki=0.0, kd=0.0, delta_p_ema_alpha=0.0, lambda_max=2.0)
+    assert big.update(5.0) == 2.0 and big.value == 2.0  # kp x 5 = 50 before the cap
+
+
+def test_the_multipliers_start_at_zero_and_lagrange_steps_at_omnisafes_rate_by_default():
+    lag = Lagrange(cost_limit=1.0)
+    assert lag.value == 0.0 and lag._opt.param_groups[0]["lr"] == 0.035
+    assert PIDLagrange(cost_limit=1.0).value == 0.0

@@ -153,3 +153,31 @@ def test_closed_loop_hands_the_policy_what_the_sensors_read():
 def test_bad_sensor_values_are_refused_naming_the_key(key, value, msg):
     with pytest.raises(ConfigError, match=rf"env\.scenario\.{key}: {msg}"):
         load_preset("towing", **{f"scenario.{key}": value})
+
+
+def test_a_late_reading_carries_the_noise_and_drift_of_the_step_it_was_taken_at_up_to_the_last_step():
+    L, r, sx = 2, 2.5e-4, 0.002
+    p = load_preset("towing", **{"scenario.sensor_latency": L, "scenario.x_drift": r, "scenario.x_noise": sx, "episode.max_steps": 6})
+    env = ArrestingGearVectorEnv(1, p, autoreset_mode="disabled")
+    env.reset(seed=SEED)
+    rng = env_generators(SEED, [0])[0]
+    rng.random(2)
+    rate = r * (2.0 * rng.random() - 1.0)
+    noise = rng.standard_normal((7, 2))
+    xs = [2.5]
+    for info in _steps(env, [1800.0] * 6):
+        xs.append(info["x"][0])
+        k = max(len(xs) - 1 - L, 0)
+        assert env.x_meas[0] == pytest.approx(xs[k] + rate * k * 0.1 + sx * noise[k, 0], abs=1e-15)
+    assert env.steps[0] == 6  # the last step of the episode reads its own sample, not a held one
+
+
+def test_the_last_step_of_an_episode_reads_its_own_noise_sample():
+    p = load_preset("towing", **{"scenario.x_noise": 0.002, "episode.max_steps": 4})
+    env = ArrestingGearVectorEnv(1, p, autoreset_mode="disabled")
+    env.reset(seed=SEED)
+    rng = env_generators(SEED, [0])[0]
+    rng.random(2)
+    noise = rng.standard_normal((5, 2))
+    for k, info in enumerate(_steps(env, [900.0] * 4), start=1):
+        assert env.x_meas[0] == info["x"][0] + 0.002 * noise[k, 0]

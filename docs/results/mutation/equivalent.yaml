@@ -19,3 +19,13 @@
 "envs.hydraulics.HydraulicZOH.build: close = np.abs(da) < 1e-9 / np.maximum(a1, a2)": "moves the double-pole threshold; on either side both branches agree with the matrix exponential to < 1e-5 relative (measured with poles 1e-10, 1e-11, 1e-12 apart)"
 "envs.hydraulics.HydraulicZOH.build: safe = np.where(close, 2.0, da)": "safe is read only where close is false; 1.0 there is just a non-zero placeholder"
 "envs.reward.base_penalty: over = p.k_overshoot * np.maximum(0.0, -x_pen) if (p.k_overshoot) or True else 0.0": "with k_overshoot = 0 the term is 0 * max(...) = 0, the same as 0.0"
+? 'envs.sensors.Sensors.__init__: self.noise = np.zeros((n, max_steps + 1, 2)) if (self.x_noise or self.v_noise) or True else None'
+: with both noise sigmas 0 the reading adds 0 x n (+-0.0), which leaves x and v bitwise unchanged
+'envs.sensors.Sensors.__init__: self.noise = np.zeros((n, max_steps + 2, 2)) if (self.x_noise or self.v_noise) else None': the extra sample would be read only past max_steps, which an episode never reaches (it is truncated there)
+'envs.sensors.Sensors.read: k = np.minimum(k, self.noise.shape[1] + 1)  # past max_steps the last sample is held': 'k <= max_steps = shape[1] - 1 inside an episode: the clamp never binds either way'
+? 'wsr_ppo.algos.lagrange.Lagrange.update: self._lam.clamp_(0.0, self.lambda_max if (self.lambda_max is not None) or True else float("inf"))'
+: 'lambda_max None: clamp_(0, None) clamps at 0 only, the same as an upper bound of inf'
+? 'wsr_ppo.algos.lagrange.Lagrange.update: self._lam.clamp_(0.0, self.lambda_max if self.lambda_max is not None else float("INF"))'
+: float('INF') is the same inf as float('inf')
+'wsr_ppo.rollout.episodes.Collector.__init__: self._obs = np.zeros((self.T + 2, B, obs_dim), dtype=np.float32)': 'the buffer gets one row more; only obs[: T + 1] is ever written or returned'
+'wsr_ppo.run.bookkeeping.batch_charts: "charts/recovery_time": float(rec.mean()) if (rec.size) or True else math.nan,': the mean of no recovery times is nan (with numpy's warning), the same nan
