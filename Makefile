@@ -49,7 +49,7 @@ test-fast: $(STAMP) ## the fast tier: every test not marked slow (-m "not slow")
 # pyproject.toml), one at a time in a copy of the tree (mutants/), and runs the fast tier against
 # each; the report lists every survivor not explained in docs/results/mutation/equivalent.yaml.
 # One thread per test process: a forked child that inherits an OpenMP pool spins until mutmut's CPU limit.
-mutation: $(STAMP) ## mutation testing of the core modules with the fast tests -> docs/results/mutation/ (~4 min on 2 cores)
+mutation: $(STAMP) ## mutation testing of the core modules with the fast tests -> docs/results/mutation/ (~11 min on 2 cores)
 	$(PY) -m pip install -q -e ".[dev,mutation]"
 	rm -rf mutants
 	OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(PY) -m mutmut run --max-children $(TEST_JOBS)
