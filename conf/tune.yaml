@@ -35,8 +35,11 @@ grids:
 # docked inside the velocity envelope (the paper's pseudo-hard constraint, which these controllers
 # are designed to keep), then draws docked, then the mean recovery / time-optimal bound. The first
 # trial is the nominal tuning of conf/compare.yaml, so the search can only improve on it.
-# Budget: 200 trials x 100 draws = 20,000 episodes per controller, against 4200 for one training
-# run of experiment=safe_docking (and ~46,000 for the 11 variants its choice was made between).
+# Budget: 200 trials x 100 draws = 20,000 episodes per search, against 4200 for one training run of
+# experiment=safe_docking and 36,600 for the 11 seed-0 variants its choice was made between (10
+# probes and the capped-stop-point rung: 8 x 3000 + 3 x 4200). With the widened searches below the
+# envelope tracker had 60,000 and KEDT+PID 40,000; the first search alone gave them 80% and 75% of
+# the tuning draws docked inside the envelope, against 81% and 75% for the best of all.
 robust:
   scenario: compound        # conf/scenario/: the learned controllers' training distribution
   seed: 31415               # the tuning draws' seed (used by nothing else)

@@ -25,7 +25,7 @@ import numpy as np  # noqa: E402
 
 from envs import load_preset  # noqa: E402
 from envs.reward import velocity_limit  # noqa: E402
-from wsr_ppo.analysis.stats import wilson_interval  # noqa: E402
+from wsr_ppo.analysis.stats import pooled_wilson_interval, wilson_interval  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 LABEL = {"wsr_e_ppo": "WSR-E-PPO", "no_pbrs": "w/o PBRS", "no_entropy": "w/o entropy", "vanilla_ppo": "vanilla PPO",
@@ -480,7 +480,7 @@ def safe_ladder_figure(safe: Path, out: Path, p) -> None:
         for j, (measure, color) in enumerate((("docked", "C0"), ("docked_in_envelope", "C2"))):
             q = [r for r in held if r["variant"] == name and r["measure"] == measure]
             k, n, d = sum(int(r["count"]) for r in q), sum(int(r["episodes"]) for r in q), int(q[0]["episodes"])
-            lo, hi = wilson_interval(k * d / n, d)
+            lo, hi = pooled_wilson_interval(k, n, d)
             axes[2].barh(yi + (0.18 if j == 0 else -0.18), 100 * k / n, 0.34, color=color, xerr=[[100 * (k / n - lo)], [100 * (hi - k / n)]], capsize=2,
                          label=("docked" if j == 0 else "docked inside the envelope") if yi == yy[0] else None)
     pos = float(held[0]["docking_possible"])

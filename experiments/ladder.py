@@ -52,7 +52,7 @@ from wsr_ppo import controllers
 from wsr_ppo.analysis import compare
 from wsr_ppo.run.config import ConfigError
 from wsr_ppo.analysis.evaluation import force_policy
-from wsr_ppo.analysis.stats import wilson_interval
+from wsr_ppo.analysis.stats import pooled_wilson_interval, wilson_interval
 from wsr_ppo.run.train import load_actor
 from wsr_ppo.run.cli import clean_errors, require_int
 
@@ -187,8 +187,7 @@ def _fmt_interval(k: int, n: int, distinct: int | None = None) -> str:
     """k of n as a rate with its Wilson 95% interval; ``distinct``: the number of distinct draws
     behind the n (the same draws reused by every seed): the interval is that of the pooled rate on
     the distinct draws, not on n (which would overstate the precision)."""
-    d = n if distinct is None else distinct
-    lo, hi = wilson_interval(k * d / n, d)
+    lo, hi = pooled_wilson_interval(k, n, n if distinct is None else distinct)
     return f"{k / n:.1%} [{lo:.1%}, {hi:.1%}]"
 
 
@@ -337,7 +336,9 @@ def export(c: dict, runs_dir: Path) -> None:
     from wsr_ppo.run.export import commit_policy
     from wsr_ppo.run.train import POLICIES
 
-    head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, cwd=ROOT).stdout.strip() or "unknown"
+    from wsr_ppo.run.provenance import git_commit
+
+    head = git_commit(ROOT)
     by = f"`experiments/ladder.py --config-name {c.get('_config_name', 'ladder')} stage=export` at {head}"
     for v in variants(c):
         if v["name"] not in (c.get("export") or {}):

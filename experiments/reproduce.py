@@ -141,12 +141,11 @@ def summary_md(runs: list[dict], rob: list[dict], episodes: int) -> str:
 def export(c: dict, runs_dir: Path) -> None:
     """stage=export: the final actors of the agents in ``export`` ({run-name prefix: policy name}),
     every seed of ``agents``, as committed policies (policies/<name>_seed<k>; wsr_ppo.run.export)."""
-    import subprocess
-
     from wsr_ppo.run.export import commit_policy
+    from wsr_ppo.run.provenance import git_commit
     from wsr_ppo.run.train import POLICIES
 
-    head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, cwd=ROOT).stdout.strip() or "unknown"
+    head = git_commit(ROOT)
     for prefix, name in (c.get("export") or {}).items():
         if prefix not in c["agents"]:
             raise ConfigError(f"export.{prefix}: not an agent of `agents` (known: {sorted(c['agents'])})")

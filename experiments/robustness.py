@@ -34,7 +34,7 @@ from envs import ConfigError, from_dict
 from wsr_ppo import controllers
 from wsr_ppo.analysis import compare
 from wsr_ppo.analysis.evaluation import force_policy
-from wsr_ppo.analysis.stats import wilson_interval
+from wsr_ppo.analysis.stats import pooled_wilson_interval, wilson_interval
 from wsr_ppo.run.cli import clean_errors, require_int
 from wsr_ppo.run.train import load_actor
 
@@ -63,11 +63,6 @@ def members(c: dict) -> dict[str, list[tuple[str, str]]]:
     if not out:
         raise ConfigError("classical, learned: nothing to evaluate")
     return out
-
-
-def interval(k: int, n: int, distinct: int) -> tuple[float, float]:
-    """Wilson 95% of a rate k / n pooled over n / distinct seeds, counting the distinct draws."""
-    return wilson_interval(k * distinct / n, distinct)
 
 
 def evaluate(c: dict, params) -> list[dict]:
@@ -101,7 +96,7 @@ def evaluate(c: dict, params) -> list[dict]:
                 mine = [r for r in rows if r["scenario"] == scen and r["group"] == group]
                 for measure in MEASURES:
                     k, tot = pooled[measure], n * len(mems)
-                    lo, hi = interval(k, tot, n)
+                    lo, hi = pooled_wilson_interval(k, tot, n)
                     rows.append({"scenario": scen, "group": group, "member": "pooled", "tuning": "learned", "measure": measure, "episodes": tot,
                                  "count": k, "rate": k / tot, "wilson_lo": lo, "wilson_hi": hi,
                                  **{key: float(np.nanmean([r[key] for r in mine if r["measure"] == measure])) for key in

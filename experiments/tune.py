@@ -43,8 +43,6 @@ def robust(c: dict, params, outdir: Path) -> None:
     conf/compare.yaml -> robust_<search>.csv."""
     import sys
 
-    from omegaconf import OmegaConf as OC
-
     sys.path.insert(0, str(ROOT / "experiments"))
     from reproduce import scenario_params
     from wsr_ppo.analysis.compare import horizon_params
@@ -57,7 +55,7 @@ def robust(c: dict, params, outdir: Path) -> None:
     for name in only or []:
         if name not in searches:
             raise ConfigError(f"robust.only: {name!r} is not a search of robust.searches (known: {sorted(searches)})")
-    nominal = OC.to_container(OC.load(ROOT / "conf" / "compare.yaml"))["controllers"]
+    nominal = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "compare.yaml"))["controllers"]
     for name, spec in searches.items():
         if spec.get("controller") not in nominal or nominal[spec["controller"]]["kind"] == "constant":
             raise ConfigError(f"robust.searches.{name}.controller: not a tunable controller of conf/compare.yaml, got {spec.get('controller')!r}")

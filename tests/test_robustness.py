@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from wsr_ppo.analysis.stats import wilson_interval
+from wsr_ppo.analysis.stats import pooled_wilson_interval, wilson_interval
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "experiments"))
@@ -27,8 +27,8 @@ def test_groups_label_the_tunings_and_refuse_a_clash():
 
 def test_a_pooled_rate_counts_the_distinct_draws_not_seeds_times_draws():
     # 5 seeds x 200 draws, 700 successes: the rate is 0.7, the interval that of 140 of 200
-    assert robustness.interval(700, 1000, 200) == wilson_interval(140, 200)
-    assert robustness.interval(700, 1000, 200)[1] - robustness.interval(700, 1000, 200)[0] > wilson_interval(700, 1000)[1] - wilson_interval(700, 1000)[0]
+    assert pooled_wilson_interval(700, 1000, 200) == wilson_interval(140, 200)
+    assert pooled_wilson_interval(700, 1000, 200)[1] - pooled_wilson_interval(700, 1000, 200)[0] > wilson_interval(700, 1000)[1] - wilson_interval(700, 1000)[0]
 
 
 @pytest.mark.slow

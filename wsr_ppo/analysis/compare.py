@@ -11,6 +11,7 @@ episodes (times over the episodes that docked; nan if none did).
 from __future__ import annotations
 
 import csv
+import dataclasses
 import math
 from pathlib import Path
 
@@ -60,7 +61,7 @@ def bounds(params: EnvParams, episodes: int, seed: int) -> tuple[np.ndarray, np.
     inverse = inverse.reshape(-1)
     m, x, v = model.take(first), env.x[first], env.v[first]
     s = time_optimal.solve(m, x, v, params, envelope=True)
-    sol = time_optimal.Solution(time=s.time[inverse], x=s.x[:, inverse], speed=s.speed[:, inverse], braking=s.braking[:, inverse], k_exit=s.k_exit[inverse])
+    sol = time_optimal.Solution(**{f.name: getattr(s, f.name)[..., inverse] for f in dataclasses.fields(s)})  # draws: the last axis
     free = time_optimal.bound(m, x, v, params, envelope=False)[inverse]
     return sol.time, free, sol
 

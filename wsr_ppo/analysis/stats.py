@@ -20,6 +20,13 @@ def wilson_interval(successes: int, n: int, z: float = 1.959963984540054) -> tup
     return lo, hi
 
 
+def pooled_wilson_interval(successes: int, n: int, distinct: int) -> tuple[float, float]:
+    """Wilson 95% interval of a rate pooled over n = seeds x ``distinct`` episodes on the same
+    draws: the interval of the pooled rate on the distinct draws (the seeds do not add draws, so
+    counting n would overstate the precision)."""
+    return wilson_interval(successes * distinct / n, distinct)
+
+
 def t_interval(values, confidence: float = 0.95) -> tuple[float, float, float]:
     """(mean, low, high): Student-t confidence interval of the mean of a few values (e.g. seeds)."""
     from scipy import stats

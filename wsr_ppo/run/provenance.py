@@ -26,6 +26,14 @@ def _cpu() -> str:
     return platform.processor() or platform.machine()
 
 
+def git_commit(root) -> str:
+    """The short hash of the checkout at ``root`` ("unknown" outside git)."""
+    import subprocess
+
+    out = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, cwd=root)
+    return out.stdout.strip() or "unknown"
+
+
 def versions() -> dict[str, str]:
     """{package: version} for PACKAGES, plus python, the machine and the CPU model."""
     out = {"python": sys.version.split()[0], "machine": platform.machine(), "cpu": _cpu()}
