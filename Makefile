@@ -67,13 +67,13 @@ validate: $(STAMP) ## our PPO vs Stable-Baselines3 on Gymnasium tasks -> docs/re
 	$(PY) -m pip install -q -e ".[dev,validate]"
 	$(PY) experiments/validate.py $(VALIDATE_ARGS)
 
-tune: $(STAMP) ## the classical controllers' tunings -> docs/results/tuning/: the nominal grid (~10 s), the robust Optuna search (~8 min)
+tune: $(STAMP) ## the classical controllers' tunings -> docs/results/tuning/: the nominal grid (~10 s), the five robust Optuna searches (14.5 min)
 	$(PY) experiments/tune.py out_dir=docs/results/tuning
 	$(PY) experiments/tune.py mode=robust out_dir=docs/results/tuning
 
 # Every controller (committed policies, classical controllers in both tunings) on the same held-out
 # draws of every scenario, the sensor scenarios included; no training.
-robustness: $(STAMP) ## the fair robustness table, its headline and Fig 16 from the committed policies -> docs/results/robustness/ (~25 min)
+robustness: $(STAMP) ## the fair robustness table, its headline and Fig 16 from the committed policies -> docs/results/robustness/ (22 min measured beside another job)
 	$(PY) experiments/robustness.py
 	$(PY) experiments/figures.py
 
@@ -122,7 +122,7 @@ ladder: $(STAMP) ## the docking ladder: train (45 runs, ~2.5 h on 2 cores, re-en
 # as a constraint (experiment=safe_docking), 5 seeds each, and the probes; choose on the validation
 # draws (stage=validation -> validation.csv), then the held-out draws; into docs/results/safe_docking/.
 SAFE_RUNS ?= outputs/ladder_safe
-ladder-safe: $(STAMP) ## the safe-docking ladder: train (25 runs, ~1 h two at a time, re-entrant), validate and evaluate (~25 min), validate, evaluate on held-out draws, plot -> docs/results/safe_docking/
+ladder-safe: $(STAMP) ## the safe-docking ladder: train (30 runs two at a time, re-entrant: the first 25 ~1 h, the sensors rung's 5 26 min), validate and evaluate (19 min beside another job), plot -> docs/results/safe_docking/
 	$(PIN)
 	$(PY) experiments/ladder.py --config-name ladder_safe stage=train runs_dir=$(SAFE_RUNS)
 	$(PY) experiments/ladder.py --config-name ladder_safe stage=validation runs_dir=$(SAFE_RUNS)
