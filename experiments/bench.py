@@ -1,10 +1,13 @@
 """Benchmarks, every ratio measured within one run of this script (make bench).
 
 sim    simulator throughput: env-steps/s of the batched env at N = 1, 30, 1024, 4096 (hydraulics
-       on) against stepping the single Gymnasium env N times in a Python loop. Pinned to one
-       core; each figure is the best of 3 timed windows of ~0.5 s.
+       on), the same through gymnasium.make_vec(vectorization_mode="vector_entry_point"), against
+       stepping the single Gymnasium env N times in a Python loop. Pinned to one core; each
+       figure is the best of 3 timed windows of ~0.5 s.
 train  training throughput at the paper settings (Table 4; env-steps/s including the PPO
-       updates) with 0, 2 and 30 rollout workers, and the wall-clock of a whole run.
+       updates) with 0, 2 and 30 rollout workers, and the paper run twice (paper): with the
+       one-process update and with the critics' epochs in a second process (update_processes
+       1 / 2), the rollouts' and the updates' shares, and a bare-maths stand-in of the update.
 sb3    Stable-Baselines3 PPO (pip install -e '.[bench]') with matched hyperparameters on the
        same Gymnasium env for the same number of env steps as ours, side by side: wall-clock
        ratio and the final policies' success rates.
@@ -15,6 +18,7 @@ Usage: python experiments/bench.py [sim] [train] [sb3] [--episodes N] [--sizes .
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import platform
 import time
@@ -23,7 +27,7 @@ import numpy as np
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-from envs import ArrestingGearEnv, ArrestingGearVectorEnv  # noqa: E402
+from envs import ENV_ID, ArrestingGearEnv, ArrestingGearVectorEnv  # noqa: E402
 
 
 def _best_rate(step_fn, steps_per_call: int, window: float = 0.5, repeats: int = 3) -> float:
@@ -39,8 +43,15 @@ def _best_rate(step_fn, steps_per_call: int, window: float = 0.5, repeats: int =
     return best * steps_per_call
 
 
-def bench_vector(n: int) -> float:
-    env = ArrestingGearVectorEnv(n, "towing")
+def bench_vector(n: int, make_vec: bool = False) -> float:
+    """The batched env's step at N; ``make_vec``: as ``gymnasium.make_vec(ENV_ID, vectorization_mode=
+    "vector_entry_point")`` builds it (what the Gymnasium path of the trainer steps)."""
+    if make_vec:
+        import gymnasium as gym
+
+        env = gym.make_vec(ENV_ID, num_envs=n, vectorization_mode="vector_entry_point", params="towing")
+    else:
+        env = ArrestingGearVectorEnv(n, "towing")
     env.reset(seed=0)
     acts = np.random.default_rng(0).uniform(-1, 1, (64, n, 1))
     k = [0]
@@ -148,18 +159,60 @@ def bench_train(episodes: int, workers=(0, 2, 30)) -> dict:
     return out
 
 
+def bench_update_standin(iterations: int = 5, n: int = 30_000) -> float:
+    """The bare maths of one Table 4 update, one process: the Table 2 networks, 10 epochs x 32
+    minibatches of n / 32 samples, forward, a mean-square loss, backward, fused Adam; no PPO
+    losses, clipping or bookkeeping. Seconds per update (best of ``iterations``)."""
+    import torch
+
+    from wsr_ppo.algos.networks import Actor, Critic
+
+    torch.manual_seed(0)
+    actor, critic = Actor(), Critic()
+    opts = [torch.optim.Adam(m.parameters(), lr=3e-4, fused=True) for m in (actor, critic)]
+    obs = torch.randn(n, 2)
+    best = math.inf
+    for _ in range(iterations):
+        t0 = time.perf_counter()
+        for _ in range(10):
+            for idx in torch.tensor_split(torch.randperm(n), 32):
+                o = obs[idx]
+                for net, opt in ((actor.mu, opts[0]), (critic, opts[1])):
+                    opt.zero_grad(set_to_none=True)
+                    net(o).square().mean().backward()
+                    opt.step()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
 def bench_paper_run() -> dict:
+    """experiment=paper with the one-process update and with the critics' epochs in a second
+    process (update_processes 1 and 2), one after the other in this run: wall-clock, the
+    rollouts' and the updates' shares, and the bare-maths stand-in of the update beside them."""
     import tempfile
 
     from wsr_ppo.run.train import train
 
-    with tempfile.TemporaryDirectory() as d:
-        t0 = time.perf_counter()
-        s = train(paper_cfg(d))
-        wall = time.perf_counter() - t0
-    print(f"# experiment=paper (4200 episodes, in-process rollouts): {wall:.0f} s wall-clock "
-          f"({s['train_time_s']:.0f} s in iterations), final deterministic success {s['eval_deterministic']['success_rate']:.0%}", flush=True)
-    return {"wall_s": wall, **s}
+    out = {}
+    for procs in (1, 2):
+        with tempfile.TemporaryDirectory() as d:
+            t0 = time.perf_counter()
+            s = train(paper_cfg(d, f"update_processes={procs}"))
+            wall = time.perf_counter() - t0
+        out[procs] = {"wall_s": wall, **s}
+    standin = bench_update_standin()
+    it = out[1]["iterations"]
+    print(f"# experiment=paper (4200 episodes, {it} iterations, in-process rollouts), the same run twice (bitwise the same: "
+          f"final return {out[1]['eval_deterministic']['return']:.6f} / {out[2]['eval_deterministic']['return']:.6f})")
+    print(f"{'update':>26} {'wall [s]':>9} {'train [s]':>10} {'rollout [s]':>12} {'update [s]':>11} {'update share':>13} {'update / iteration':>19}")
+    for procs, name in ((1, "one process (before)"), (2, "critics in a 2nd process")):
+        o, sp = out[procs], out[procs]["train_time_split_s"]
+        print(f"{name:>26} {o['wall_s']:>9.0f} {o['train_time_s']:>10.0f} {sp['rollout']:>12.0f} {sp['update']:>11.0f} "
+              f"{sp['update'] / o['train_time_s']:>13.0%} {sp['update'] / it:>17.2f} s")
+    print(f"{'bare-maths stand-in':>26} {'':>9} {'':>10} {'':>12} {standin * it:>11.0f} {'':>13} {standin:>17.2f} s  (one process)")
+    print(f"# the second process: {out[2]['wall_s'] / out[1]['wall_s']:.2f}x the wall-clock, "
+          f"{out[2]['train_time_split_s']['update'] / out[1]['train_time_split_s']['update']:.2f}x the update's time", flush=True)
+    return out
 
 
 def bench_sb3(episodes: int, seed: int = 0) -> None:
@@ -234,10 +287,10 @@ def bench_sim(sizes) -> None:
     if affinity:
         os.sched_setaffinity(0, {sorted(affinity)[0]})
     print(f"# simulator throughput, one core, {platform.processor() or platform.machine()}, numpy {np.__version__}")
-    print(f"{'N':>6} {'batched env-steps/s':>20} {'single-env loop':>16} {'ratio':>8}")
+    print(f"{'N':>6} {'batched env-steps/s':>20} {'gymnasium.make_vec':>19} {'make_vec / batched':>19} {'single-env loop':>16} {'batched / loop':>15}")
     for n in sizes:
-        vec, loop = bench_vector(n), bench_single_loop(n)
-        print(f"{n:>6} {vec:>20,.0f} {loop:>16,.0f} {vec / loop:>7.1f}x", flush=True)
+        vec, made, loop = bench_vector(n), bench_vector(n, make_vec=True), bench_single_loop(n)
+        print(f"{n:>6} {vec:>20,.0f} {made:>19,.0f} {made / vec:>18.0%} {loop:>16,.0f} {vec / loop:>14.1f}x", flush=True)
     if affinity:
         os.sched_setaffinity(0, affinity)  # training benchmarks use the whole machine
 

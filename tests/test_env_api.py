@@ -19,7 +19,8 @@ def test_check_env_passes():
 
 def test_make_vec_returns_the_batched_env():
     venv = gym.make_vec(envs.ENV_ID, num_envs=7, vectorization_mode="vector_entry_point")
-    assert isinstance(venv.unwrapped, ArrestingGearVectorEnv)
+    # the env itself, no wrapper: the Gymnasium path steps at the batched physics' speed (make bench)
+    assert type(venv) is ArrestingGearVectorEnv
     assert venv.num_envs == 7
     assert venv.single_observation_space.shape == (2,) and venv.single_action_space.shape == (1,)
     obs, _ = venv.reset(seed=1)

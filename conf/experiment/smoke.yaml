@@ -11,3 +11,4 @@ env:
     max_steps: 100
 eval:
   episodes: 4
+update_processes: 1         # a few seconds of training: the critic process's start (~2 s) would be most of it

@@ -21,7 +21,7 @@ from wsr_ppo.algos.hyperparams import PPOSettings
 from wsr_ppo.algos.losses import approx_kl, clip_fraction, clipped_surrogate, explained_variance, normalize, value_loss
 from wsr_ppo.rollout.episodes import Rollout
 
-__all__ = ["Batch", "PPOSettings", "anneal_lr", "make_batch", "update"]
+__all__ = ["Batch", "PPOSettings", "anneal_lr", "critics_apart", "fit_critics", "make_batch", "update"]
 
 
 @dataclass
@@ -93,28 +93,78 @@ def anneal_lr(opt_actor, opt_critic, algo: dict, iteration: int, num_iterations:
 STATS = ("policy_loss", "value_loss", "entropy", "approx_kl", "clipfrac")
 
 
+def critics_apart(s: PPOSettings) -> bool:
+    """Whether the critics' epochs can run apart from the actor's: per-network clipping and no KL
+    early stop (a joint norm or the actor's KL would couple them within the update)."""
+    return s.grad_clip == "per_network" and s.target_kl is None
+
+
+def _minibatches(n: int, s: PPOSettings, generator: torch.Generator):
+    """One epoch's shuffled minibatch indices (the generator advances by one permutation)."""
+    return torch.tensor_split(torch.randperm(n, generator=generator), min(s.num_minibatches, n))
+
+
+def _clip(nets: list[nn.Module], s: PPOSettings) -> None:
+    """Clip each network's gradient norm to ``max_grad_norm``; ``grad_clip: joint``: one norm
+    over the first two (actor and critic, CleanRL's and SB3's one optimiser), the rest each alone."""
+    if s.max_grad_norm:
+        groups = [list(net.parameters()) for net in nets]
+        if s.grad_clip == "joint" and len(groups) > 1:
+            groups = [groups[0] + groups[1], *groups[2:]]
+        for group in groups:
+            nn.utils.clip_grad_norm_(group, s.max_grad_norm)
+
+
+def fit_critics(critics: list[tuple], obs: torch.Tensor, s: PPOSettings, generator: torch.Generator, where: str) -> list[torch.Tensor]:
+    """The critics' half of phase 3 on its own (wsr_ppo.algos.critic_process runs it in a second
+    process): each ``(net, optimiser, targets, old values, name, weight)`` takes the K epochs of
+    minibatch steps that ``update`` gives it, on the minibatches of ``generator`` (a copy of the
+    update's). Per-network clipping and no KL early stop only (``update`` checks). Returns each
+    critic's minibatch losses, in order (K x minibatches each)."""
+    losses = [[] for _ in critics]
+    for epoch in range(s.update_epochs):
+        for k, idx in enumerate(_minibatches(len(obs), s, generator)):
+            o = obs[idx]
+            for i, (net, opt, targets, old, name, weight) in enumerate(critics):
+                loss = value_loss(net(o), targets[idx], old[idx], s.clip_value, s.value_clip)
+                _check_finite({name: loss}, f"{where}, epoch {epoch}, minibatch {k}")
+                opt.zero_grad(set_to_none=True)
+                (weight * loss).backward()
+                _clip([net], s)
+                opt.step()
+                losses[i].append(loss.detach())
+    return [torch.stack(ls) for ls in losses]
+
+
 def update(actor, critic, opt_actor, opt_critic, batch: Batch, s: PPOSettings, generator: torch.Generator, where: str = "update",
-           cost: tuple | None = None) -> dict[str, float]:
+           cost: tuple | None = None, critic_process=None) -> dict[str, float]:
     """Phase 3: K epochs of minibatch updates. Returns the iteration's loss metrics (means over
     all minibatches) under CleanRL's TensorBoard tags. ``cost``: (cost critic, its optimiser,
-    lambda) for the constrained update (the batch then carries the cost advantages)."""
+    lambda) for the constrained update (the batch then carries the cost advantages).
+    ``critic_process`` (wsr_ppo.algos.critic_process.CriticProcess): the critics' epochs run there,
+    concurrently with the actor's here, on the same minibatches; the networks share no parameters,
+    so every weight and statistic is bitwise that of the one-process update. Used only where the
+    two halves are independent (per-network clipping, no KL early stop)."""
     n = len(batch)
     per_minibatch = s.normalize_advantages and s.adv_norm_scope == "minibatch"
     unbiased = s.adv_norm_std == "unbiased"
     adv_all = normalize(batch.advantages, unbiased=unbiased) if s.normalize_advantages and not per_minibatch else batch.advantages
-    params = (list(actor.parameters()), list(critic.parameters()))
+    # each critic: (net, optimiser, targets, old values, loss name, weight in the backward pass)
+    critics = [(critic, opt_critic, batch.returns, batch.values, "value loss", s.vf_coef)]  # vf_coef 1.0 (the paper's) is exact
     if cost is not None:  # PPO-Lagrangian: the penalised advantage, scaled back by 1 + lambda (OmniSafe)
         cost_critic, opt_cost, lam = cost
         adv_c = batch.cost_advantages - batch.cost_advantages.mean()
         adv_all = (adv_all - lam * adv_c) / (1.0 + lam)
-        params = params + (list(cost_critic.parameters()),)
+        critics.append((cost_critic, opt_cost, batch.cost_returns, batch.cost_values, "cost value loss", 1.0))
+    apart = critic_process is not None and critics_apart(s)
+    if apart:  # the critics' epochs start there, on a copy of the generator: the same permutations
+        critic_process.submit(critics, batch.obs, s, generator.get_state(), where)
     sums = torch.zeros(len(STATS))
-    cost_loss_sum = 0.0
+    critic_losses = [[] for _ in critics]  # each critic's minibatch losses, in order
     count, epochs_run, first_ratio_dev = 0, 0, None
     for epoch in range(s.update_epochs):
-        perm = torch.randperm(n, generator=generator)
         epoch_kl = torch.zeros(())
-        chunks = torch.tensor_split(perm, min(s.num_minibatches, n))
+        chunks = _minibatches(n, s, generator)
         for k, idx in enumerate(chunks):
             obs, adv, logp_old = batch.obs[idx], adv_all[idx], batch.logp[idx]
             if per_minibatch:
@@ -126,48 +176,49 @@ def update(actor, critic, opt_actor, opt_critic, batch: Batch, s: PPOSettings, g
             entropy = dist.entropy().sum(-1).mean()
             pg_loss, ratio = clipped_surrogate(logp, logp_old, adv, s.clip_coef)
             actor_loss = pg_loss - s.ent_coef * entropy if s.ent_coef else pg_loss
+            losses = {"policy loss": actor_loss}
 
-            # --- critic: squared error to its targets (lines 23, 26)
-            v_loss = value_loss(critic(obs), batch.returns[idx], batch.values[idx], s.clip_value, s.value_clip)
-            losses = {"policy loss": actor_loss, "value loss": v_loss}
-            if cost is not None:  # the cost critic: squared error to the cost targets
-                losses["cost value loss"] = c_loss = value_loss(cost_critic(obs), batch.cost_returns[idx], batch.cost_values[idx], s.clip_value, s.value_clip)
+            # --- critics: squared error to their targets (lines 23, 26), here or in the critic process
+            if not apart:
+                c_losses = [value_loss(net(obs), targets[idx], old[idx], s.clip_value, s.value_clip) for net, _, targets, old, _, _ in critics]
+                losses.update({c[4]: loss for c, loss in zip(critics, c_losses)})
             _check_finite(losses, f"{where}, epoch {epoch}, minibatch {k}")
             if first_ratio_dev is None:
                 first_ratio_dev = (ratio - 1.0).abs().max().item()
 
-            # --- one backward pass: the networks share no parameters, so each receives
-            # exactly the gradient of its own loss; separate clipping and Adam steps
-            opt_actor.zero_grad(set_to_none=True)
-            opt_critic.zero_grad(set_to_none=True)
-            total = actor_loss + s.vf_coef * v_loss  # vf_coef 1.0 (the paper's) is exact: 1.0 * x == x
-            if cost is not None:
-                opt_cost.zero_grad(set_to_none=True)
-                total = total + c_loss
-            total.backward()
-            if s.max_grad_norm:
-                for group in params if s.grad_clip == "per_network" else (params[0] + params[1],):
-                    nn.utils.clip_grad_norm_(group, s.max_grad_norm)
-            opt_actor.step()
-            opt_critic.step()
-            if cost is not None:
-                opt_cost.step()
-                cost_loss_sum += c_loss.item()
+            # --- a backward pass per network: they share no parameters, so each receives exactly
+            # the gradient of its own loss (bitwise that of one pass over the sum); separate
+            # clipping and Adam steps
+            nets = [(actor, opt_actor, actor_loss, 1.0)] + ([] if apart else [(c[0], c[1], loss, c[5]) for c, loss in zip(critics, c_losses)])
+            for _, opt, _, _ in nets:
+                opt.zero_grad(set_to_none=True)
+            for _, _, loss, weight in nets:
+                (weight * loss).backward()  # x 1.0 is exact
+            _clip([net for net, _, _, _ in nets], s)
+            for _, opt, _, _ in nets:
+                opt.step()
+            if not apart:
+                for i, loss in enumerate(c_losses):
+                    critic_losses[i].append(loss.detach())
 
             with torch.no_grad():
                 kl = approx_kl(logp, logp_old)
                 epoch_kl += kl
-                sums += torch.stack((pg_loss, v_loss, entropy, kl, clip_fraction(ratio, s.clip_coef)))
+                sums += torch.stack((pg_loss, torch.zeros(()), entropy, kl, clip_fraction(ratio, s.clip_coef)))
             count += 1
         epochs_run += 1
         if s.target_kl is not None and epoch_kl.item() / len(chunks) > s.target_kl:
             break
+    if apart:
+        critic_losses = critic_process.result(critics)
+    for v_loss in critic_losses[0]:  # the sum in float32, in minibatch order
+        sums[1] += v_loss
     out = {f"losses/{k}": v / count for k, v in zip(STATS, sums.tolist())}
     out["losses/explained_variance"] = float(explained_variance(batch.values, batch.returns))
     out["losses/epochs"] = epochs_run
     out["losses/first_ratio_dev"] = first_ratio_dev  # |ratio - 1| on the first minibatch: must be ~0
     out["charts/policy_std"] = actor.log_std.exp().mean().item()
     if cost is not None:
-        out["losses/cost_value_loss"] = cost_loss_sum / count
+        out["losses/cost_value_loss"] = sum(float(c) for c in critic_losses[1]) / count
         out["losses/cost_explained_variance"] = float(explained_variance(batch.cost_values, batch.cost_returns))
     return out

@@ -48,6 +48,7 @@ TOP: Spec = {
     "if_exists": ((str,), lambda v: v in ("error", "resume", "skip"), "'error', 'resume' or 'skip'", False),
     "checkpoint_every": (_int, _pos, ">= 1 (iterations)", False),
     "torch_threads": (_int, _pos, ">= 1", False),
+    "update_processes": (_int, lambda v: v in (1, 2), "1 or 2", False),
     "progress": ((bool,), None, "", False),
     "onnx": ((bool,), None, "", False),
     "validation": ((dict,), None, "", True),
@@ -141,7 +142,7 @@ ROLLOUT: Spec = {
     "num_steps": (_int, _pos, ">= 1 (steps per env per iteration, env.kind gym)", True),
 }
 #: keys added after runs were saved, with the value those runs had
-TOP_LATER_KEYS = {"if_exists": "error", "total_steps": None, "validation": None, "optimized_metric": None}
+TOP_LATER_KEYS = {"if_exists": "error", "total_steps": None, "validation": None, "optimized_metric": None, "update_processes": 1}
 ROLLOUT_LATER_KEYS = {"num_steps": None}
 EVAL: Spec = {
     "episodes": (_int, _pos, ">= 1", False),
@@ -169,7 +170,7 @@ class Settings:
     """A validated training config."""
 
     cfg: dict  # the resolved config as plain containers (what is saved beside the run)
-    top: dict  # seed, total_episodes, run_dir, resume, if_exists, checkpoint_every, torch_threads, progress, onnx
+    top: dict  # seed, total_episodes, run_dir, resume, if_exists, checkpoint_every, torch_threads, update_processes, progress, onnx
     env: EnvParams | None  # the arresting gear (env.kind absent or arresting_gear)
     gym: GymSettings | None  # any Gymnasium env (env.kind: gym; rollouts of rollout.num_steps)
     ppo: PPOSettings | None  # algo.kind = ppo

@@ -22,7 +22,7 @@ CHECKPOINT = checkpoint.IN_RUN
 #: keys a resumed run may change (none of them changes what it computes, except total_episodes,
 #: which continues a run for more iterations); every other override is refused on resume
 RESUME_MAY_CHANGE = ("total_episodes", "total_steps", "progress", "onnx", "checkpoint_every", "rollout.num_workers",
-                     "rollout.step_timeout_s", "rollout.startup_timeout_s", "resume", "run_dir", "if_exists")
+                     "rollout.step_timeout_s", "rollout.startup_timeout_s", "resume", "run_dir", "if_exists", "update_processes")
 
 
 def _set(c: dict, dotted: str, value) -> None:

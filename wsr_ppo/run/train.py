@@ -26,6 +26,7 @@ environment index). Same seed and config give bitwise-identical runs for any rol
 from __future__ import annotations
 
 import json
+import math
 import os
 import time
 from pathlib import Path
@@ -41,6 +42,7 @@ from wsr_ppo.run.checkpoint import CheckpointError
 from wsr_ppo.run.config import ConfigError, Settings, settings, to_container
 from wsr_ppo.run.resume import RESUME_MAY_CHANGE, resolve  # noqa: F401  (RESUME_MAY_CHANGE: re-exported)
 from wsr_ppo.analysis.evaluation import evaluate
+from wsr_ppo.algos.critic_process import CriticProcess
 from wsr_ppo.algos.features import feature_layer
 from wsr_ppo.algos.lagrange import make_multiplier
 from wsr_ppo.run.export import export_onnx, export_torchscript, onnx_available
@@ -48,7 +50,7 @@ from wsr_ppo.run.bookkeeping import batch_charts, episode_rows
 from wsr_ppo.run.logger import EPISODE_FIELDS, RunLogger
 from wsr_ppo.run.provenance import versions
 from wsr_ppo.algos.networks import Actor, Critic
-from wsr_ppo.algos.ppo import anneal_lr, make_batch, update
+from wsr_ppo.algos.ppo import anneal_lr, critics_apart, make_batch, update
 from wsr_ppo.rollout.backends import make_backend
 from wsr_ppo.rollout.episodes import Collector
 from wsr_ppo.algos.sac import SAC, SquashedGaussianActor
@@ -107,6 +109,7 @@ class PPOAgent:
         self.s = s
         self.actor, self.critic, self.opt_actor, self.opt_critic = build(s)
         self.collector = None
+        self.critic_process = None  # set by the trainer: wsr_ppo.algos.critic_process.CriticProcess
         self.constraint = c = s.algo.get("constraint")
         if c:  # built after the actor and critic, so their initialisation is that of the unconstrained run
             self.cost_critic = Critic(hidden=tuple(s.algo["critic_hidden"]), ortho_init=s.algo["ortho_init"], **_features(s))
@@ -124,13 +127,14 @@ class PPOAgent:
         t1 = time.perf_counter()
         if not self.constraint:
             batch = make_batch(ro, self.actor, self.critic, self.s.ppo)
-            losses = update(self.actor, self.critic, self.opt_actor, self.opt_critic, batch, self.s.ppo, gen, where=where)
+            losses = update(self.actor, self.critic, self.opt_actor, self.opt_critic, batch, self.s.ppo, gen, where=where,
+                            critic_process=self.critic_process)
         else:  # the multiplier first, from this batch's mean episode cost (OmniSafe's order)
             jc = float(ro.cost_returns.mean())
             lam = self.multiplier.update(jc)
             batch = make_batch(ro, self.actor, self.critic, self.s.ppo, self.cost_critic)
             losses = update(self.actor, self.critic, self.opt_actor, self.opt_critic, batch, self.s.ppo, gen, where=where,
-                            cost=(self.cost_critic, self.opt_cost, lam))
+                            cost=(self.cost_critic, self.opt_cost, lam), critic_process=self.critic_process)
             losses.update({"charts/episode_cost": jc, "charts/lagrange_multiplier": lam})
         return ro, {**losses, "time/rollout_s": t1 - t0, "time/update_s": time.perf_counter() - t1}
 
@@ -251,10 +255,12 @@ def train(cfg, stop_after_iterations: int | None = None, overrides: list[str] | 
     gen = torch.Generator().manual_seed(top["seed"])
     it0 = episodes = env_steps = 0
     elapsed = 0.0
+    phases = {"rollout_s": 0.0, "update_s": 0.0}  # of elapsed: the rollouts' and the updates' time [s]
     if state:  # resumed from a checkpoint ({} resumes from scratch: the logs are truncated to nothing)
         agent.load_state_dict(state, f"checkpoint {run_dir / CHECKPOINT} does not match the networks of {run_dir / 'config.yaml'}")
         gen.set_state(state["generator"])
         it0, episodes, env_steps, elapsed = state["iteration"], state["episodes"], state["env_steps"], state["elapsed_s"]
+        phases = state.get("phases_s", {k: math.nan for k in phases})  # checkpoints before the split was kept: unknown
 
     if state:
         print(f"resuming {run_dir} from iteration {it0} / episode {episodes} of {top['total_episodes']}", flush=True)
@@ -264,12 +270,14 @@ def train(cfg, stop_after_iterations: int | None = None, overrides: list[str] | 
     def save_checkpoint() -> None:
         checkpoint.save(run_dir / CHECKPOINT, {
             **agent.state_dict(), "generator": gen.get_state(), "iteration": it, "episodes": episodes,
-            "env_steps": env_steps, "elapsed_s": elapsed, "config": {**s.cfg, "run_dir": str(run_dir), "resume": None},
+            "env_steps": env_steps, "elapsed_s": elapsed, "phases_s": phases, "config": {**s.cfg, "run_dir": str(run_dir), "resume": None},
         })
 
     B, dt = s.algo["batch_episodes"], p.episode.dt
     r = s.rollout
     backend = make_backend(p, B, r["num_workers"], r["step_timeout_s"], r["startup_timeout_s"])
+    if isinstance(agent, PPOAgent) and top["update_processes"] == 2 and critics_apart(s.ppo):
+        agent.critic_process = CriticProcess(top["torch_threads"])
     resuming = state is not None
     fields = EPISODE_FIELDS + (("cost",) if agent_costs else ())
     logger = RunLogger(run_dir, s.cfg, resume_episodes=episodes if resuming else None, resume_iteration=it0 if resuming else None,
@@ -289,6 +297,8 @@ def train(cfg, stop_after_iterations: int | None = None, overrides: list[str] | 
             steps = int(ro.lengths.sum())
             env_steps += steps
             elapsed += t2 - t0
+            for key in phases:
+                phases[key] += losses.get(f"time/{key}", math.nan)  # SAC updates inside its rollout: no split
             metrics = {"iteration": it, "episodes": episodes, "charts/env_steps": env_steps, **batch_charts(ro, dt), **losses,
                        "charts/SPS": steps / (t2 - t0), "time/elapsed_s": elapsed}
             logger.iteration(episodes, metrics)
@@ -304,6 +314,8 @@ def train(cfg, stop_after_iterations: int | None = None, overrides: list[str] | 
     finally:
         bar.close()
         backend.close()
+        if getattr(agent, "critic_process", None) is not None:
+            agent.critic_process.close()
         if it < s.num_iterations:  # stopped early or failed: nothing more will be logged
             logger.close()
 
@@ -323,8 +335,9 @@ def train(cfg, stop_after_iterations: int | None = None, overrides: list[str] | 
     plots.learning_curve(run_dir / "episodes.csv", run_dir / "learning_curve.png", title=f"{s.algo['name']}, seed {top['seed']}")
     summary = {
         "run_dir": str(run_dir), "algo": s.algo["name"], "seed": top["seed"], "iterations": it, "episodes": episodes,
-        "env_steps": env_steps, "train_time_s": round(elapsed, 2), "eval_deterministic": det, "eval_stochastic": sto,
-        "versions": versions(),
+        "env_steps": env_steps, "train_time_s": round(elapsed, 2),
+        "train_time_split_s": {k.removesuffix("_s"): None if math.isnan(v) else round(v, 2) for k, v in phases.items()},
+        "eval_deterministic": det, "eval_stochastic": sto, "versions": versions(),
     }
     if top["validation"] is not None:  # what a search optimises: the deterministic policy on the validation draws
         from wsr_ppo.analysis.compare import validation

@@ -1,0 +1,127 @@
+"""The critics' epochs in a second process (update_processes: 2, wsr_ppo/algos/critic_process.py):
+bitwise the one-process update, for the plain and the constrained update, in a whole run and
+across a resume; the settings that couple the two halves keep them in one process; a NaN
+there stops the update naming the loss and the minibatch."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+import torch
+from hydra import compose, initialize_config_dir
+from omegaconf import OmegaConf
+
+from envs import ConfigError
+from wsr_ppo.algos.critic_process import CriticProcess
+from wsr_ppo.algos.hyperparams import PPOSettings
+from wsr_ppo.algos.networks import Actor, Critic
+from wsr_ppo.algos.ppo import Batch, critics_apart, update
+from wsr_ppo.run.checkpoint import load
+from wsr_ppo.run.config import settings
+from wsr_ppo.run.train import CHECKPOINT, train
+
+ROOT = Path(__file__).resolve().parent.parent
+N = 600
+SETTINGS = PPOSettings(num_minibatches=4, update_epochs=3, clip_value=0.5)
+
+
+@pytest.fixture(scope="module")
+def process():
+    proc = CriticProcess(torch_threads=1)
+    yield proc
+    proc.close()
+
+
+def _agent(seed: int = 0):
+    torch.manual_seed(seed)
+    actor, critic, cost_critic = Actor(), Critic(), Critic()
+    opts = [torch.optim.Adam(m.parameters(), lr=lr, eps=1e-5, fused=True) for m, lr in ((actor, 3e-4), (critic, 1e-3), (cost_critic, 1e-3))]
+    return (actor, critic, cost_critic), opts
+
+
+def _batch(nets) -> Batch:
+    g = torch.Generator().manual_seed(1)
+    obs, act = torch.randn(N, 2, generator=g), torch.randn(N, 1, generator=g)
+    actor, critic, cost_critic = nets
+    with torch.no_grad():
+        return Batch(obs=obs, actions=act, logp=actor.log_prob(obs, act), advantages=torch.randn(N, generator=g),
+                     returns=50 * torch.randn(N, generator=g), values=critic(obs), cost_advantages=torch.randn(N, generator=g),
+                     cost_returns=torch.randn(N, generator=g).abs(), cost_values=cost_critic(obs))
+
+
+def _run_update(s: PPOSettings, constrained: bool, proc, batch_fn=_batch):
+    nets, opts = _agent()
+    batch = batch_fn(nets)
+    gen = torch.Generator().manual_seed(2)
+    cost = (nets[2], opts[2], 0.7) if constrained else None
+    stats = [update(nets[0], nets[1], opts[0], opts[1], batch, s, gen, cost=cost, critic_process=proc) for _ in range(2)]
+    state = [t for m in nets for t in m.state_dict().values()]
+    state += [t for o in opts for st in o.state.values() for t in st.values()]
+    return state, stats, gen.get_state()
+
+
+@pytest.mark.parametrize("constrained", [False, True], ids=["ppo", "ppo_lagrangian"])
+def test_the_critics_in_a_second_process_give_bitwise_the_one_process_update(process, constrained):
+    ref_state, ref_stats, ref_gen = _run_update(SETTINGS, constrained, None)
+    state, stats, gen = _run_update(SETTINGS, constrained, process)
+    assert all(torch.equal(a, b) for a, b in zip(ref_state, state))  # weights and Adam moments of all three networks
+    assert stats == ref_stats  # every loss statistic, the critics' included, to the last bit
+    assert torch.equal(gen, ref_gen)  # the generator advanced exactly as in one process
+    if constrained:
+        assert stats[0]["losses/cost_value_loss"] > 0
+
+
+@pytest.mark.parametrize("coupling", [{"grad_clip": "joint"}, {"target_kl": 1e-4}], ids=["joint_clip", "target_kl"])
+def test_settings_that_couple_actor_and_critic_keep_one_process(coupling):
+    s = replace(SETTINGS, **coupling)
+    assert critics_apart(SETTINGS) and not critics_apart(s)
+
+    class Refuses:
+        def submit(self, *args):
+            raise AssertionError("the critic process was used with a coupled update")
+
+    ref_state, ref_stats, _ = _run_update(s, False, None)
+    state, stats, _ = _run_update(s, False, Refuses())
+    assert all(torch.equal(a, b) for a, b in zip(ref_state, state)) and stats == ref_stats
+
+
+def test_a_nan_in_the_critic_process_names_the_loss_and_the_minibatch(process):
+    def poisoned(nets):
+        b = _batch(nets)
+        b.returns[:] = float("nan")
+        return b
+
+    with pytest.raises(FloatingPointError, match=r"non-finite value loss = nan at update, epoch 0, minibatch 0"):
+        _run_update(SETTINGS, False, process, batch_fn=poisoned)
+
+
+def _cfg(tmp_path: Path, name: str, *overrides: str) -> dict:
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        cfg = compose(config_name="config", overrides=["experiment=smoke", "progress=false", f"run_dir={tmp_path / name}",
+                                                       "total_episodes=12", "checkpoint_every=1", *overrides])
+    return OmegaConf.to_container(cfg, resolve=True)
+
+
+def test_a_run_and_its_resume_are_bitwise_the_same_with_one_or_two_processes(tmp_path):
+    # trained with 2 processes for 2 iterations, resumed with 1 for the last: the run trained with 1 throughout
+    one = train(_cfg(tmp_path, "one", "update_processes=1"))
+    part = train(_cfg(tmp_path, "two", "update_processes=2"), stop_after_iterations=2)
+    assert part["stopped"]
+    two = train({"resume": str(tmp_path / "two"), "update_processes": 1}, overrides=["update_processes"])  # a resume may change it
+    assert (tmp_path / "one" / "episodes.csv").read_bytes() == (tmp_path / "two" / "episodes.csv").read_bytes()
+    assert (tmp_path / "one" / "iterations.csv").read_bytes() == (tmp_path / "two" / "iterations.csv").read_bytes()
+    w1, w2 = (load(tmp_path / r / CHECKPOINT) for r in ("one", "two"))
+    assert w2["config"]["update_processes"] == 1
+    for key in ("actor", "critic"):
+        assert all(torch.equal(w1[key][k], w2[key][k]) for k in w1[key])
+    assert json.dumps(one["eval_deterministic"]) == json.dumps(two["eval_deterministic"])
+    split = one["train_time_split_s"]  # the summary splits the training time into its phases
+    assert split["rollout"] > 0 and split["update"] > 0 and split["rollout"] + split["update"] <= one["train_time_s"]
+
+
+def test_update_processes_other_than_1_or_2_is_refused_naming_the_key(tmp_path):
+    with pytest.raises(ConfigError, match=r"^update_processes: .*1 or 2"):
+        settings(_cfg(tmp_path, "bad", "update_processes=3"))
