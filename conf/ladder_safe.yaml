@@ -92,3 +92,17 @@ probes:                     # seed 0, chosen between on the validation draws (va
     change: "probe_lagrangian (cost limit 1) with log_std_init -1 and 4200 episodes"
     seeds: [0]
     overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, algo.constraint.method=lagrangian, algo.log_std_init=-1.0, total_episodes=4200]
+  # Added 2026-12-16, after the held-out evaluation of the rungs above: a margin under the envelope
+  # for the unknown plant. The compound failures inside the envelope are within ~0.035 m of the dock,
+  # where a plant with less drag coasts faster than the nominal stop point says (docs/reproduction.md,
+  # the probes); the robust envelope tracker buys its 86% with a margin (0.555 x the envelope). Here
+  # the cost counts speeds within cost_margin below the envelope (env.reward.cost_margin), so the
+  # constrained policy keeps that much below it. Chosen between on the validation draws, as the others.
+  - name: probe_cost_margin2
+    change: "experiment=safe_docking with a 2 mm/s cost margin under the envelope (env.reward.cost_margin=0.002)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, algo.constraint.method=lagrangian, total_episodes=4200, env.reward.cost_margin=0.002]
+  - name: probe_cost_margin4
+    change: "experiment=safe_docking with a 4 mm/s cost margin under the envelope (env.reward.cost_margin=0.004)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, algo.constraint.method=lagrangian, total_episodes=4200, env.reward.cost_margin=0.004]
