@@ -119,7 +119,7 @@ def test_a_run_and_its_resume_are_bitwise_the_same_with_one_or_two_processes(tmp
         assert all(torch.equal(w1[key][k], w2[key][k]) for k in w1[key])
     assert json.dumps(one["eval_deterministic"]) == json.dumps(two["eval_deterministic"])
     split = one["train_time_split_s"]  # the summary splits the training time into its phases
-    assert split["rollout"] > 0 and split["update"] > 0 and split["rollout"] + split["update"] <= one["train_time_s"]
+    assert split["rollout"] > 0 and split["update"] > 0 and split["rollout"] + split["update"] <= one["train_time_s"] + 0.02  # each rounded to 0.01 s
 
 
 def test_update_processes_other_than_1_or_2_is_refused_naming_the_key(tmp_path):

@@ -83,7 +83,9 @@ def reference(tmp_path_factory):
 @pytest.mark.parametrize("launcher", ["submitit_local", "ray_cpu"])
 def test_a_two_job_sweep_runs_through_the_launcher_end_to_end(launcher, tmp_path, reference):
     sweep = tmp_path / "sweep"
-    p = _script("train", "-m", f"hydra/launcher={launcher}", *SMOKE, "seed=0,1", f"hydra.sweep.dir={sweep}", cwd=tmp_path)
+    # update_processes=2: the critic process starts inside the launcher's job (a subprocess, not a
+    # multiprocessing child, which a Ray, submitit or loky worker's start method would break)
+    p = _script("train", "-m", f"hydra/launcher={launcher}", *SMOKE, "update_processes=2", "seed=0,1", f"hydra.sweep.dir={sweep}", cwd=tmp_path)
     assert p.returncode == 0, p.stderr[-3000:]
     rows = read_report(sweep)
     assert [r["status"] for r in rows] == ["COMPLETED", "COMPLETED"], rows
@@ -98,7 +100,8 @@ def test_a_two_job_sweep_runs_through_the_launcher_end_to_end(launcher, tmp_path
 @pytest.mark.slow
 def test_the_ladder_trains_through_a_multirun_re_entrantly_and_refuses_a_bad_rung_before_any_work(tmp_path, reference):
     runs = tmp_path / "runs"
-    rungs = "rungs=[{name:a,change:x,overrides:['experiment=smoke','progress=false']},{name:b,change:y,overrides:['algo.ent_coef=0.0']}]"
+    # rung b with the critic process, inside a joblib (loky) worker
+    rungs = "rungs=[{name:a,change:x,overrides:['experiment=smoke','progress=false']},{name:b,change:y,overrides:['algo.ent_coef=0.0','update_processes=2']}]"
     args = ["stage=train", f"runs_dir={runs}", rungs, "probes=[]", "seeds=[0]"]
     p = _script("ladder", *args, cwd=tmp_path)
     assert p.returncode == 0, p.stderr[-3000:]
