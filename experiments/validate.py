@@ -273,10 +273,17 @@ def _read_runs(c: dict, tasks: list[dict], out_dir: Path) -> tuple[list[dict], l
                 v = s.get("versions", {})
                 runs.append({"task": t["name"], "env_id": t["id"], "algo": algo, "seed": seed, "env_steps": s["env_steps"], "episodes": s["episodes"],
                              "final_return": s["eval_deterministic"]["return_mean"], "final_return_std": s["eval_deterministic"]["return_std"],
-                             "auc": float(np.nanmean([y for _, y in cur])), "train_time_s": s["train_time_s"],
+                             "auc": float(np.nanmean([y for _, y in cur])),
+                             "train_time_s": math.nan if "timing_note" in s else s["train_time_s"],  # a paused run: no timing
                              "versions": " ".join(f"{k}={v[k]}" for k in sorted(v) if k != "cpu")})
                 curves += [{"task": t["name"], "algo": algo, "seed": seed, "step": x, "return": y} for x, y in cur]
     return runs, curves
+
+
+def _mean_time(rs: list[dict]) -> str:
+    """Mean wall-clock of the runs that were timed (a summary with a timing_note was paused)."""
+    timed = [r["train_time_s"] for r in rs if not math.isnan(r["train_time_s"])]
+    return "-" if not timed else f"{np.mean(timed):.0f} s" + (f" ({len(timed)} of {len(rs)} timed)" if len(timed) < len(rs) else "")
 
 
 def _pairs(runs: list[dict], task: str, key: str) -> tuple[np.ndarray, np.ndarray, list[int]]:
@@ -358,7 +365,7 @@ def collect(c: dict, tasks: list[dict], out_dir: Path) -> None:
                 iqm = "-"
             lines.append(f"| {t.get('label', t['id'])} | {LABEL[algo]} | {len(rs)} of {len(_seeds(c, t))} | {rs[0]['env_steps']:,} | {_num(m)} [{_num(lo)}, {_num(hi)}] | "
                          f"{iqm} | {', '.join(_num(x) for x in v)} | {_num(float(np.mean([r['auc'] for r in rs])))} | "
-                         f"{np.mean([r['train_time_s'] for r in rs]):.0f} s | {p['value']} +- {p['spread']} [{notes.index(note) + 1}] |")
+                         f"{_mean_time(rs)} | {p['value']} +- {p['spread']} [{notes.index(note) + 1}] |")
         for key, what in (("final_return", "final return"), ("auc", "AUC")):
             x, y, seeds = _pairs(runs, t["name"], key)
             planned = len(_seeds(c, t))

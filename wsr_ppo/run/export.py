@@ -36,7 +36,9 @@ class DeployedPolicy(nn.Module):
         self.register_buffer("obs_scale", torch.tensor([params.reward.x_max, params.reward.v_max], dtype=torch.float32))
         self.force_max = float(params.drive.force_max)
 
-    def forward(self, state: torch.Tensor) -> torch.Tensor:
+    # pragma below: TorchScript compiles forward, and mutmut's trampoline around a method is not
+    # scriptable; test_export.py checks what forward computes against the actor, by hand
+    def forward(self, state: torch.Tensor) -> torch.Tensor:  # pragma: no mutate block
         """state: (2,) or (n, 2) [x m, v m/s] -> command force () or (n,) [N]."""
         with torch.no_grad():
             s = state.to(torch.float32)
@@ -65,7 +67,7 @@ class DeployedGymPolicy(nn.Module):
         self.register_buffer("half_range", torch.tensor(0.5 * (spaces.high - spaces.low), dtype=torch.float32))
         self.affine = spaces.action_map != "clip"  # clip: the actor acts in the env's units (SB3's convention)
 
-    def forward(self, obs: torch.Tensor) -> torch.Tensor:
+    def forward(self, obs: torch.Tensor) -> torch.Tensor:  # pragma: no mutate block (TorchScript, as above)
         """obs: (obs_dim,) or (n, obs_dim) -> action (act_dim,) or (n, act_dim) in [low, high]."""
         with torch.no_grad():
             o = obs.to(torch.float32)
