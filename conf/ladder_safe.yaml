@@ -106,3 +106,13 @@ probes:                     # seed 0, chosen between on the validation draws (va
     change: "experiment=safe_docking with a 4 mm/s cost margin under the envelope (env.reward.cost_margin=0.004)"
     seeds: [0]
     overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, algo.constraint.method=lagrangian, total_episodes=4200, env.reward.cost_margin=0.004]
+  # Added after the two above were seen on the validation draws (margin 4 beat margin 2 and every
+  # earlier probe there): the trend measured one step further, before any choice.
+  - name: probe_cost_margin6
+    change: "experiment=safe_docking with a 6 mm/s cost margin under the envelope (env.reward.cost_margin=0.006)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, algo.constraint.method=lagrangian, total_episodes=4200, env.reward.cost_margin=0.006]
+  - name: probe_cost_margin8
+    change: "experiment=safe_docking with an 8 mm/s cost margin under the envelope (env.reward.cost_margin=0.008)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, algo.constraint.method=lagrangian, total_episodes=4200, env.reward.cost_margin=0.008]
