@@ -6,7 +6,8 @@
 # The trainings are one Hydra multirun of this script (stage=train job=<variant>_seed<k>,...),
 # launched by stage=train through the launcher named on the command line (default: joblib, two at
 # a time; conf/hydra/launcher/); its multirun_report.csv is rewritten as the jobs start and end.
-# The rungs are cumulative: a rung trains with the overrides of every rung above it plus its own.
+# The rungs are cumulative: a rung trains with the overrides of every rung above it plus its own
+# (a rung with `base: <rung>` branches: that rung's overrides plus its own).
 # The last rung is experiment=docking (tests/test_docking.py checks that they compose to the same
 # config). Probes are the other variants tried while choosing, kept with their full overrides so
 # that the choice can be checked: nothing that was run is left out of variants.csv.

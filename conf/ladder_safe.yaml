@@ -41,6 +41,14 @@ rungs:
   - name: sensors
     change: "trained on the sensors and valve of scenario=field (issue 24): the compound draws read with 2 mm / 1 mm/s noise, 0.2 s late, a drift of up to 0.25 mm/s, and the command 0.2 s late at the valve (conf/scenario/field.yaml)"
     overrides: [scenario=field]
+  # A branch from envelope_constraint (base), added 2026-12-16 after the probes below were chosen
+  # between on the validation draws: probe_cost_margin4 (65.5% of the validation compound draws
+  # docked inside the envelope, nominal 1.073 x the bound) beat every other probe and the rung it
+  # branches from (51.5%, 1.168); margins of 6 and 8 mm/s no longer dock on the nominal plant.
+  - name: cost_margin
+    base: envelope_constraint
+    change: "envelope_constraint with a 4 mm/s cost margin under the envelope (env.reward.cost_margin=0.004): the constrained policy keeps that much below it, for the plant it does not know"
+    overrides: [env.reward.cost_margin=0.004]
 
 # The choice (written before the held-out draws were evaluated): among the variants whose seed-0
 # policy docks on the nominal plant inside the envelope (<= 0.5% of the steps above it, <= 0.5 mm/s

@@ -12,7 +12,8 @@ run_dir=<runs_dir>/<name>_seed<K> if_exists=skip`` would run; the missing ones a
 multirun of this script (``-m stage=train job=<name>_seed<K>,...``, each job training in its
 process) through the launcher named on the command line (hydra/launcher=slurm, submitit_local,
 ray_cpu; default joblib, two at a time). The rungs are cumulative (a rung's overrides are those of
-every rung above it plus its own); probes list their overrides in full.
+every rung above it plus its own, or with ``base: <rung>`` those of that rung plus its own: a branch
+of the ladder); probes list their overrides in full.
 
 Evaluation, per run: the deterministic policy on the nominal scenario through the comparison
 harness (docked for good, recovery / time-optimal bound, overshoot, force quality), the
@@ -68,9 +69,12 @@ SERIES = ("x", "v", "force_cmd")
 
 def variants(c: dict) -> list[dict]:
     """Every variant as {name, kind (rung|probe), change, overrides (full list), seeds}."""
-    out, acc = [], []
-    for r in c["rungs"]:
-        acc = acc + list(r["overrides"])
+    out, acc, of = [], [], {}
+    for r in c["rungs"]:  # each rung adds to the one above it, or to the rung named by its `base`
+        if r.get("base") is not None and r["base"] not in of:
+            raise ConfigError(f"rungs: {r['name']}.base: no rung {r['base']!r} above it")
+        acc = (of[r["base"]] if r.get("base") is not None else acc) + list(r["overrides"])
+        of[r["name"]] = acc
         out.append({"name": r["name"], "kind": "rung", "change": r["change"], "overrides": acc, "seeds": list(c["seeds"])})
     for p in c.get("probes") or []:
         out.append({"name": p["name"], "kind": "probe", "change": p["change"], "overrides": list(p["overrides"]), "seeds": list(p["seeds"])})

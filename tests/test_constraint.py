@@ -266,10 +266,14 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_then_adds_
 
     ladder = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe.yaml"))
     names = [r["name"] for r in ladder["rungs"]]
-    assert ladder["rungs"][0]["overrides"] == ["experiment=docking"] and names[-2:] == ["envelope_constraint", "sensors"]
+    assert ladder["rungs"][0]["overrides"] == ["experiment=docking"] and names[-3:] == ["envelope_constraint", "sensors", "cost_margin"]
     upto = [o for r in ladder["rungs"][: names.index("envelope_constraint") + 1] for o in r["overrides"]]
     assert _compose(*upto) == _compose("experiment=safe_docking")
-    assert _compose(*upto, *ladder["rungs"][-1]["overrides"]) == _compose("experiment=safe_docking", "scenario=field")
+    sensors, margin = ladder["rungs"][-2:]
+    assert _compose(*upto, *sensors["overrides"]) == _compose("experiment=safe_docking", "scenario=field")
+    # cost_margin branches from envelope_constraint (its base), without the sensors
+    assert margin["base"] == "envelope_constraint"
+    assert _compose(*upto, *margin["overrides"]) == _compose("experiment=safe_docking", "env.reward.cost_margin=0.004")
 
 
 def test_the_constraint_switches_are_off_everywhere_but_safe_docking():
