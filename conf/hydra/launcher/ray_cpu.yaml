@@ -10,4 +10,5 @@ ray:
     num_cpus: null          # null: every core of this machine (local instance only)
     include_dashboard: false
   remote:
-    num_cpus: 1             # each job one CPU (rollout.num_workers=0, torch_threads=1)
+    num_cpus: 1             # each job one CPU (rollout.num_workers=0, torch_threads=1); its critic process
+                            # (update_processes: 2) shares it: 2 here, or update_processes=1, for a core each
