@@ -502,7 +502,7 @@ def safe_ladder_figure(safe: Path, out: Path, p) -> None:
     axes[3].set(xlim=(2.55, -0.05), ylim=(0, 62), xlabel="position x [m] (dock at 0)", ylabel="approach speed -v [mm/s]", title="(d) nominal approach, seed 0")
     axes[3].legend(fontsize=7, loc="lower center", framealpha=0.9)
     axes[3].grid(alpha=0.3)
-    fig.suptitle("Safe docking (conf/ladder_safe.yaml): experiment=docking (top) to the envelope as a constraint (bottom), 5 seeds each, evaluated to 200 s")
+    fig.suptitle("Safe docking (conf/ladder_safe.yaml): experiment=docking (top) to the envelope as a constraint, then its branches (sensors, cost margin); 5 seeds each, evaluated to 200 s")
     save(fig, out / "fig_safe_docking.png")
 
 
