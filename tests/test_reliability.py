@@ -94,7 +94,7 @@ def test_a_run_killed_at_random_points_and_during_a_checkpoint_write_resumes_to_
     assert all(torch.equal(wf[k], wr[k]) for k in wf)
     summaries = [json.loads((d / "summary.json").read_text()) for d in (run, full)]
     for sm in summaries:
-        del sm["run_dir"], sm["train_time_s"]  # the only entries allowed to differ
+        del sm["run_dir"], sm["train_time_s"], sm["train_time_split_s"]  # the only entries allowed to differ: where and how long
     assert json.dumps(summaries[0]) == json.dumps(summaries[1])
 
 
