@@ -276,6 +276,31 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_then_adds_
     assert _compose(*upto, *margin["overrides"]) == _compose("experiment=safe_docking", "env.reward.cost_margin=0.004")
 
 
+def _ladder_module():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("ladder_script", ROOT / "experiments" / "ladder.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_a_rung_with_a_base_branches_from_that_rung_and_an_unknown_base_is_refused():
+    from omegaconf import OmegaConf
+
+    from envs import ConfigError
+
+    ladder = _ladder_module()
+    c = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe.yaml"))
+    c["seeds"] = [0, 1]
+    v = {x["name"]: x["overrides"] for x in ladder.variants(c)}
+    assert v["sensors"] == v["envelope_constraint"] + ["scenario=field"]  # cumulative: the rung above plus its own
+    assert v["cost_margin"] == v["envelope_constraint"] + ["env.reward.cost_margin=0.004"]  # its base plus its own, no sensors
+    bad = {**c, "rungs": [*c["rungs"], {"name": "x", "base": "nowhere", "change": "-", "overrides": []}]}
+    with pytest.raises(ConfigError, match=r"^rungs: x\.base: no rung 'nowhere' above it"):
+        ladder.variants(bad)
+
+
 def test_the_constraint_switches_are_off_everywhere_but_safe_docking():
     for exp in ("paper", "docking", "domain_randomization", "smoke"):
         c = _compose(f"experiment={exp}")

@@ -30,7 +30,7 @@ import torch
 
 from wsr_ppo.algos.hyperparams import PPOSettings
 
-__all__ = ["CriticProcess", "CriticProcessError"]
+__all__ = ["CriticProcess", "CriticProcessError", "start_if_useful"]
 
 _REPO = Path(__file__).resolve().parents[2]
 _LEN = struct.Struct("<Q")
@@ -81,7 +81,6 @@ class CriticProcess:
         self._proc = subprocess.Popen([sys.executable, "-m", "wsr_ppo.algos.critic_process", str(int(torch_threads))],
                                       stdin=subprocess.PIPE, stdout=subprocess.PIPE, env=env)
         self._finalizer = weakref.finalize(self, _shutdown, self._proc)
-        self._pending = False
 
     def submit(self, critics: list[tuple], obs: torch.Tensor, s: PPOSettings, generator_state: torch.Tensor, where: str) -> None:
         """Start the critics' epochs: ``critics`` as ``fit_critics`` takes them."""
@@ -93,12 +92,10 @@ class CriticProcess:
             self._proc.stdin.flush()
         except (BrokenPipeError, OSError) as exc:
             raise CriticProcessError(f"the critic process (pid {self._proc.pid}) died before the update: {exc}") from exc
-        self._pending = True
 
     def result(self, critics: list[tuple]) -> list[torch.Tensor]:
         """Wait for the epochs, load the new weights and optimiser states into ``critics``; each
         critic's minibatch losses, in order. Re-raises what the worker raised."""
-        self._pending = False
         out = self._proc.stdout
         tag, size = _read(out, 1), _read(out, _LEN.size)
         body = _read(out, _LEN.unpack(size)[0]) if tag in (b"K", b"E") and size else None
@@ -116,6 +113,14 @@ class CriticProcess:
 
     def close(self) -> None:
         self._finalizer()
+
+
+def start_if_useful(top: dict, s: PPOSettings) -> CriticProcess | None:
+    """The trainers' one rule: a critic process when ``update_processes`` is 2 and the update's
+    halves are independent (wsr_ppo.algos.ppo.critics_apart); otherwise None (one process)."""
+    from wsr_ppo.algos.ppo import critics_apart
+
+    return CriticProcess(top["torch_threads"]) if top["update_processes"] == 2 and critics_apart(s) else None
 
 
 def _serve(torch_threads: int) -> None:

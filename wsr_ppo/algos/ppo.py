@@ -159,7 +159,7 @@ def update(actor, critic, opt_actor, opt_critic, batch: Batch, s: PPOSettings, g
     apart = critic_process is not None and critics_apart(s)
     if apart:  # the critics' epochs start there, on a copy of the generator: the same permutations
         critic_process.submit(critics, batch.obs, s, generator.get_state(), where)
-    sums = torch.zeros(len(STATS))
+    sums, no_value = torch.zeros(len(STATS)), torch.zeros(())  # the value loss is summed apart, below
     critic_losses = [[] for _ in critics]  # each critic's minibatch losses, in order
     count, epochs_run, first_ratio_dev = 0, 0, None
     for epoch in range(s.update_epochs):
@@ -204,7 +204,7 @@ def update(actor, critic, opt_actor, opt_critic, batch: Batch, s: PPOSettings, g
             with torch.no_grad():
                 kl = approx_kl(logp, logp_old)
                 epoch_kl += kl
-                sums += torch.stack((pg_loss, torch.zeros(()), entropy, kl, clip_fraction(ratio, s.clip_coef)))
+                sums += torch.stack((pg_loss, no_value, entropy, kl, clip_fraction(ratio, s.clip_coef)))
             count += 1
         epochs_run += 1
         if s.target_kl is not None and epoch_kl.item() / len(chunks) > s.target_kl:

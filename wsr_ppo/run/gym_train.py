@@ -34,10 +34,10 @@ from wsr_ppo.run.export import export_gym_policy
 from wsr_ppo.rollout.fixed_steps import StepCollector
 from wsr_ppo.rollout.gym_env import Spaces, deterministic_action, make_vector_env, to_env_action
 from wsr_ppo.run.logger import RunLogger
-from wsr_ppo.algos.critic_process import CriticProcess
+from wsr_ppo.algos.critic_process import start_if_useful
 from wsr_ppo.algos.networks import Actor, Critic
 from wsr_ppo.rollout.normalization import ObsNormalizer, RewardNormalizer
-from wsr_ppo.algos.ppo import anneal_lr, critics_apart, make_batch, update
+from wsr_ppo.algos.ppo import anneal_lr, make_batch, update
 
 EPISODE_FIELDS = ("episode", "iteration", "env", "step", "return", "length", "terminated")
 
@@ -124,7 +124,7 @@ def train_gym(s: Settings, spaces: Spaces, run_dir: Path, state: dict | None, st
                                "env_steps": env_steps, "elapsed_s": elapsed, "config": {**s.cfg, "run_dir": str(run_dir), "resume": None}})
 
     venv = make_vector_env(g, r["num_workers"])
-    critic_process = CriticProcess(top["torch_threads"]) if top["update_processes"] == 2 and critics_apart(s.ppo) else None
+    critic_process = start_if_useful(top, s.ppo)
     collector = StepCollector(venv, spaces, r["num_steps"], agent.obs_norm, agent.rew_norm)
     collector.reset(g.reset_seed if g.reset_seed is not None and it0 == 0 else reset_seed(top["seed"], it0))
     resuming = state is not None

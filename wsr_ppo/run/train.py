@@ -42,7 +42,7 @@ from wsr_ppo.run.checkpoint import CheckpointError
 from wsr_ppo.run.config import ConfigError, Settings, settings, to_container
 from wsr_ppo.run.resume import RESUME_MAY_CHANGE, resolve  # noqa: F401  (RESUME_MAY_CHANGE: re-exported)
 from wsr_ppo.analysis.evaluation import evaluate
-from wsr_ppo.algos.critic_process import CriticProcess
+from wsr_ppo.algos.critic_process import start_if_useful
 from wsr_ppo.algos.features import feature_layer
 from wsr_ppo.algos.lagrange import make_multiplier
 from wsr_ppo.run.export import export_onnx, export_torchscript, onnx_available
@@ -50,7 +50,7 @@ from wsr_ppo.run.bookkeeping import batch_charts, episode_rows
 from wsr_ppo.run.logger import EPISODE_FIELDS, RunLogger
 from wsr_ppo.run.provenance import versions
 from wsr_ppo.algos.networks import Actor, Critic
-from wsr_ppo.algos.ppo import anneal_lr, critics_apart, make_batch, update
+from wsr_ppo.algos.ppo import anneal_lr, make_batch, update
 from wsr_ppo.rollout.backends import make_backend
 from wsr_ppo.rollout.episodes import Collector
 from wsr_ppo.algos.sac import SAC, SquashedGaussianActor
@@ -276,8 +276,8 @@ def train(cfg, stop_after_iterations: int | None = None, overrides: list[str] | 
     B, dt = s.algo["batch_episodes"], p.episode.dt
     r = s.rollout
     backend = make_backend(p, B, r["num_workers"], r["step_timeout_s"], r["startup_timeout_s"])
-    if isinstance(agent, PPOAgent) and top["update_processes"] == 2 and critics_apart(s.ppo):
-        agent.critic_process = CriticProcess(top["torch_threads"])
+    if isinstance(agent, PPOAgent):
+        agent.critic_process = start_if_useful(top, s.ppo)
     resuming = state is not None
     fields = EPISODE_FIELDS + (("cost",) if agent_costs else ())
     logger = RunLogger(run_dir, s.cfg, resume_episodes=episodes if resuming else None, resume_iteration=it0 if resuming else None,
