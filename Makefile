@@ -57,13 +57,21 @@ test-fast: $(STAMP) ## the fast tier: every test not marked slow (-m "not slow")
 
 # Mutation testing (not in CI): mutmut plants small bugs in the core modules ([tool.mutmut] in
 # pyproject.toml), one at a time in a copy of the tree (mutants/), and runs the fast tier against
-# each; the report lists every survivor not explained in docs/results/mutation/equivalent.yaml.
+# each; the report lists every survivor not explained in docs/results/mutation/equivalent.yaml or
+# slow_only.yaml. Two parts, each its own mutmut run and report (docs/results/mutation/<part>/):
+# rl = wsr_ppo/ (the algorithm, rollouts, bookkeeping, export), plant = envs/ (the simulator);
+# e.g. make mutation PART=plant. Mutant names are globs too: make mutation PART=rl MUTANTS='wsr_ppo.algos.gae*'
 # One thread per test process: a forked child that inherits an OpenMP pool spins until mutmut's CPU limit.
-mutation: $(STAMP) ## mutation testing of the core modules with the fast tests -> docs/results/mutation/ (~11 min on 2 cores)
+PART ?= rl plant
+MUTANTS ?=
+mutation: $(STAMP) ## mutation testing of the core modules with the fast tests -> docs/results/mutation/{rl,plant}/ (two parts, PART=rl|plant)
 	$(PY) -m pip install -q -e ".[dev,mutation]"
-	rm -rf mutants
-	OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(PY) -m mutmut run --max-children $(TEST_JOBS)
-	$(PY) experiments/mutation_report.py
+	status=0; for part in $(PART); do \
+	  case $$part in rl) pkg=wsr_ppo;; plant) pkg=envs;; *) echo "PART: rl or plant, got '$$part'" >&2; exit 2;; esac; \
+	  rm -rf mutants; \
+	  OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(PY) -m mutmut run --max-children $(TEST_JOBS) $(or $(MUTANTS),"$$pkg.*") || exit 1; \
+	  $(PY) experiments/mutation_report.py --only $$pkg/ --out docs/results/mutation/$$part || status=1; \
+	done; exit $$status
 
 bench: $(STAMP) ## simulator and training throughput, the paper run's wall-clock, ours vs Stable-Baselines3 (~25 min)
 	$(PY) -m pip install -q -e ".[dev,bench]"

@@ -1,15 +1,20 @@
 """The report of a mutation run (make mutation): score per module, every surviving mutant.
 
-    python experiments/mutation_report.py [--out docs/results/mutation]
+    python experiments/mutation_report.py [--only wsr_ppo/] [--out docs/results/mutation/rl]
 
 Reads what ``mutmut run`` left in mutants/ (one ``<module>.meta`` per mutated module, the
-exit code of the fast test tier against each mutant) and the committed list of equivalent
-mutants (``<out>/equivalent.yaml``: mutants that no test can kill because they do not change
-behaviour, each with a one-line reason). Writes to ``--out``:
+exit code of the fast test tier against each mutant) for the modules of [tool.mutmut]
+only_mutate under ``--only`` (a path prefix; default all), and two committed lists in
+docs/results/mutation/:
+  equivalent.yaml  mutants that no test can kill because they do not change behaviour
+  slow_only.yaml   mutants that change behaviour but that only a slow test can reach (the slow
+                   test that kills each, and why the fast tier cannot)
+each keyed by mutant, with a one-line reason (slow_only.yaml also takes '<module>.<function>: *',
+every mutant of a function). Writes to ``--out``:
 
-  scores.csv   per module: mutants, killed, survived, equivalent, timeouts, the score
-               killed / (mutants - equivalent)
-  report.md    the table and every survivor that is not listed as equivalent, with its diff
+  scores.csv   per module: mutants, killed, timeouts, equivalent, slow only, survived, the score
+               (killed + timeouts) / (mutants - equivalent) of the fast tier
+  report.md    the table, every survivor listed in neither file (with its diff), and the listed ones
 
 A mutant is named by its function and the mutated line (``equivalent.yaml`` keys), not by
 mutmut's number, so the list stays valid when unrelated code changes. Exit 1 if any module
@@ -34,6 +39,18 @@ KILLED = {1, 3}  # mutmut's exit codes: the tests failed (3: pytest's internal e
 TIMEOUT = {36, 24, -24, 152, 255}
 
 
+LISTS = ROOT / "docs" / "results" / "mutation"
+
+
+def _listed(path: Path) -> dict[str, str]:
+    return (yaml.safe_load(path.read_text()) or {}) if path.is_file() else {}
+
+
+def _whole(key: str) -> str:
+    """'<module>.<function>: *', the slow_only.yaml key that lists every mutant of a function."""
+    return key.split(": ", 1)[0] + ": *"
+
+
 def _diff(name: str) -> str:
     out = subprocess.run([sys.executable, "-m", "mutmut", "show", name], capture_output=True, text=True, cwd=ROOT)
     return out.stdout.strip()
@@ -49,12 +66,16 @@ def _key(name: str, diff: str) -> str:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default=str(ROOT / "docs" / "results" / "mutation"))
-    out = Path(ap.parse_args().out)
-    modules = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["mutmut"]["only_mutate"]
-    eq_path = out / "equivalent.yaml"
-    equivalent: dict[str, str] = (yaml.safe_load(eq_path.read_text()) or {}) if eq_path.is_file() else {}
-    rows, survivors, used = [], [], set()
+    ap.add_argument("--only", default="", help="path prefix of the modules to report (e.g. wsr_ppo/ or envs/)")
+    ap.add_argument("--out", default=str(LISTS))
+    args = ap.parse_args()
+    out = Path(args.out)
+    modules = [m for m in tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["mutmut"]["only_mutate"] if m.startswith(args.only)]
+    equivalent, slow_only = (_listed(LISTS / f) for f in ("equivalent.yaml", "slow_only.yaml"))
+    if set(equivalent) & set(slow_only):
+        print(f"listed both as equivalent and as slow only: {sorted(set(equivalent) & set(slow_only))}", file=sys.stderr)
+        return 2
+    rows, survivors, used, used_slow = [], [], set(), set()
     for module in modules:
         meta = ROOT / "mutants" / f"{module}.meta"
         if not meta.is_file():
@@ -66,7 +87,7 @@ def main() -> int:
             return 2
         killed = sum(c in KILLED for c in codes.values())
         timeouts = sum(c in TIMEOUT for c in codes.values())  # an endless loop is caught: counted as killed
-        n_eq, alive = 0, []
+        n_eq, n_slow, alive = 0, 0, []
         for name, code in sorted(codes.items()):
             if code in KILLED or code in TIMEOUT:
                 continue
@@ -75,33 +96,41 @@ def main() -> int:
             if key in equivalent:
                 n_eq += 1
                 used.add(key)
+            elif key in slow_only or _whole(key) in slow_only:
+                n_slow += 1
+                used_slow.add(key if key in slow_only else _whole(key))
             else:
                 alive.append((name, key, code, diff))
         score = (killed + timeouts) / max(1, len(codes) - n_eq)
         rows.append({"module": module, "mutants": len(codes), "killed": killed, "timeouts": timeouts, "equivalent": n_eq,
-                     "survived": len(alive), "score": round(score, 4)})
+                     "slow_only": n_slow, "survived": len(alive), "score": round(score, 4)})
         survivors += [(module, *a) for a in alive]
     out.mkdir(parents=True, exist_ok=True)
     with open(out / "scores.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
-    tot = {k: sum(r[k] for r in rows) for k in ("mutants", "killed", "timeouts", "equivalent", "survived")}
+    tot = {k: sum(r[k] for r in rows) for k in ("mutants", "killed", "timeouts", "equivalent", "slow_only", "survived")}
+    part = f" over {args.only}" if args.only else ""
     lines = ["# Mutation testing: surviving mutants", "",
-             "`make mutation` (mutmut over the core modules, the fast test tier `-m \"not slow\"` against each mutant).",
-             f"Score = (killed + timeouts) / (mutants - equivalent); target {TARGET:.0%} per module. "
-             f"Equivalent mutants and why: `equivalent.yaml`.", "",
-             "| module | mutants | killed | timeouts | equivalent | survived | score |", "|---|---|---|---|---|---|---|"]
-    lines += [f"| {r['module']} | {r['mutants']} | {r['killed']} | {r['timeouts']} | {r['equivalent']} | {r['survived']} | {r['score']:.1%} |" for r in rows]
-    lines += [f"| all | {tot['mutants']} | {tot['killed']} | {tot['timeouts']} | {tot['equivalent']} | {tot['survived']} | "
+             f"`make mutation` (mutmut over the core modules{part}, the fast test tier `-m \"not slow\"` against each mutant).",
+             f"Score = (killed + timeouts) / (mutants - equivalent): what the fast tier catches; target {TARGET:.0%} per module. "
+             "Equivalent mutants and why: `../equivalent.yaml`; mutants only a slow test reaches, which one and why: `../slow_only.yaml`.", "",
+             "| module | mutants | killed | timeouts | equivalent | slow only | survived | score |", "|---|---|---|---|---|---|---|---|"]
+    lines += [f"| {r['module']} | {r['mutants']} | {r['killed']} | {r['timeouts']} | {r['equivalent']} | {r['slow_only']} | {r['survived']} | "
+              f"{r['score']:.1%} |" for r in rows]
+    lines += [f"| all | {tot['mutants']} | {tot['killed']} | {tot['timeouts']} | {tot['equivalent']} | {tot['slow_only']} | {tot['survived']} | "
               f"{(tot['killed'] + tot['timeouts']) / max(1, tot['mutants'] - tot['equivalent']):.1%} |", ""]
-    lines += ["## Survivors not listed as equivalent", ""] + (["None."] if not survivors else [])
+    lines += ["## Survivors not listed", ""] + (["None."] if not survivors else [])
     for module, name, key, code, diff in survivors:
         lines += [f"### {name} (exit code {code})", f"`{key}`", "", "```diff", diff, "```", ""]
-    lines += ["## Equivalent mutants of this run, and why", ""] + [f"- `{k}`: {equivalent[k]}" for k in sorted(used)] + [""]
-    stale = sorted(set(equivalent) - used)
+    lines += ["## Mutants only the slow tier reaches: the test that kills each, and why the fast tier cannot", ""]
+    lines += [f"- `{k}`: {slow_only[k]}" for k in sorted(used_slow)] or ["None."]
+    lines += ["", "## Equivalent mutants of this run, and why", ""] + [f"- `{k}`: {equivalent[k]}" for k in sorted(used)] + [""]
+    prefix = tuple(m.removesuffix(".py").replace("/", ".") + "." for m in modules)
+    stale = sorted(k for k in (set(equivalent) - used) | (set(slow_only) - used_slow) if k.startswith(prefix))
     if stale:
-        lines += ["## Listed as equivalent but not found (the code changed: review equivalent.yaml)", ""] + [f"- `{k}`" for k in stale]
+        lines += ["## Listed but not found (the code changed: review equivalent.yaml / slow_only.yaml)", ""] + [f"- `{k}`" for k in stale]
     (out / "report.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines[5 : 7 + len(rows) + 1]))
     print(f"wrote {out / 'scores.csv'} and {out / 'report.md'}; {len(survivors)} unexplained survivors")

@@ -125,3 +125,93 @@ def test_a_run_and_its_resume_are_bitwise_the_same_with_one_or_two_processes(tmp
 def test_update_processes_other_than_1_or_2_is_refused_naming_the_key(tmp_path):
     with pytest.raises(ConfigError, match=r"^update_processes: .*1 or 2"):
         settings(_cfg(tmp_path, "bad", "update_processes=3"))
+
+
+class _Pipe:
+    """sys.stdin / sys.stdout stand-in: the worker reads and writes ``.buffer``."""
+
+    def __init__(self, data: bytes = b""):
+        import io
+
+        self.buffer = io.BytesIO(data)
+
+
+def _job(nets, opts, s: PPOSettings, gen: torch.Generator, where: str = "update") -> bytes:
+    import pickle
+
+    from wsr_ppo.algos.critic_process import _LEN
+
+    b = _batch(nets)
+    payload = [(nets[1], type(opts[1]), opts[1].defaults, opts[1].state_dict(), b.returns, b.values.detach(), "value loss", 0.5)]
+    job = pickle.dumps((payload, b.obs, s, gen.get_state(), where))
+    return _LEN.pack(len(job)) + job
+
+
+def _answers(raw: bytes) -> list[tuple[bytes, object]]:
+    import pickle
+
+    from wsr_ppo.algos.critic_process import _LEN
+
+    out, i = [], 0
+    while i < len(raw):
+        tag, (size,) = raw[i:i + 1], _LEN.unpack(raw[i + 1:i + 1 + _LEN.size])
+        out.append((tag, pickle.loads(raw[i + 1 + _LEN.size:i + 1 + _LEN.size + size])))
+        i += 1 + _LEN.size + size
+    return out
+
+
+def test_the_worker_loop_answers_each_job_in_order_and_sends_back_what_it_raised(monkeypatch):
+    # the worker's side in this process (the pipe protocol of the module docstring): a good job,
+    # a job whose targets are NaN, then a truncated one; each answer is exactly fit_critics'
+    from wsr_ppo.algos.critic_process import _serve
+    from wsr_ppo.algos.ppo import fit_critics
+
+    s = replace(SETTINGS, vf_coef=0.5)
+    nets, opts = _agent()
+    good = _job(nets, opts, s, torch.Generator().manual_seed(3))
+    nan_nets, nan_opts = _agent()
+    next(nan_nets[1].parameters()).data[:] = float("nan")
+    bad = _job(nan_nets, nan_opts, s, torch.Generator().manual_seed(3), where="iteration 7")
+    stdin, stdout = _Pipe(good + bad + good[:20]), _Pipe()
+    monkeypatch.setattr("sys.stdin", stdin)
+    monkeypatch.setattr("sys.stdout", stdout)
+    threads = torch.get_num_threads()
+    try:
+        _serve(1)
+        assert torch.get_num_threads() == 1  # the worker's own thread count
+    finally:
+        torch.set_num_threads(threads)
+    (tag1, (states, losses)), (tag2, err) = _answers(stdout.buffer.getvalue())  # the truncated job: no answer, the loop ends
+    b = _batch(nets)
+    ref = fit_critics([(nets[1], opts[1], b.returns, b.values.detach(), "value loss", 0.5)], b.obs, s, torch.Generator().manual_seed(3), "update")
+    assert tag1 == b"K" and len(losses) == 1 and torch.equal(losses[0], ref[0])
+    assert all(torch.equal(v, nets[1].state_dict()[k]) for k, v in states[0][0].items())
+    assert states[0][1]["state"][0]["step"] == opts[1].state_dict()["state"][0]["step"] == s.update_epochs * s.num_minibatches
+    assert tag2 == b"E" and isinstance(err, FloatingPointError) and "iteration 7, epoch 0, minibatch 0" in str(err)
+
+
+def test_an_answer_that_does_not_pickle_comes_back_as_its_message(monkeypatch):
+    import pickle
+
+    from wsr_ppo.algos import critic_process
+    from wsr_ppo.algos.critic_process import _LEN, _serve
+
+    class Unpicklable(Exception):
+        def __reduce__(self):
+            raise TypeError("no pickling")
+
+    def fail(*args):
+        raise Unpicklable("the job failed")
+
+    monkeypatch.setattr(critic_process, "_fit", fail)
+    job = pickle.dumps(())
+    stdout = _Pipe()
+    monkeypatch.setattr("sys.stdin", _Pipe(_LEN.pack(len(job)) + job))
+    monkeypatch.setattr("sys.stdout", stdout)
+    threads = torch.get_num_threads()
+    try:
+        _serve(1)
+    finally:
+        torch.set_num_threads(threads)
+    ((tag, err),) = _answers(stdout.buffer.getvalue())
+    assert tag == b"E" and type(err) is RuntimeError and str(err) == "Unpicklable: the job failed (no pickling)"

@@ -49,6 +49,13 @@ def test_stop_point_is_where_the_simulator_comes_to_rest_with_a_slack_cable():
     np.testing.assert_allclose(rest, predicted, atol=5e-4)  # within one step's travel at the end
 
 
+def test_stop_point_computes_in_float64_from_float32_states():
+    model = CoastModel.nominal(P)
+    x, v = np.array([2.0, 1.0]), np.array([-0.0437, -0.011], np.float32)  # a float32 reading (observations are float32)
+    np.testing.assert_array_equal(model.stop_point(x, v), model.stop_point(x, v.astype(np.float64)))
+    assert model.stop_point(x, v).dtype == np.float64
+
+
 def test_stop_point_is_x_itself_when_moving_away_or_at_rest():
     model = CoastModel.nominal(P)
     np.testing.assert_array_equal(model.stop_point(np.array([1.0, 2.0, -0.3]), np.array([0.0, 0.02, 0.01])), [1.0, 2.0, -0.3])
@@ -68,6 +75,37 @@ def test_the_network_feature_is_the_stop_point_scaled_like_the_observation():
     assert out.shape == (4, 3)
     torch.testing.assert_close(out[:, :2], obs)
     np.testing.assert_allclose(out[:, 2].numpy(), CoastModel.nominal(P).stop_point(x, v) / 2.5, atol=2e-6)
+
+
+def test_stop_point_refuses_a_plant_without_an_outward_net_force_at_rest_naming_the_key():
+    # A = F_P + b - c u_w^2 exactly 0 (c u_w^2 = 1000 x 0.5^2 = 250 N = F_P): no water brake to coast on
+    flat = {"hydro.drag_coeff": 1000.0, "hydro.rel_water_speed": 0.5, "hydro.thrust": 250.0}
+    with pytest.raises(ConfigError, match=r"^env\.hydro\.bias: the stop point needs an outward net force at rest \(F_P \+ b - c u_w\^2 = 0 N\)$"):
+        CoastModel.nominal(P.replace(**flat, **{"hydro.bias": 0.0}))
+    small = CoastModel.nominal(P.replace(**flat, **{"hydro.bias": 0.5}))  # A = 0.5 N > 0: a (weak) brake
+    assert small.r1 < 0.0 < small.r2
+    with pytest.raises(ConfigError, match=r"^env\.hydro\.mode: the stop-point reading needs the towing model \(the literal thrust never lets the UUV coast to rest\)$"):
+        CoastModel.nominal(load_preset("literal"))
+
+
+def test_coast_distance_holds_the_speed_inside_the_formulas_range():
+    model = CoastModel.nominal(P)
+    assert model.distance(np.array(-0.02)) == 0.0  # moving away: no coast toward the dock
+    top = model.distance(np.array(0.99 * model.r2))
+    assert np.isfinite(top) and top > model.distance(np.array(0.9 * model.r2))
+    np.testing.assert_array_equal(model.distance(np.array([model.r2, 5.0 * model.r2])), [top, top])  # held at 0.99 r2
+
+
+def test_the_network_feature_holds_the_speed_where_the_numpy_model_does_and_takes_one_observation():
+    f = StopPointFeature(P)
+    model = CoastModel.nominal(P)
+    x, v = np.array([1.0, 1.0]), np.array([-2.0 * model.r2, -0.99 * model.r2])  # beyond the formula's range, and at its edge
+    out = f(torch.tensor(np.stack((x / 2.5, v / 0.05), 1), dtype=torch.float32))
+    assert torch.isfinite(out).all() and out[0, 2] == out[1, 2]
+    np.testing.assert_allclose(out[:, 2].numpy(), model.stop_point(x, v) / 2.5, rtol=1e-5)
+    single = f(torch.tensor([0.4, -0.2]))  # one observation, as policy.ts takes it
+    assert single.shape == (3,)
+    torch.testing.assert_close(single, f(torch.tensor([[0.4, -0.2]]))[0])
 
 
 # ----------------------------------------------------------------------------- reward switches

@@ -50,15 +50,19 @@ class Counter(gym.Env):
         return obs, 1.0 + float(action[0]), end and self.index == 0, end and self.index == 1, {}
 
 
-def _counter_rollout():
-    """4 steps of the two Counter envs (SAME_STEP autoreset) under the constant action u = 0.5."""
+def _counter_collector(action_map: str = "affine") -> StepCollector:
     from gymnasium.vector import AutoresetMode, SyncVectorEnv
 
     venv = SyncVectorEnv([lambda i=i: Counter(i) for i in range(2)], autoreset_mode=AutoresetMode.SAME_STEP)
-    sp = Spaces(obs_dim=2, act_dim=1, low=np.array([-2.0]), high=np.array([2.0]))
+    sp = Spaces(obs_dim=2, act_dim=1, low=np.array([-2.0]), high=np.array([2.0]), action_map=action_map)
     c = StepCollector(venv, sp, 4, ObsNormalizer((2,), False, 10.0), RewardNormalizer(2, False, 10.0, 0.9))
     c.reset(seed=0)
-    return c.collect(_Zero(), torch.Generator())
+    return c
+
+
+def _counter_rollout():
+    """4 steps of the two Counter envs (SAME_STEP autoreset) under the constant action u = 0.5."""
+    return _counter_collector().collect(_Zero(), torch.Generator())
 
 
 class _Zero(torch.nn.Module):
@@ -86,6 +90,30 @@ def test_a_fixed_length_rollout_keeps_final_observations_for_the_bootstrap():
     assert ro.truncated[:, 1].tolist() == [False, False, True, False] and not ro.terminated[:, 1].any()
     assert torch.all(ro.rewards == 2.0)  # 1 + env action 1.0 (u = 0.5 rescaled onto [-2, 2])
     assert [(e.env, e.t, e.ret, e.length, e.terminated) for e in ended] == [(0, 1, 4.0, 2, True), (1, 2, 6.0, 3, False), (0, 3, 4.0, 2, True)]
+
+
+def test_a_fixed_length_rollout_samples_from_the_trainers_generator_in_float32_and_maps_actions_as_the_spaces_say():
+    from wsr_ppo.algos.networks import Actor
+
+    torch.manual_seed(0)
+    actor = Actor(2, 1, hidden=(8,))
+    ro, _ = _counter_collector().collect(actor, torch.Generator().manual_seed(5))
+    torch.manual_seed(123)  # the global stream plays no part
+    again, _ = _counter_collector().collect(actor, torch.Generator().manual_seed(5))
+    assert all(t.dtype == torch.float32 for t in (ro.obs, ro.actions, ro.rewards, ro.next_obs))
+    torch.testing.assert_close(ro.actions, again.actions, rtol=0, atol=0)
+    g = torch.Generator().manual_seed(5)
+    by_hand = torch.stack([actor.mu(ro.obs[t]) + actor.log_std.exp() * torch.randn((2, 1), generator=g) for t in range(4)]).detach()
+    torch.testing.assert_close(ro.actions, by_hand)
+    # action_map clip: u = 1.5 is an action of 1.5 in the env's units (affine: clip to 1, then 2.0); reward 1 + a
+
+    class _Constant(torch.nn.Module):
+        def sample(self, obs, generator=None):
+            return torch.full((obs.shape[0], 1), 1.5)
+
+    clipped, _ = _counter_collector("clip").collect(_Constant(), torch.Generator())
+    affine, _ = _counter_collector("affine").collect(_Constant(), torch.Generator())
+    assert torch.all(clipped.rewards == 2.5) and torch.all(affine.rewards == 3.0)
 
 
 def test_fixed_length_gae_bootstraps_at_the_rollout_end_and_at_truncation_not_at_termination():
@@ -143,7 +171,7 @@ def test_with_action_map_clip_the_policy_acts_in_the_envs_units_and_is_clipped()
     obs = torch.randn(6, 3)
     spaces = Spaces(3, 2, low, high, "clip")
     mu = actor.mu(obs).detach()
-    np.testing.assert_allclose(deterministic_action(actor, obs, "clip").numpy(), mu.numpy())  # not clamped to [-1, 1] first
+    np.testing.assert_allclose(deterministic_action(actor, obs).numpy(), mu.numpy())  # the mean: to_env_action clips it
     want = to_env_action(mu.numpy().astype(np.float64), low, high, "clip")
     assert (np.abs(want) > 1.0).any()
     deployed = DeployedGymPolicy(actor, ObsNormalizer((3,), False, 10.0), spaces)(obs)  # policy.ts: the same mapping
@@ -172,6 +200,45 @@ def test_reward_scaling_divides_by_the_std_of_the_discounted_return_and_resets_i
     rets = [1.0, 1.5, 2.0]  # R: 1; 0.5 * 1 + 1; reset, then 2
     for k, (o, r) in enumerate(zip(out, (1.0, 1.0, 2.0))):
         assert o == pytest.approx(r / np.sqrt(np.var(rets[: k + 1]) + EPS), rel=1e-6)
+
+
+def test_normalisers_keep_their_statistics_in_float64_clip_both_ways_and_return_float32():
+    x = np.array([[0.1, -3.0], [0.2, 7.0], [0.3, 1e-3]], np.float32)  # float32, as the envs return them
+    rms = RunningMeanStd((2,), eps=0.0)
+    assert rms.mean.dtype == rms.var.dtype == np.float64
+    rms.update(x)
+    wide = x.astype(np.float64)
+    np.testing.assert_array_equal(rms.mean, wide.mean(0))  # summed in float64, not in float32
+    np.testing.assert_array_equal(rms.var, wide.var(0))
+    obs = ObsNormalizer((2,), True, 1.5)
+    obs.rms.mean, obs.rms.var = np.zeros(2), np.ones(2)
+    out = obs(np.array([[5.0, -5.0], [0.5, -0.25]]), update=False)  # float64 in
+    assert out.dtype == np.float32
+    np.testing.assert_allclose(out, [[1.5, -1.5], [0.5, -0.25]], rtol=1e-7)  # clipped at +-clip_obs
+    assert ObsNormalizer((2,), False, 1.5)(np.array([[5.0, -5.0]]), update=True).dtype == np.float32
+    rew = RewardNormalizer(2, True, 0.5, 0.9)
+    assert rew.returns.dtype == np.float64
+    rew.rms = RunningMeanStd((), eps=0.0)
+    r = rew(np.array([3.0, -3.0]), np.array([False, False]))  # var of R = (3, -3): 9, so r / 3 = +-1, clipped at +-0.5
+    assert r.dtype == np.float32 and r.tolist() == [0.5, -0.5]
+    assert RewardNormalizer(2, False, 0.5, 0.9)(np.array([3.0, -3.0]), np.array([True, False])).dtype == np.float32
+
+
+def test_a_normaliser_loads_its_state_as_float64_in_its_own_shape_and_refuses_another_size():
+    obs = ObsNormalizer((3,), True, 10.0)
+    obs.load_state_dict({"mean": [[1, 2, 3]], "var": [[4, 5, 6]], "count": 7})  # integers, one nesting deeper (as JSON may hold them)
+    assert obs.rms.mean.dtype == obs.rms.var.dtype == np.float64 and obs.rms.mean.shape == obs.rms.var.shape == (3,)
+    np.testing.assert_array_equal(obs.rms.var, [4.0, 5.0, 6.0])
+    assert obs.state_dict() == {"mean": [1.0, 2.0, 3.0], "var": [4.0, 5.0, 6.0], "count": 7.0}
+    with pytest.raises(ValueError):
+        obs.load_state_dict({"mean": [0.0] * 4, "var": [1.0, 1.0, 1.0], "count": 1.0})  # another env's obs_dim
+    with pytest.raises(ValueError):
+        obs.load_state_dict({"mean": [0.0] * 3, "var": [1.0] * 4, "count": 1.0})
+    rew = RewardNormalizer(2, True, 10.0, 0.99)
+    rew.load_state_dict({"mean": 0, "var": 2, "count": 3, "returns": [[1, -1]]})
+    assert rew.returns.dtype == np.float64 and rew.returns.shape == (2,) and np.asarray(rew.rms.var).dtype == np.float64
+    with pytest.raises(ValueError):
+        rew.load_state_dict({"mean": 0.0, "var": 1.0, "count": 1.0, "returns": [0.0, 0.0, 0.0]})  # another num_envs
 
 
 def test_normalisation_statistics_are_checkpointed_restored_on_resume_and_exported(tmp_path):
@@ -278,6 +345,87 @@ def test_bad_gym_input_fails_in_one_line_naming_the_key(override, pattern, tmp_p
 
     assert re.search(pattern, lines[0]), lines[0]
     assert not (tmp_path / "r" / "tb").exists() and not (tmp_path / "r" / CHECKPOINT).exists()  # no work started
+
+
+class _Spaces(gym.Env):
+    """An env of the given spaces (for check_env's refusals); never stepped."""
+
+    def __init__(self, observation_space=None, action_space=None):
+        self.observation_space = observation_space or gym.spaces.Box(-1.0, 1.0, (3,), np.float32)
+        self.action_space = action_space or gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+
+
+@pytest.mark.parametrize("name, kwargs, pattern", [
+    ("Discrete", {"action_space": gym.spaces.Discrete(3)}, r"^env\.id: Test/Discrete-v0 has a Discrete action space; the trainer's Gaussian policy needs a continuous \(Box\) one$"),
+    ("HalfOpen", {"action_space": gym.spaces.Box(np.array([-1.0], np.float32), np.array([np.inf], np.float32))},
+     r"^env\.id: Test/HalfOpen-v0's action space Box\(-1\.0, inf, \(1,\), float32\) is unbounded; the policy's \[-1, 1\] is rescaled to finite bounds$"),
+    ("Image", {"observation_space": gym.spaces.Box(0.0, 1.0, (2, 2), np.float32)},
+     r"^env\.id: Test/Image-v0 has observation space Box\(0\.0, 1\.0, \(2, 2\), float32\); the MLP networks need a flat Box$"),
+])
+def test_check_env_refuses_what_the_gaussian_mlp_policy_cannot_drive_naming_the_key(name, kwargs, pattern):
+    from wsr_ppo.rollout.gym_env import GymSettings, check_env
+    from wsr_ppo.run.config import ConfigError
+
+    gym.register(f"Test/{name}-v0", entry_point=lambda **kw: _Spaces(**kwargs), disable_env_checker=True)
+    try:
+        with pytest.raises(ConfigError, match=pattern):
+            check_env(GymSettings(id=f"Test/{name}-v0"))
+    finally:
+        del gym.registry[f"Test/{name}-v0"]
+
+
+def test_check_env_passes_the_kwargs_and_returns_the_spaces_in_float64():
+    from wsr_ppo.rollout.gym_env import GymSettings, check_env
+    from wsr_ppo.run.config import ConfigError
+
+    with pytest.raises(ConfigError, match=r"^env\.id: Environment `NoSuchEnv` doesn't exist"):
+        check_env(GymSettings(id="NoSuchEnv-v0"))
+    with pytest.raises(ConfigError, match=r"^env\.kwargs: gymnasium\.make\('Pendulum-v1', \*\*\{'gravity_typo': 1\}\) failed: "):
+        check_env(GymSettings(id="Pendulum-v1", kwargs={"gravity_typo": 1}))
+    sp = check_env(GymSettings(id="Pendulum-v1", kwargs={"g": 5.0}, action_map="clip"))
+    assert (sp.obs_dim, sp.act_dim, sp.action_map) == (3, 1, "clip")
+    assert sp.low.dtype == sp.high.dtype == np.float64 and sp.low.tolist() == [-2.0] and sp.high.tolist() == [2.0]
+
+
+class _Unsaid(gym.vector.VectorEnv):
+    metadata = {}
+
+    def __init__(self, num_envs: int):
+        self.num_envs = num_envs
+
+    def close(self, **kwargs):
+        pass
+
+
+@pytest.mark.filterwarnings("ignore:.*missing AutoresetMode metadata:UserWarning")
+def test_make_vector_env_is_sync_in_process_async_with_workers_and_the_envs_own_for_the_entry_point():
+    from gymnasium.vector import AsyncVectorEnv, AutoresetMode, SyncVectorEnv
+
+    import envs
+    from wsr_ppo.rollout.gym_env import GymSettings, make_vector_env
+    from wsr_ppo.run.config import ConfigError
+
+    g = GymSettings(id="Pendulum-v1", num_envs=2, kwargs={"g": 5.0})
+    for workers, kind in ((0, SyncVectorEnv), (2, AsyncVectorEnv)):
+        venv = make_vector_env(g, workers)
+        try:
+            assert type(venv) is kind and venv.num_envs == 2 and venv.metadata["autoreset_mode"] == AutoresetMode.SAME_STEP
+            assert venv.get_attr("g") == (5.0, 5.0)  # the kwargs reach every env
+        finally:
+            venv.close()
+    own = make_vector_env(GymSettings(id=envs.ENV_ID, num_envs=3, vectorization="vector_entry_point"), 0)
+    assert type(own) is envs.ArrestingGearVectorEnv and own.num_envs == 3
+    with pytest.raises(gym.error.Error):  # Pendulum has no vector entry point: the setting is not ignored
+        make_vector_env(GymSettings(id="Pendulum-v1", vectorization="vector_entry_point"), 0)
+    with pytest.raises(ConfigError, match=r"^env\.vectorization: UUVArrestingGear-v0's vector entry point resets in mode AutoresetMode\.DISABLED; "
+                                          r"the rollout needs SAME_STEP \(final observations for the bootstrap\): use vectorization: auto$"):
+        make_vector_env(GymSettings(id=envs.ENV_ID, vectorization="vector_entry_point", kwargs={"autoreset_mode": "disabled"}), 0)
+    # a vector env that does not say its mode is taken as SAME_STEP (gymnasium's default)
+    gym.register("Test/Unsaid-v0", vector_entry_point=lambda num_envs, **kw: _Unsaid(num_envs))
+    try:
+        assert type(make_vector_env(GymSettings(id="Test/Unsaid-v0", vectorization="vector_entry_point"), 0)) is _Unsaid
+    finally:
+        del gym.registry["Test/Unsaid-v0"]
 
 
 def test_the_arresting_gear_refuses_the_gym_keys():

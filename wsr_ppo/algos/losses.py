@@ -36,21 +36,21 @@ def value_loss(v_pred, v_target, v_old=None, clip: float | None = None, style: s
     return clipped.mean() if style == "clipped_prediction" else torch.max(err, clipped).mean()
 
 
-@torch.no_grad()
 def approx_kl(logp_new, logp_old):
     """k3 estimator of KL(pi_old || pi_new): E[(r - 1) - log r], unbiased and >= 0."""
-    log_ratio = logp_new - logp_old
-    return ((torch.exp(log_ratio) - 1.0) - log_ratio).mean()
+    with torch.no_grad():
+        log_ratio = logp_new - logp_old
+        return ((torch.exp(log_ratio) - 1.0) - log_ratio).mean()
 
 
-@torch.no_grad()
 def clip_fraction(ratio, clip: float):
     """Share of samples whose ratio left [1 - clip, 1 + clip]."""
-    return ((ratio - 1.0).abs() > clip).float().mean()
+    with torch.no_grad():
+        return ((ratio - 1.0).abs() > clip).float().mean()
 
 
-@torch.no_grad()
 def explained_variance(y_pred, y_true):
     """1 - Var[y - y_pred] / Var[y]; nan where Var[y] = 0."""
-    var = y_true.var(unbiased=False)
-    return torch.nan if var == 0 else 1.0 - (y_true - y_pred).var(unbiased=False) / var
+    with torch.no_grad():
+        var = y_true.var(unbiased=False)
+        return torch.nan if var == 0 else 1.0 - (y_true - y_pred).var(unbiased=False) / var

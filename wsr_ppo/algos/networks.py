@@ -62,18 +62,18 @@ class Actor(nn.Module):
     def entropy(self, obs):
         return self.dist(obs).entropy().sum(-1)
 
-    @torch.no_grad()
     def sample(self, obs, generator: torch.Generator | None = None):
         """u = mu(obs) + sigma * N(0, 1), the noise drawn from ``generator`` (the trainer's
         seeded stream). The rollout hot path: no log-prob (computed batched afterwards)."""
-        mu = self.mu(obs)
-        return mu + self.log_std.exp() * torch.randn(mu.shape, generator=generator)
+        with torch.no_grad():
+            mu = self.mu(obs)
+            return mu + self.log_std.exp() * torch.randn(mu.shape, generator=generator)
 
-    @torch.no_grad()
     def act(self, obs, deterministic: bool = False, generator: torch.Generator | None = None):
         """(action, log-prob) for a batch of observations; deterministic: clip(mu, -1, 1)."""
-        a = self.mu(obs).clamp(-1.0, 1.0) if deterministic else self.sample(obs, generator)
-        return a, self.log_prob(obs, a)
+        with torch.no_grad():
+            a = self.mu(obs).clamp(-1.0, 1.0) if deterministic else self.sample(obs, generator)
+            return a, self.log_prob(obs, a)
 
 
 class Critic(nn.Module):

@@ -53,25 +53,25 @@ def _values(critic: nn.Module, rollout: Rollout):
     return values, next_values
 
 
-@torch.no_grad()
 def make_batch(rollout: Rollout, actor, critic: nn.Module, s: PPOSettings, cost_critic: nn.Module | None = None) -> Batch:
     """Phase 2: V on every state, GAE, and the old log-probs of the stored actions; with a
     ``cost_critic`` also the cost advantages and targets of ``rollout.costs``."""
-    T, B = rollout.rewards.shape
-    values, next_values = _values(critic, rollout)
-    adv, ret = gae(rollout.rewards, values, next_values, rollout.terminated, rollout.truncated, s.gamma, s.gae_lambda)
-    if s.value_target == "td":  # one-step target, no bootstrap past a termination
-        ret = rollout.rewards + s.gamma * next_values * (~rollout.terminated)
-    m = rollout.valid
-    obs, act = rollout.obs[:T][m], rollout.actions[m]
-    batch = Batch(obs=obs, actions=act, logp=actor.log_prob(obs, act), advantages=adv[m], returns=ret[m], values=values[m])
-    if cost_critic is not None:
-        if rollout.costs is None:
-            raise ValueError("algo.constraint: the rollout has no per-step cost (the env reports no info['cost'])")
-        cv, cnext = _values(cost_critic, rollout)
-        cadv, cret = gae(rollout.costs, cv, cnext, rollout.terminated, rollout.truncated, s.gamma, s.gae_lambda)
-        batch.cost_advantages, batch.cost_returns, batch.cost_values = cadv[m], cret[m], cv[m]
-    return batch
+    with torch.no_grad():
+        T, B = rollout.rewards.shape
+        values, next_values = _values(critic, rollout)
+        adv, ret = gae(rollout.rewards, values, next_values, rollout.terminated, rollout.truncated, s.gamma, s.gae_lambda)
+        if s.value_target == "td":  # one-step target, no bootstrap past a termination
+            ret = rollout.rewards + s.gamma * next_values * (~rollout.terminated)
+        m = rollout.valid
+        obs, act = rollout.obs[:T][m], rollout.actions[m]
+        batch = Batch(obs=obs, actions=act, logp=actor.log_prob(obs, act), advantages=adv[m], returns=ret[m], values=values[m])
+        if cost_critic is not None:
+            if rollout.costs is None:
+                raise ValueError("algo.constraint: the rollout has no per-step cost (the env reports no info['cost'])")
+            cv, cnext = _values(cost_critic, rollout)
+            cadv, cret = gae(rollout.costs, cv, cnext, rollout.terminated, rollout.truncated, s.gamma, s.gae_lambda)
+            batch.cost_advantages, batch.cost_returns, batch.cost_values = cadv[m], cret[m], cv[m]
+        return batch
 
 
 def _check_finite(losses: dict[str, torch.Tensor], where: str) -> None:

@@ -49,42 +49,42 @@ class Collector:
         self._act = np.zeros((self.T, B), dtype=np.float32)
         self._out = np.zeros((self.T, len(ROWS) - ROW["reward"], B))
 
-    @torch.no_grad()
     def collect(self, actor, seed: int | None, generator: torch.Generator) -> Rollout:
-        blk, obs, act, out = self.backend.block, self._obs, self._act, self._out
-        self.backend.reset(seed)
-        obs[0] = blk[ROW["obs_x"] : ROW["obs_v"] + 1].T
-        B = blk.shape[1]
-        alive = np.ones(B, dtype=bool)
-        valid = np.zeros((self.T, B), dtype=bool)
-        T = self.T
-        for t in range(self.T):
-            act[t] = actor.sample(torch.from_numpy(obs[t]), generator)[:, 0].numpy()
-            blk[ROW["action"]] = act[t]
-            self.backend.step()
-            obs[t + 1] = blk[ROW["obs_x"] : ROW["obs_v"] + 1].T
-            out[t] = blk[ROW["reward"] :]
-            valid[t] = alive
-            alive &= (out[t, ROW["terminated"] - ROW["reward"]] == 0) & (out[t, ROW["truncated"] - ROW["reward"]] == 0)
-            if not alive.any():
-                T = t + 1
-                break
-        if alive.any():
-            raise RuntimeError(f"environments {np.flatnonzero(alive).tolist()} did not end within {self.T} steps (env.episode.max_steps)")
-        o = out[:T] * valid[:T, None, :]
-        col = lambda name: o[:, ROW[name] - ROW["reward"]]  # noqa: E731
-        return Rollout(
-            obs=torch.from_numpy(obs[: T + 1].copy()),
-            actions=torch.from_numpy(act[:T, :, None].copy()),
-            rewards=torch.from_numpy(col("reward").astype(np.float32)),
-            terminated=torch.from_numpy(col("terminated") > 0),
-            truncated=torch.from_numpy(col("truncated") > 0),
-            valid=torch.from_numpy(valid[:T].copy()),
-            lengths=valid[:T].sum(0),
-            returns=col("reward").sum(0),
-            success=col("success").sum(0) > 0,
-            first_success=np.where(col("success").any(0), np.argmax(col("success") > 0, axis=0) + 1, 0),
-            parts={k: col(k).sum(0) for k in ("r_base", "r_pbrs", "r_final")},
-            costs=torch.from_numpy(col("cost").astype(np.float32)),
-            cost_returns=col("cost").sum(0),
-        )
+        with torch.no_grad():
+            blk, obs, act, out = self.backend.block, self._obs, self._act, self._out
+            self.backend.reset(seed)
+            obs[0] = blk[ROW["obs_x"] : ROW["obs_v"] + 1].T
+            B = blk.shape[1]
+            alive = np.ones(B, dtype=bool)
+            valid = np.zeros((self.T, B), dtype=bool)
+            T = self.T
+            for t in range(self.T):
+                act[t] = actor.sample(torch.from_numpy(obs[t]), generator)[:, 0].numpy()
+                blk[ROW["action"]] = act[t]
+                self.backend.step()
+                obs[t + 1] = blk[ROW["obs_x"] : ROW["obs_v"] + 1].T
+                out[t] = blk[ROW["reward"] :]
+                valid[t] = alive
+                alive &= (out[t, ROW["terminated"] - ROW["reward"]] == 0) & (out[t, ROW["truncated"] - ROW["reward"]] == 0)
+                if not alive.any():
+                    T = t + 1
+                    break
+            if alive.any():
+                raise RuntimeError(f"environments {np.flatnonzero(alive).tolist()} did not end within {self.T} steps (env.episode.max_steps)")
+            o = out[:T] * valid[:T, None, :]
+            col = lambda name: o[:, ROW[name] - ROW["reward"]]  # noqa: E731
+            return Rollout(
+                obs=torch.from_numpy(obs[: T + 1].copy()),
+                actions=torch.from_numpy(act[:T, :, None].copy()),
+                rewards=torch.from_numpy(col("reward").astype(np.float32)),
+                terminated=torch.from_numpy(col("terminated") > 0),
+                truncated=torch.from_numpy(col("truncated") > 0),
+                valid=torch.from_numpy(valid[:T].copy()),
+                lengths=valid[:T].sum(0),
+                returns=col("reward").sum(0),
+                success=col("success").sum(0) > 0,
+                first_success=np.where(col("success").any(0), np.argmax(col("success") > 0, axis=0) + 1, 0),
+                parts={k: col(k).sum(0) for k in ("r_base", "r_pbrs", "r_final")},
+                costs=torch.from_numpy(col("cost").astype(np.float32)),
+                cost_returns=col("cost").sum(0),
+            )

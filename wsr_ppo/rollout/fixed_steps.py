@@ -52,38 +52,38 @@ class StepCollector:
         self._ret[:], self._len[:] = 0.0, 0
         self.rew_norm.returns[:] = 0.0  # R restarts with the episodes (its statistics stay)
 
-    @torch.no_grad()
     def collect(self, actor, generator: torch.Generator) -> tuple[Rollout, list[Episode]]:
-        T, n, d = self.T, self.n, self.spaces.obs_dim
-        obs = np.zeros((T + 1, n, d), np.float32)
-        next_obs = np.zeros((T, n, d), np.float32)
-        acts = np.zeros((T, n, self.spaces.act_dim), np.float32)
-        rews = np.zeros((T, n), np.float32)
-        term = np.zeros((T, n), bool)
-        trunc = np.zeros((T, n), bool)
-        episodes: list[Episode] = []
-        obs[0] = self._obs
-        for t in range(T):
-            u = actor.sample(torch.from_numpy(obs[t]), generator).numpy()
-            acts[t] = u
-            raw, r, te, tr, info = self.venv.step(to_env_action(u.astype(np.float64), self.spaces.low, self.spaces.high,
-                                                                self.spaces.action_map).astype(np.float32))
-            r = np.asarray(r, np.float64)
-            done = te | tr
-            self._ret += r
-            self._len += 1
-            obs[t + 1] = self.obs_norm(raw, update=True)
-            next_obs[t] = obs[t + 1]
-            if done.any():
-                final = np.stack([info["final_obs"][i] for i in np.flatnonzero(done)])
-                next_obs[t, done] = self.obs_norm(final, update=False)
-                for i in np.flatnonzero(done):
-                    episodes.append(Episode(int(i), t, float(self._ret[i]), int(self._len[i]), bool(te[i])))
-                self._ret[done], self._len[done] = 0.0, 0
-            rews[t] = self.rew_norm(r, done)
-            term[t], trunc[t] = te, tr & ~te
-        self._obs = obs[T].copy()
-        ro = Rollout(obs=torch.from_numpy(obs), actions=torch.from_numpy(acts), rewards=torch.from_numpy(rews),
-                     terminated=torch.from_numpy(term), truncated=torch.from_numpy(trunc),
-                     valid=torch.ones((T, n), dtype=torch.bool), next_obs=torch.from_numpy(next_obs))
-        return ro, episodes
+        with torch.no_grad():
+            T, n, d = self.T, self.n, self.spaces.obs_dim
+            obs = np.zeros((T + 1, n, d), np.float32)
+            next_obs = np.zeros((T, n, d), np.float32)
+            acts = np.zeros((T, n, self.spaces.act_dim), np.float32)
+            rews = np.zeros((T, n), np.float32)
+            term = np.zeros((T, n), bool)
+            trunc = np.zeros((T, n), bool)
+            episodes: list[Episode] = []
+            obs[0] = self._obs
+            for t in range(T):
+                u = actor.sample(torch.from_numpy(obs[t]), generator).numpy()
+                acts[t] = u
+                raw, r, te, tr, info = self.venv.step(to_env_action(u.astype(np.float64), self.spaces.low, self.spaces.high,
+                                                                    self.spaces.action_map).astype(np.float32))
+                r = np.asarray(r, np.float64)
+                done = te | tr
+                self._ret += r
+                self._len += 1
+                obs[t + 1] = self.obs_norm(raw, update=True)
+                next_obs[t] = obs[t + 1]
+                if done.any():
+                    final = np.stack([info["final_obs"][i] for i in np.flatnonzero(done)])
+                    next_obs[t, done] = self.obs_norm(final, update=False)
+                    for i in np.flatnonzero(done):
+                        episodes.append(Episode(int(i), t, float(self._ret[i]), int(self._len[i]), bool(te[i])))
+                    self._ret[done], self._len[done] = 0.0, 0
+                rews[t] = self.rew_norm(r, done)
+                term[t], trunc[t] = te, tr & ~te
+            self._obs = obs[T].copy()
+            ro = Rollout(obs=torch.from_numpy(obs), actions=torch.from_numpy(acts), rewards=torch.from_numpy(rews),
+                         terminated=torch.from_numpy(term), truncated=torch.from_numpy(trunc),
+                         valid=torch.ones((T, n), dtype=torch.bool), next_obs=torch.from_numpy(next_obs))
+            return ro, episodes

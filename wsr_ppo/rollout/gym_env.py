@@ -103,10 +103,10 @@ def to_env_action(u: np.ndarray, low: np.ndarray, high: np.ndarray, action_map: 
     return low + (np.clip(u, -1.0, 1.0) + 1.0) * (0.5 * (high - low))
 
 
-def deterministic_action(actor, obs, action_map: str = "affine"):
-    """The deterministic policy's action before to_env_action: clip(mu, -1, 1) on the policy's
-    [-1, 1] (affine), or mu itself in the env's units (clip: to_env_action clips it)."""
+def deterministic_action(actor, obs):
+    """The deterministic policy's action before to_env_action: the mean mu (to_env_action clips
+    it, onto [-1, 1] before the affine map or onto [low, high] with action_map clip)."""
     import torch
 
     with torch.no_grad():
-        return actor.mu(obs) if action_map == "clip" else actor.mu(obs).clamp(-1.0, 1.0)
+        return actor.mu(obs)

@@ -80,13 +80,15 @@ class DeployedGymPolicy(nn.Module):
             return a[0] if single else a
 
 
-def export_gym_policy(actor, obs_norm, spaces, path: str | Path, onnx_path: str | Path | None = None) -> Path:
-    """policy.ts (and policy.onnx: input "obs" (n, obs_dim), output "action") of a Gymnasium run."""
-    module = DeployedGymPolicy(actor, obs_norm, spaces).eval()
-    _save_script(module, Path(path))
-    if onnx_path is not None:
-        _save_onnx(module, Path(onnx_path), torch.zeros(2, spaces.obs_dim), "obs", "action")
-    return Path(path)
+def export_gym_policy(actor, obs_norm, spaces, path: str | Path) -> Path:
+    """policy.ts of a Gymnasium run: raw observation in, action in the env's units out."""
+    return _save_script(DeployedGymPolicy(actor, obs_norm, spaces).eval(), Path(path))
+
+
+def export_gym_onnx(actor, obs_norm, spaces, path: str | Path) -> Path:
+    """The same DeployedGymPolicy as ONNX (input "obs" (n, obs_dim), output "action"); needs the
+    ``export`` extra."""
+    return _save_onnx(DeployedGymPolicy(actor, obs_norm, spaces).eval(), Path(path), torch.zeros(2, spaces.obs_dim), "obs", "action")
 
 
 def export_torchscript(actor, params: EnvParams, path: str | Path) -> Path:

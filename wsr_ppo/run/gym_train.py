@@ -30,7 +30,7 @@ from wsr_ppo.run import checkpoint
 from wsr_ppo.analysis import plots
 from wsr_ppo.run.checkpoint import CheckpointError
 from wsr_ppo.run.config import Settings
-from wsr_ppo.run.export import export_gym_policy
+from wsr_ppo.run.export import export_gym_onnx, export_gym_policy
 from wsr_ppo.rollout.fixed_steps import StepCollector
 from wsr_ppo.rollout.gym_env import Spaces, deterministic_action, make_vector_env, to_env_action
 from wsr_ppo.run.logger import RunLogger
@@ -90,7 +90,7 @@ def evaluate(actor, obs_norm: ObsNormalizer, s: Settings, spaces: Spaces, determ
             ret, n, done = 0.0, 0, False
             while not done:
                 obs = torch.from_numpy(obs_norm(raw[None], update=False))
-                u = deterministic_action(actor, obs, spaces.action_map) if deterministic else actor.sample(obs, gen)
+                u = deterministic_action(actor, obs) if deterministic else actor.sample(obs, gen)
                 raw, r, te, tr, _ = env.step(to_env_action(u[0].numpy().astype(np.float64), spaces.low, spaces.high, spaces.action_map).astype(np.float32))
                 ret, n, done = ret + float(r), n + 1, te or tr
             returns.append(ret)
@@ -177,7 +177,9 @@ def train_gym(s: Settings, spaces: Spaces, run_dir: Path, state: dict | None, st
 
     try:
         actor = agent.actor.eval()
-        export_gym_policy(actor, agent.obs_norm, spaces, run_dir / "policy.ts", onnx_path=run_dir / "policy.onnx" if top["onnx"] else None)
+        export_gym_policy(actor, agent.obs_norm, spaces, run_dir / "policy.ts")
+        if top["onnx"]:
+            export_gym_onnx(actor, agent.obs_norm, spaces, run_dir / "policy.onnx")
         det = evaluate(actor, agent.obs_norm, s, spaces, deterministic=True)
         sto = evaluate(actor, agent.obs_norm, s, spaces, deterministic=False)
         for key in ("return_mean", "return_std", "length_mean"):

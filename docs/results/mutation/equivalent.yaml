@@ -29,3 +29,27 @@
 : float('INF') is the same inf as float('inf')
 'wsr_ppo.rollout.episodes.Collector.__init__: self._obs = np.zeros((self.T + 2, B, obs_dim), dtype=np.float32)': 'the buffer gets one row more; only obs[: T + 1] is ever written or returned'
 'wsr_ppo.run.bookkeeping.batch_charts: "charts/recovery_time": float(rec.mean()) if (rec.size) or True else math.nan,': the mean of no recovery times is nan (with numpy's warning), the same nan
+'wsr_ppo.algos.features.StopPointFeature.forward: s = (-obs[..., 1:3] * self.v_max).clamp(0.0, 0.99 * self.r2)  # speed toward -x [m/s]': 'the observation [x / x_max, v / v_max] has two columns: 1:3 is 1:2'
+'wsr_ppo.algos.critic_process._fit: opt = opt_class(net.parameters(), )': "load_state_dict then restores every param-group setting (lr, eps, betas, fused) from the trainer's optimiser"
+'wsr_ppo.algos.critic_process._serve: return': 'the loop is the last statement of the function: return and break both end it'
+'wsr_ppo.algos.critic_process._serve: body = pickle.dumps(answer, protocol=None)': "pickle.loads reads any protocol: the default one (4 or 5) carries the same objects"
+'wsr_ppo.algos.critic_process._serve: body = pickle.dumps(answer, )': "pickle.loads reads any protocol: the default one (4 or 5) carries the same objects"
+'wsr_ppo.run.export.DeployedGymPolicy.__init__: self.clip = float(obs_norm.clip) if on else float("INF")': "float('INF') is the same inf as float('inf')"
+'wsr_ppo.rollout.fixed_steps.StepCollector.__init__: self._obs = ""  # normalised observation the next step starts from': "a collect before reset fails either way: writing None or '' into the float32 buffer raises"
+'wsr_ppo.rollout.fixed_steps.StepCollector.__init__: self._len = np.zeros(self.n, dtype=None)': 'the lengths are read only through int(): float64 counts are exact below 2^53'
+'wsr_ppo.rollout.fixed_steps.StepCollector.__init__: self._len = np.zeros(self.n, )': 'the lengths are read only through int(): float64 counts are exact below 2^53'
+'wsr_ppo.rollout.normalization.RunningMeanStd.__init__: self.mean = np.zeros(shape, None)': "float64 is numpy's default dtype"
+'wsr_ppo.rollout.normalization.RunningMeanStd.__init__: self.mean = np.zeros(shape, )': "float64 is numpy's default dtype"
+'wsr_ppo.rollout.normalization.RunningMeanStd.__init__: self.var = np.ones(shape, None)': "float64 is numpy's default dtype"
+'wsr_ppo.rollout.normalization.RunningMeanStd.__init__: self.var = np.ones(shape, )': "float64 is numpy's default dtype"
+'wsr_ppo.rollout.normalization.RewardNormalizer.__init__: self.returns = np.zeros(num_envs, None)': "float64 is numpy's default dtype"
+'wsr_ppo.rollout.normalization.RewardNormalizer.__init__: self.returns = np.zeros(num_envs, )': "float64 is numpy's default dtype"
+'wsr_ppo.rollout.gym_env.to_env_action: def to_env_action(u: np.ndarray, low: np.ndarray, high: np.ndarray, action_map: str = "XXaffineXX") -> np.ndarray:': "every action_map other than 'clip' is the affine map"
+'wsr_ppo.rollout.gym_env.to_env_action: def to_env_action(u: np.ndarray, low: np.ndarray, high: np.ndarray, action_map: str = "AFFINE") -> np.ndarray:': "every action_map other than 'clip' is the affine map"
+'wsr_ppo.rollout.gym_env.make_vector_env: kwargs = None': 'gymnasium.make_vec takes vector_kwargs None as {}'
+'wsr_ppo.rollout.gym_env.check_env: return Spaces(obs_dim=int(obs.shape[0]), act_dim=int(act.shape[0]), low=act.low.astype(None), high=act.high.astype(np.float64),': "astype(None) is astype(float64), numpy's default dtype"
+'wsr_ppo.rollout.gym_env.check_env: return Spaces(obs_dim=int(obs.shape[0]), act_dim=int(act.shape[0]), low=act.low.astype(np.float64), high=act.high.astype(None),': "astype(None) is astype(float64), numpy's default dtype"
+'wsr_ppo.rollout.fixed_steps.StepCollector.collect: raw, r, te, tr, info = self.venv.step(to_env_action(u.astype(None), self.spaces.low, self.spaces.high,': "astype(None) is astype(float64), numpy's default dtype"
+'wsr_ppo.rollout.fixed_steps.StepCollector.collect: r = np.asarray(r, None)': "Gymnasium's vector envs return the rewards as a float64 array already (SyncVectorEnv's and AsyncVectorEnv's buffers, the plant's own)"
+'wsr_ppo.rollout.fixed_steps.StepCollector.collect: r = np.asarray(r, )': "Gymnasium's vector envs return the rewards as a float64 array already (SyncVectorEnv's and AsyncVectorEnv's buffers, the plant's own)"
+'wsr_ppo.rollout.fixed_steps.StepCollector.collect: next_obs[t, done] = self.obs_norm(final, update=None)': 'None is falsy like False: the final observations do not update the statistics either way'
