@@ -58,19 +58,19 @@ test-fast: $(STAMP) ## the fast tier: every test not marked slow (-m "not slow")
 # Mutation testing (not in CI): mutmut plants small bugs in the core modules ([tool.mutmut] in
 # pyproject.toml), one at a time in a copy of the tree (mutants/), and runs the fast tier against
 # each; the report lists every survivor not explained in docs/results/mutation/equivalent.yaml or
-# slow_only.yaml. Two parts, each its own mutmut run and report (docs/results/mutation/<part>/):
-# rl = wsr_ppo/ (the algorithm, rollouts, bookkeeping, export), plant = envs/ (the simulator);
-# e.g. make mutation PART=plant. Mutant names are globs too: make mutation PART=rl MUTANTS='wsr_ppo.algos.gae*'
+# slow_only.yaml. Four parts, each its own mutmut run and report (docs/results/mutation/<part>/, the
+# parts in experiments/mutation_report.py): algos (wsr_ppo/algos), loop (rollout, run, analysis),
+# plant (envs/arresting_gear, braking), physics (the other envs modules); e.g. make mutation PART=plant.
+# The parts share one mutants/ (mutmut's per-test coverage is collected once, by the first part).
 # One thread per test process: a forked child that inherits an OpenMP pool spins until mutmut's CPU limit.
-PART ?= rl plant
-MUTANTS ?=
-mutation: $(STAMP) ## mutation testing of the core modules with the fast tests -> docs/results/mutation/{rl,plant}/ (two parts, PART=rl|plant)
+PART ?= algos loop plant physics
+mutation: $(STAMP) ## mutation testing of the core modules with the fast tests -> docs/results/mutation/<part>/ (4 parts, PART=algos|loop|plant|physics)
 	$(PY) -m pip install -q -e ".[dev,mutation]"
+	rm -rf mutants
 	status=0; for part in $(PART); do \
-	  case $$part in rl) pkg=wsr_ppo;; plant) pkg=envs;; *) echo "PART: rl or plant, got '$$part'" >&2; exit 2;; esac; \
-	  rm -rf mutants; \
-	  OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(PY) -m mutmut run --max-children $(TEST_JOBS) $(or $(MUTANTS),"$$pkg.*") || exit 1; \
-	  $(PY) experiments/mutation_report.py --only $$pkg/ --out docs/results/mutation/$$part || status=1; \
+	  globs=$$($(PY) experiments/mutation_report.py --part $$part --globs) || exit 2; \
+	  OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(PY) -m mutmut run --max-children $(TEST_JOBS) $$globs || exit 1; \
+	  $(PY) experiments/mutation_report.py --part $$part || status=1; \
 	done; exit $$status
 
 bench: $(STAMP) ## simulator and training throughput, the paper run's wall-clock, ours vs Stable-Baselines3 (~25 min)

@@ -1,16 +1,17 @@
 """The report of a mutation run (make mutation): score per module, every surviving mutant.
 
-    python experiments/mutation_report.py [--only wsr_ppo/] [--out docs/results/mutation/rl]
+    python experiments/mutation_report.py --part algos          # -> docs/results/mutation/algos/
+    python experiments/mutation_report.py --part algos --globs  # the part's mutant names for ``mutmut run``
 
 Reads what ``mutmut run`` left in mutants/ (one ``<module>.meta`` per mutated module, the
 exit code of the fast test tier against each mutant) for the modules of [tool.mutmut]
-only_mutate under ``--only`` (a path prefix; default all), and two committed lists in
-docs/results/mutation/:
+only_mutate in one part (``PARTS``: make mutation runs and reports each part on its own, so that
+each stays within ~15 min on 2 cores), and two committed lists in docs/results/mutation/:
   equivalent.yaml  mutants that no test can kill because they do not change behaviour
   slow_only.yaml   mutants that change behaviour but that only a slow test can reach (the slow
                    test that kills each, and why the fast tier cannot)
 each keyed by mutant, with a one-line reason (slow_only.yaml also takes '<module>.<function>: *',
-every mutant of a function). Writes to ``--out``:
+every mutant of a function). Writes to docs/results/mutation/<part>/:
 
   scores.csv   per module: mutants, killed, timeouts, equivalent, slow only, survived, the score
                (killed + timeouts) / (mutants - equivalent) of the fast tier
@@ -40,6 +41,13 @@ TIMEOUT = {36, 24, -24, 152, 255}
 
 
 LISTS = ROOT / "docs" / "results" / "mutation"
+#: the parts of make mutation: path prefixes of [tool.mutmut] only_mutate
+PARTS = {
+    "algos": ("wsr_ppo/algos/",),
+    "loop": ("wsr_ppo/rollout/", "wsr_ppo/run/", "wsr_ppo/analysis/"),
+    "plant": ("envs/arresting_gear.py", "envs/braking.py"),
+    "physics": ("envs/friction.py", "envs/geometry.py", "envs/hydraulics.py", "envs/hydrodynamics.py", "envs/reward.py", "envs/sensors.py"),
+}
 
 
 def _listed(path: Path) -> dict[str, str]:
@@ -66,11 +74,19 @@ def _key(name: str, diff: str) -> str:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--only", default="", help="path prefix of the modules to report (e.g. wsr_ppo/ or envs/)")
-    ap.add_argument("--out", default=str(LISTS))
+    ap.add_argument("--part", required=True, choices=sorted(PARTS))
+    ap.add_argument("--globs", action="store_true", help="print the part's mutant name globs for mutmut run, and stop")
     args = ap.parse_args()
-    out = Path(args.out)
-    modules = [m for m in tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["mutmut"]["only_mutate"] if m.startswith(args.only)]
+    out = LISTS / args.part
+    configured = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["mutmut"]["only_mutate"]
+    modules = [m for m in configured if m.startswith(PARTS[args.part])]
+    if args.globs:
+        print(" ".join(m.removesuffix(".py").replace("/", ".") + ".*" for m in modules))
+        return 0
+    orphans = [m for m in configured if not any(m.startswith(PARTS[p]) for p in PARTS)]
+    if orphans:
+        print(f"[tool.mutmut] only_mutate: {orphans} belong to no part of experiments/mutation_report.py PARTS", file=sys.stderr)
+        return 2
     equivalent, slow_only = (_listed(LISTS / f) for f in ("equivalent.yaml", "slow_only.yaml"))
     if set(equivalent) & set(slow_only):
         print(f"listed both as equivalent and as slow only: {sorted(set(equivalent) & set(slow_only))}", file=sys.stderr)
@@ -111,9 +127,8 @@ def main() -> int:
         w.writeheader()
         w.writerows(rows)
     tot = {k: sum(r[k] for r in rows) for k in ("mutants", "killed", "timeouts", "equivalent", "slow_only", "survived")}
-    part = f" over {args.only}" if args.only else ""
-    lines = ["# Mutation testing: surviving mutants", "",
-             f"`make mutation` (mutmut over the core modules{part}, the fast test tier `-m \"not slow\"` against each mutant).",
+    lines = [f"# Mutation testing, part {args.part}: surviving mutants", "",
+             f"`make mutation PART={args.part}` (mutmut over {', '.join(PARTS[args.part])}, the fast test tier `-m \"not slow\"` against each mutant).",
              f"Score = (killed + timeouts) / (mutants - equivalent): what the fast tier catches; target {TARGET:.0%} per module. "
              "Equivalent mutants and why: `../equivalent.yaml`; mutants only a slow test reaches, which one and why: `../slow_only.yaml`.", "",
              "| module | mutants | killed | timeouts | equivalent | slow only | survived | score |", "|---|---|---|---|---|---|---|---|"]

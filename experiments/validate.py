@@ -478,7 +478,7 @@ def figure(tasks: list[dict], curves: list[dict], path: Path) -> None:
                 band = [(np.nanmean(v), np.nanmin(v), np.nanmax(v)) if np.isfinite(v).any() else (math.nan,) * 3 for v in y]
                 what = "band: min-max"
             mean, lo, hi = (np.array(z) for z in zip(*band))
-            ax.plot(steps, mean, color=color, lw=2, label=f"{LABEL[algo]} (mean of {n} seeds, {what})")
+            ax.plot(steps, mean, color=color, lw=2, label=f"{LABEL[algo]} (mean of {n} seed{'s' if n != 1 else ''}, {what})")
             ax.fill_between(steps, lo, hi, color=color, alpha=0.2)
         p = t["published"]
         ax.axhline(p["value"], color="k", ls="--", lw=1, label=f"published {p['value']:g}")

@@ -168,7 +168,7 @@ def _scripted_rollout():
 def test_a_made_up_batch_is_counted_by_hand():
     ro = _scripted_rollout()
     assert ro.lengths.tolist() == [3, 5, 4]
-    assert ro.actions.dtype == torch.float32 and ro.obs.dtype == torch.float32 and ro.obs.shape == (6, 3, 2)
+    assert all(t.dtype == torch.float32 for t in (ro.actions, ro.obs, ro.rewards, ro.costs)) and ro.obs.shape == (6, 3, 2)
     assert ro.returns.tolist() == [6.0, 150.0, -10.0]  # env 0's steps 4-5 (100 each) are the next episode's
     assert ro.success.tolist() == [True, False, True]  # success is the box, not `terminated` (env 1 terminated outside it)
     assert ro.first_success.tolist() == [2, 0, 3]  # the step that reached the box, 1-based
@@ -177,6 +177,13 @@ def test_a_made_up_batch_is_counted_by_hand():
     assert ro.valid.numpy().astype(int).T.tolist() == [[1, 1, 1, 0, 0], [1, 1, 1, 1, 1], [1, 1, 1, 1, 0]]
     assert ro.rewards[3:, 0].tolist() == [0.0, 0.0] and ro.costs[4, 2].item() == 0.0  # masked past each end
     assert ro.terminated[:, 1].tolist() == [False] * 4 + [True] and ro.truncated[:, 2].tolist() == [False] * 3 + [True, False]
+
+
+def test_a_batch_whose_episodes_outlast_the_collector_is_refused_naming_them():
+    from wsr_ppo.rollout.episodes import Collector
+
+    with pytest.raises(RuntimeError, match=r"^environments \[1, 2\] did not end within 3 steps \(env\.episode\.max_steps\)$"):
+        Collector(_ScriptedBackend(SCRIPT), max_steps=3).collect(_ZeroActor(), 0, torch.Generator())  # env 0 ends at step 3, 1 and 2 later
 
 
 def test_the_logged_charts_and_episode_rows_of_a_made_up_batch_by_hand():

@@ -164,6 +164,9 @@ def test_cost_advantages_are_the_gae_of_the_costs():
     torch.testing.assert_close(b.cost_returns, want)  # + V_c = 0
     adv, _ = gae(costs, torch.zeros(T, B), torch.zeros(T, B), term, trunc, 0.9, 0.5)
     torch.testing.assert_close(b.cost_advantages, adv[valid])
+    ro.costs = None  # an env that reports no cost, under a constrained algo
+    with pytest.raises(ValueError, match=r"^algo\.constraint: the rollout has no per-step cost \(the env reports no info\['cost'\]\)$"):
+        make_batch(ro, Actor(), Critic(), s, cost_critic=_Zero())
 
 
 def _batch_with_costs(n=24, seed=0):
@@ -191,6 +194,39 @@ def test_with_lambda_zero_the_constrained_update_moves_actor_and_critic_exactly_
         assert torch.equal(x, y)
     assert out["losses/policy_loss"] == ref["losses/policy_loss"]
     assert out["losses/cost_value_loss"] > 0
+
+
+def test_the_logged_cost_critic_statistics_by_hand():
+    from wsr_ppo.algos.losses import explained_variance, value_loss
+
+    actor, critic, cc, b = _batch_with_costs()
+    s = PPOSettings(update_epochs=2, num_minibatches=1, clip_value=0.3)
+    losses, real = [], value_loss
+    import wsr_ppo.algos.ppo as ppo
+
+    ppo.value_loss = lambda *a, **k: (lambda v: (losses.append(float(v)), v)[1])(real(*a, **k))
+    try:
+        o = _opts(actor, critic, cc)
+        out = update(actor, critic, o[0], o[1], b, s, torch.Generator().manual_seed(1), cost=(cc, o[2], 0.5))
+    finally:
+        ppo.value_loss = real
+    # per minibatch: the value loss, then the cost value loss; two epochs of one minibatch
+    assert out["losses/value_loss"] == pytest.approx((losses[0] + losses[2]) / 2, rel=1e-6)
+    assert out["losses/cost_value_loss"] == pytest.approx((losses[1] + losses[3]) / 2, rel=1e-12)
+    assert out["losses/cost_explained_variance"] == float(explained_variance(b.cost_values, b.cost_returns))
+
+
+def test_joint_clipping_clips_the_cost_critic_on_its_own():
+    from wsr_ppo.algos.ppo import _clip
+
+    nets = [torch.nn.Linear(3, 2) for _ in range(3)]
+    for k, net in enumerate(nets):
+        for p in net.parameters():
+            p.grad = torch.full_like(p, 10.0 * (k + 1))
+    _clip(nets, PPOSettings(max_grad_norm=0.5, grad_clip="joint"))
+    norm = lambda *ns: torch.sqrt(sum((p.grad**2).sum() for n in ns for p in n.parameters()))  # noqa: E731
+    assert norm(nets[0], nets[1]).item() == pytest.approx(0.5, rel=1e-5)  # actor and critic: one norm
+    assert norm(nets[2]).item() == pytest.approx(0.5, rel=1e-5)  # the cost critic alone
 
 
 def test_the_actor_sees_the_penalised_advantage_and_the_cost_critic_learns_the_cost_targets():

@@ -24,6 +24,9 @@ from wsr_ppo.run.config import settings
 from wsr_ppo.run.train import CHECKPOINT, train
 
 ROOT = Path(__file__).resolve().parent.parent
+# a worker or a trainer blocked on the pipe uses no CPU: without a wall-clock limit a protocol bug (or a
+# mutant of make mutation) hangs the suite; each test here takes a few seconds (used when pytest-timeout is installed)
+pytestmark = pytest.mark.timeout(30)
 N = 600
 SETTINGS = PPOSettings(num_minibatches=4, update_epochs=3, clip_value=0.5)
 
@@ -96,6 +99,17 @@ def test_a_nan_in_the_critic_process_names_the_loss_and_the_minibatch(process):
 
     with pytest.raises(FloatingPointError, match=r"non-finite value loss = nan at update, epoch 0, minibatch 0"):
         _run_update(SETTINGS, False, process, batch_fn=poisoned)
+
+
+def test_a_nan_in_the_cost_critic_names_the_cost_value_loss():
+    def poisoned(nets):
+        b = _batch(nets)
+        b.cost_returns[:] = float("nan")
+        return b
+
+    for proc in (None, _InProcess()):
+        with pytest.raises(FloatingPointError, match=r"non-finite cost value loss = nan at update, epoch 0, minibatch 0"):
+            _run_update(SETTINGS, True, proc, batch_fn=poisoned)
 
 
 def _cfg(tmp_path: Path, name: str, *overrides: str) -> dict:
@@ -215,3 +229,128 @@ def test_an_answer_that_does_not_pickle_comes_back_as_its_message(monkeypatch):
         torch.set_num_threads(threads)
     ((tag, err),) = _answers(stdout.buffer.getvalue())
     assert tag == b"E" and type(err) is RuntimeError and str(err) == "Unpicklable: the job failed (no pickling)"
+
+
+def test_the_worker_starts_as_a_plain_subprocess_of_this_checkout_with_its_thread_count(monkeypatch):
+    import subprocess
+    import sys
+
+    from wsr_ppo.algos import critic_process
+    from wsr_ppo.algos.critic_process import _REPO, _worker_env
+
+    monkeypatch.setenv("PYTHONPATH", "/elsewhere")
+    monkeypatch.setenv("WSR_MARK", "kept")
+    env = _worker_env(3)
+    assert env["OMP_NUM_THREADS"] == env["MKL_NUM_THREADS"] == "3" and env["WSR_MARK"] == "kept"
+    assert env["PYTHONPATH"] == f"{_REPO}{__import__('os').pathsep}/elsewhere"  # this checkout first, the caller's path kept
+    monkeypatch.delenv("PYTHONPATH")
+    assert _worker_env(1)["PYTHONPATH"] == str(_REPO)
+    started = []
+
+    class Popen:
+        def __init__(self, args, **kwargs):
+            started.append((args, kwargs))
+            self.pid = 0
+
+    monkeypatch.setattr(critic_process.subprocess, "Popen", Popen)
+    monkeypatch.setattr(critic_process, "_shutdown", lambda proc: None)
+    critic_process.CriticProcess()
+    critic_process.CriticProcess(torch_threads=2)
+    (args1, kw1), (args2, kw2) = started
+    assert args1 == [sys.executable, "-m", "wsr_ppo.algos.critic_process", "1"] and args2[-1] == "2"  # one thread by default
+    assert kw1 == {"stdin": subprocess.PIPE, "stdout": subprocess.PIPE, "env": _worker_env(1)} and kw2["env"] == _worker_env(2)
+
+
+def test_shutdown_closes_the_pipe_of_a_live_worker_waits_2_s_then_kills_it():
+    import subprocess
+
+    from wsr_ppo.algos.critic_process import _shutdown
+
+    class Proc:
+        def __init__(self, alive: bool, exits: bool):
+            self.alive, self.exits, self.calls = alive, exits, []
+            self.stdin = type("Pipe", (), {"close": lambda _: self.calls.append("stdin.close")})()
+            self.stdout = type("Pipe", (), {"close": lambda _: self.calls.append("stdout.close")})()
+
+        def poll(self):
+            return None if self.alive else 0
+
+        def wait(self, timeout=None):
+            self.calls.append(f"wait({timeout})")
+            if timeout is not None and not self.exits:
+                raise subprocess.TimeoutExpired("worker", timeout)
+
+        def kill(self):
+            self.calls.append("kill")
+
+    for alive, exits, calls in ((True, True, ["stdin.close", "wait(2.0)", "stdout.close"]),
+                                (True, False, ["stdin.close", "wait(2.0)", "kill", "wait(None)", "stdout.close"]),
+                                (False, True, ["stdout.close"])):  # already gone: nothing to wait for
+        proc = Proc(alive, exits)
+        _shutdown(proc)
+        assert proc.calls == calls, (alive, exits)
+
+
+class _InProcess:
+    """CriticProcess's protocol without the process: the job pickled and unpickled (the copies the
+    pipe makes), the worker's _fit run here, the answer loaded back as CriticProcess.result does."""
+
+    submitted = 0
+
+    def submit(self, critics, obs, s, generator_state, where):
+        import pickle
+
+        self.submitted += 1
+        payload = [(net, type(opt), opt.defaults, opt.state_dict(), targets, old, name, weight) for net, opt, targets, old, name, weight in critics]
+        self._job = pickle.loads(pickle.dumps((payload, obs, s, generator_state, where)))
+
+    def result(self, critics):
+        from wsr_ppo.algos.critic_process import _fit
+
+        states, losses = _fit(*self._job)
+        for (net, opt, *_), (net_state, opt_state) in zip(critics, states):
+            net.load_state_dict(net_state)
+            opt.load_state_dict(opt_state)
+        return losses
+
+
+@pytest.mark.parametrize("constrained", [False, True], ids=["ppo", "ppo_lagrangian"])
+def test_the_workers_half_in_this_process_gives_bitwise_the_one_process_update(constrained):
+    # the same check as the second process's, with the worker's code (critic_process._fit,
+    # ppo.fit_critics) run here, where coverage and mutation testing see it
+    ref_state, ref_stats, ref_gen = _run_update(SETTINGS, constrained, None)
+    proc = _InProcess()
+    state, stats, gen = _run_update(SETTINGS, constrained, proc)
+    assert proc.submitted == 2  # both updates handed their critics over
+    assert all(torch.equal(a, b) for a, b in zip(ref_state, state)) and stats == ref_stats and torch.equal(gen, ref_gen)
+    s = replace(SETTINGS, vf_coef=0.5, value_clip="clipped_prediction")  # the critics' settings reach the worker
+    assert _run_update(s, constrained, _InProcess())[0][0].shape == ref_state[0].shape
+    one, two = _run_update(s, constrained, None), _run_update(s, constrained, _InProcess())
+    assert all(torch.equal(a, b) for a, b in zip(one[0], two[0])) and one[1] == two[1]
+    assert not all(torch.equal(a, b) for a, b in zip(one[0], ref_state))  # and they change the result
+
+
+def test_start_if_useful_starts_a_worker_only_for_two_processes_and_independent_halves(monkeypatch):
+    from wsr_ppo.algos import critic_process
+
+    monkeypatch.setattr(critic_process, "CriticProcess", lambda threads: ("worker", threads))
+    assert critic_process.start_if_useful({"update_processes": 2, "torch_threads": 3}, SETTINGS) == ("worker", 3)
+    assert critic_process.start_if_useful({"update_processes": 1, "torch_threads": 3}, SETTINGS) is None
+    assert critic_process.start_if_useful({"update_processes": 2, "torch_threads": 3}, replace(SETTINGS, grad_clip="joint")) is None
+
+
+def test_a_worker_that_died_is_reported_with_its_exit_code_before_and_during_the_update():
+    from wsr_ppo.algos.critic_process import CriticProcessError
+
+    proc = CriticProcess(torch_threads=1)
+    try:
+        nets, opts = _agent()
+        critics = [(nets[1], opts[1], torch.zeros(N), torch.zeros(N), "value loss", 1.0)]
+        proc._proc.kill()
+        proc._proc.wait()
+        with pytest.raises(CriticProcessError, match=rf"^the critic process \(pid {proc._proc.pid}\) died during the update \(exit code -9\)$"):
+            proc.result(critics)
+        with pytest.raises(CriticProcessError, match=rf"^the critic process \(pid {proc._proc.pid}\) died before the update: "):
+            proc.submit(critics, torch.zeros(N, 2), SETTINGS, torch.Generator().get_state(), "update")
+    finally:
+        proc.close()

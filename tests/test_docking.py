@@ -49,6 +49,15 @@ def test_stop_point_is_where_the_simulator_comes_to_rest_with_a_slack_cable():
     np.testing.assert_allclose(rest, predicted, atol=5e-4)  # within one step's travel at the end
 
 
+def test_an_unknown_feature_is_refused_by_name():
+    from wsr_ppo.algos.features import feature_layer
+    from wsr_ppo.algos.hyperparams import FEATURES
+
+    assert feature_layer(None, P) == (None, 0)
+    with pytest.raises(ValueError, match=rf"^unknown feature 'stop_pont' \(known: {__import__('re').escape(str(FEATURES))}\)$"):
+        feature_layer("stop_pont", P)
+
+
 def test_stop_point_computes_in_float64_from_float32_states():
     model = CoastModel.nominal(P)
     x, v = np.array([2.0, 1.0]), np.array([-0.0437, -0.011], np.float32)  # a float32 reading (observations are float32)

@@ -244,6 +244,14 @@ def test_episode_metrics_of_a_made_up_batch_equal_hand_computation(half_span):
     np.testing.assert_allclose(m["return"], [r[0, 0] + r[1, 0], r[0, 1] + r[1, 1] + r[2, 1], r[0, 2], r[0, 3], r[:, 4].sum()])
 
 
+def test_docked_with_a_rest_tolerance_needs_the_speed_strictly_below_it_at_the_end():
+    out = _synthetic()
+    out["v"] = out["v"].copy()
+    out["v"][-1] = [0.0005, 0.001, 0.0, 0.0, -0.002]  # ep1 exactly at the tolerance; ep4 in the box but still moving
+    np.testing.assert_array_equal(episode_metrics(out, P)["docked"], [True, True, False, True, True])  # the box alone
+    np.testing.assert_array_equal(episode_metrics(out, P, rest_v_tol=0.001)["docked"], [True, False, False, True, False])
+
+
 def test_episode_metrics_of_one_and_two_steps():
     out = {k: a[:1] if isinstance(a, np.ndarray) and a.ndim == 2 else a for k, a in _synthetic().items()}
     m = episode_metrics(out, P)

@@ -41,6 +41,24 @@ def test_torchscript_takes_one_state_or_a_batch_and_returns_forces_without_grad(
     assert batch.min() >= 0.0 and batch.max() <= 1800.0 and ((batch == 0.0) | (batch == 1800.0)).any()  # clipped
 
 
+def test_torchscript_export_silences_only_torchs_own_deprecation_notice_and_copies_the_actor(tmp_path):
+    import warnings
+
+    actor = _actor()
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        export_torchscript(actor, P, tmp_path / "policy.ts")
+    assert not [w for w in seen if "torch.jit" in str(w.message)], [str(w.message) for w in seen]
+    from wsr_ppo.run.export import DeployedPolicy
+
+    deployed = DeployedPolicy(actor, P)
+    state = torch.tensor([[1.0, -0.02]])
+    before = deployed(state)
+    with torch.no_grad():
+        actor.mu[0].weight.zero_()  # training goes on: the deployed policy keeps its own copy
+    torch.testing.assert_close(deployed(state), before)
+
+
 @pytest.mark.slow
 def test_onnx_is_one_file_that_runs_after_being_copied_alone(tmp_path):
     ort = pytest.importorskip("onnxruntime")

@@ -110,6 +110,16 @@ def test_actor_log_prob_and_entropy_are_gaussian():
 
 
 
+def test_act_samples_by_default_from_the_generator_it_is_given():
+    torch.manual_seed(0)
+    actor = Actor()
+    obs = torch.randn(6, 2)
+    a, logp = actor.act(obs, generator=torch.Generator().manual_seed(3))
+    torch.testing.assert_close(a, actor.sample(obs, torch.Generator().manual_seed(3)), rtol=0, atol=0)
+    torch.testing.assert_close(logp, actor.log_prob(obs, a))
+    assert not a.requires_grad and not logp.requires_grad  # the rollout keeps no graph
+
+
 def test_the_deterministic_action_is_the_mean_clipped_to_the_action_space():
     torch.manual_seed(0)
     actor = Actor()
@@ -140,6 +150,20 @@ def test_network_shapes_match_table_2_and_init_is_orthogonal():
     assert critic(torch.zeros(7, 2)).shape == (7,)
 
 
+def test_without_ortho_init_every_layer_keeps_pytorchs_default_init():
+    from wsr_ppo.algos.networks import mlp
+
+    torch.manual_seed(0)
+    nets = [mlp([2, 8, 8, 1], out_gain=0.5, ortho=False), Actor(ortho_init=False).mu, Critic(ortho_init=False).v]
+    for net in nets:
+        for layer in (m for m in net if isinstance(m, torch.nn.Linear)):
+            bound = 1.0 / layer.in_features**0.5  # nn.Linear's U(-1/sqrt(fan_in), 1/sqrt(fan_in))
+            assert layer.bias.abs().max() > 0.0 and layer.bias.abs().max() <= bound  # not zeroed
+            assert layer.weight.abs().max() <= bound
+    w = nets[1][2].weight  # 128 x 128, as orthogonal init would give it: W W^T = 2 I. Not here
+    assert not torch.allclose(w @ w.T, 2.0 * torch.eye(128), atol=0.1)
+
+
 def test_mlp_of_any_depth_and_the_output_gains_of_table_2():
     from wsr_ppo.algos.networks import mlp
 
@@ -159,6 +183,15 @@ def test_networks_take_a_single_observation():
     assert critic(obs).shape == () and actor.log_prob(obs, act).shape == () and actor.entropy(obs).shape == ()
     torch.testing.assert_close(critic(obs), critic(obs[None])[0])
     torch.testing.assert_close(actor.log_prob(obs, act), actor.log_prob(obs[None], act[None])[0])
+
+
+def test_unbiased_normalisation_divides_from_two_samples_on_and_centres_a_single_one():
+    torch.testing.assert_close(normalize(torch.tensor([1.0, 3.0]), unbiased=True), torch.tensor([-1.0, 1.0]) / 2.0**0.5)  # std_{n-1} = sqrt(2)
+    assert torch.equal(normalize(torch.tensor([4.0]), unbiased=True), torch.tensor([0.0]))  # n = 1: std_{n-1} would be nan
+
+
+def test_clip_fraction_counts_only_ratios_strictly_outside_the_band():
+    assert clip_fraction(torch.tensor([1.5, 0.5, 1.0, 2.0, 0.25]), 0.5).item() == pytest.approx(0.4)  # |r - 1| = 0.5 is inside
 
 
 def test_normalize_adds_eps_to_the_std():

@@ -260,16 +260,17 @@ def test_minibatch_advantage_normalisation_normalises_each_minibatch_on_its_own(
         assert mean == pytest.approx(0.0, abs=1e-6) and std == pytest.approx(1.0, abs=1e-5)
 
 
-@pytest.mark.parametrize("normalize_advantages, scope", [(True, "batch"), (False, "minibatch"), (False, "batch")])
-def test_the_advantages_a_minibatch_sees_under_each_normalisation_setting(normalize_advantages, scope):
+@pytest.mark.parametrize("normalize_advantages, scope, std", [(True, "batch", "population"), (True, "batch", "unbiased"), (False, "minibatch", "population"),
+                                                             (False, "batch", "population")])
+def test_the_advantages_a_minibatch_sees_under_each_normalisation_setting(normalize_advantages, scope, std):
     # batch scope: the batch's normalised advantages, indexed (a minibatch's mean is not 0);
     # normalisation off: the raw advantages, whatever the scope
     actor0, critic0, b = fixed_batch(32)
     b.advantages[:16] += 5.0
     s = PPOSettings(update_epochs=1, num_minibatches=2, ent_coef=0.0, max_grad_norm=None,
-                    normalize_advantages=normalize_advantages, adv_norm_scope=scope)
+                    normalize_advantages=normalize_advantages, adv_norm_scope=scope, adv_norm_std=std)
     chunks = torch.tensor_split(torch.randperm(32, generator=torch.Generator().manual_seed(0)), 2)
-    full = normalize(b.advantages) if normalize_advantages else b.advantages
+    full = normalize(b.advantages, unbiased=std == "unbiased") if normalize_advantages else b.advantages
     seen = []
     import wsr_ppo.algos.ppo as ppo
 

@@ -60,6 +60,12 @@ def _read(stream, n: int) -> bytes | None:
     return data if len(data) == n else None
 
 
+def _worker_env(torch_threads: int) -> dict[str, str]:
+    """The worker's environment: this one, its thread pools sized, this checkout first on PYTHONPATH."""
+    return dict(os.environ, OMP_NUM_THREADS=str(torch_threads), MKL_NUM_THREADS=str(torch_threads),
+                PYTHONPATH=os.pathsep.join(filter(None, [str(_REPO), os.environ.get("PYTHONPATH")])))
+
+
 def _shutdown(proc: subprocess.Popen) -> None:
     if proc.poll() is None:
         proc.stdin.close()  # EOF: the worker exits
@@ -75,11 +81,9 @@ class CriticProcess:
     """One worker process for the critics' epochs of every update of a training run."""
 
     def __init__(self, torch_threads: int = 1):
-        env = dict(os.environ, OMP_NUM_THREADS=str(torch_threads), MKL_NUM_THREADS=str(torch_threads),
-                   PYTHONPATH=os.pathsep.join(filter(None, [str(_REPO), os.environ.get("PYTHONPATH")])))
         # started now: its start (~2 s, torch's import) overlaps the first rollout
         self._proc = subprocess.Popen([sys.executable, "-m", "wsr_ppo.algos.critic_process", str(int(torch_threads))],
-                                      stdin=subprocess.PIPE, stdout=subprocess.PIPE, env=env)
+                                      stdin=subprocess.PIPE, stdout=subprocess.PIPE, env=_worker_env(torch_threads))
         self._finalizer = weakref.finalize(self, _shutdown, self._proc)
 
     def submit(self, critics: list[tuple], obs: torch.Tensor, s: PPOSettings, generator_state: torch.Tensor, where: str) -> None:

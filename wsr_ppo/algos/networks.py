@@ -19,7 +19,7 @@ from torch import nn
 from torch.distributions import Normal
 
 
-def _layer(n_in: int, n_out: int, gain: float, ortho: bool = True) -> nn.Linear:
+def _layer(n_in: int, n_out: int, gain: float, ortho: bool) -> nn.Linear:
     layer = nn.Linear(n_in, n_out)
     if ortho:
         nn.init.orthogonal_(layer.weight, gain)

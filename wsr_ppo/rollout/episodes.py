@@ -57,7 +57,6 @@ class Collector:
             B = blk.shape[1]
             alive = np.ones(B, dtype=bool)
             valid = np.zeros((self.T, B), dtype=bool)
-            T = self.T
             for t in range(self.T):
                 act[t] = actor.sample(torch.from_numpy(obs[t]), generator)[:, 0].numpy()
                 blk[ROW["action"]] = act[t]
@@ -69,7 +68,7 @@ class Collector:
                 if not alive.any():
                     T = t + 1
                     break
-            if alive.any():
+            if alive.any():  # else T is the step count of the longest episode
                 raise RuntimeError(f"environments {np.flatnonzero(alive).tolist()} did not end within {self.T} steps (env.episode.max_steps)")
             o = out[:T] * valid[:T, None, :]
             col = lambda name: o[:, ROW[name] - ROW["reward"]]  # noqa: E731
