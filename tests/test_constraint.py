@@ -204,7 +204,7 @@ def test_the_logged_cost_critic_statistics_by_hand():
     losses, real = [], value_loss
     import wsr_ppo.algos.ppo as ppo
 
-    ppo.value_loss = lambda *a, **k: (lambda v: (losses.append(float(v)), v)[1])(real(*a, **k))
+    ppo.value_loss = lambda *a, **k: (lambda v: (losses.append(v.item()), v)[1])(real(*a, **k))
     try:
         o = _opts(actor, critic, cc)
         out = update(actor, critic, o[0], o[1], b, s, torch.Generator().manual_seed(1), cost=(cc, o[2], 0.5))
