@@ -293,13 +293,19 @@ def _pairs(runs: list[dict], task: str, key: str) -> tuple[np.ndarray, np.ndarra
 
 
 @contextmanager
-def _quiet():
-    """rliable logs a line per estimate (logging.info): not in the tables' console."""
+def _quiet(seed: int):
+    """rliable, quiet and seeded. It logs a line per estimate (logging.info): not in the tables'
+    console. Its bootstraps (rliable 1.2.0, StratifiedBootstrap.update_indices) draw their resamples
+    from NumPy's *global* RNG, whatever random_state is passed, so the intervals changed from one
+    collect to the next: the global RNG is seeded here and its state restored after."""
+    state = np.random.get_state()
+    np.random.seed(seed)
     logging.disable(logging.INFO)
     try:
         yield
     finally:
         logging.disable(logging.NOTSET)
+        np.random.set_state(state)
 
 
 def _iqm(scores: dict[str, np.ndarray], c: dict) -> tuple[dict, dict]:
@@ -308,9 +314,8 @@ def _iqm(scores: dict[str, np.ndarray], c: dict) -> tuple[dict, dict]:
     from rliable import metrics
 
     b = c["bootstrap"]
-    with _quiet():
-        return rly.get_interval_estimates(scores, lambda x: np.array([metrics.aggregate_iqm(x)]), reps=b["reps"],
-                                          random_state=np.random.RandomState(b["seed"]))
+    with _quiet(b["seed"]):
+        return rly.get_interval_estimates(scores, lambda x: np.array([metrics.aggregate_iqm(x)]), reps=b["reps"])
 
 
 def _poi(ours: np.ndarray, sb3: np.ndarray, c: dict) -> tuple[float, float, float]:
@@ -319,9 +324,8 @@ def _poi(ours: np.ndarray, sb3: np.ndarray, c: dict) -> tuple[float, float, floa
     from rliable import metrics
 
     b = c["bootstrap"]
-    with _quiet():
-        pt, ci = rly.get_interval_estimates({"p": (ours, sb3)}, metrics.probability_of_improvement, reps=b["reps"],
-                                            random_state=np.random.RandomState(b["seed"]))
+    with _quiet(b["seed"]):
+        pt, ci = rly.get_interval_estimates({"p": (ours, sb3)}, metrics.probability_of_improvement, reps=b["reps"])
     return float(np.ravel(pt["p"])[0]), float(np.ravel(ci["p"][0])[0]), float(np.ravel(ci["p"][1])[0])
 
 
@@ -419,11 +423,11 @@ def aggregate(c: dict, tasks: list[dict], runs: list[dict], out_dir: Path) -> st
               f"| IQM of normalised final return | {pt['ours'][0]:.3f} [{ci['ours'][0][0]:.3f}, {ci['ours'][1][0]:.3f}] | "
               f"{pt['sb3'][0]:.3f} [{ci['sb3'][0][0]:.3f}, {ci['sb3'][1][0]:.3f}] |",
               "", f"P(ours > SB3) = {p:.3f} [{plo:.3f}, {phi:.3f}] (0.5: neither is better)."]
-    profiles(mats, out_dir / "fig_profiles.png", c["bootstrap"]["reps"])
+    profiles(mats, out_dir / "fig_profiles.png", c["bootstrap"])
     return "\n".join(lines) + "\n"
 
 
-def profiles(mats: dict[str, np.ndarray], path: Path, reps: int) -> None:
+def profiles(mats: dict[str, np.ndarray], path: Path, bootstrap: dict) -> None:
     """rliable performance profiles: the share of runs above each normalised score, 95% bands."""
     from rliable import library as rly
 
@@ -431,8 +435,8 @@ def profiles(mats: dict[str, np.ndarray], path: Path, reps: int) -> None:
 
     plt = _pyplot()
     taus = np.linspace(min(m.min() for m in mats.values()) - 0.05, max(m.max() for m in mats.values()) + 0.05, 101)
-    with _quiet():
-        dist, cis = rly.create_performance_profile(mats, taus, reps=reps)
+    with _quiet(bootstrap["seed"]):
+        dist, cis = rly.create_performance_profile(mats, taus, reps=bootstrap["reps"])
     fig, ax = plt.subplots(figsize=(5.2, 3.6))
     for algo, color in (("ours", "C0"), ("sb3", "C1")):
         ax.plot(taus, dist[algo], color=color, lw=2, label=LABEL[algo])

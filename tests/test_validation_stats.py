@@ -92,3 +92,28 @@ def test_a_diagnostic_task_is_its_base_with_changes_and_reuses_the_sb3_runs_it_p
     ours = validate.our_overrides(diag, c)
     assert "env.action_map=clip" in ours and "algo.log_std_init=0.0" in ours  # SB3's sigma in env units, no -ln 2 shift
     assert "env.action_map=affine" in validate.our_overrides(base, c) and f"algo.log_std_init={0.0 - math.log(2.0)!r}" in validate.our_overrides(base, c)
+
+
+def test_bootstrap_intervals_repeat_whatever_the_global_rng_and_leave_it_alone():
+    """rliable 1.2.0 resamples from NumPy's global RNG (random_state is not used): the intervals
+    must not depend on what drew from it before, and the caller's RNG state is given back."""
+    pytest.importorskip("rliable")
+    sys.path.insert(0, str(ROOT / "experiments"))
+    import validate
+
+    c = {"bootstrap": {"reps": 100, "seed": 7}}
+    rng = np.random.default_rng(1)
+    scores = {"ours": rng.normal(1.0, 0.2, (10, 2)), "sb3": rng.normal(1.1, 0.2, (10, 2))}
+    np.random.seed(0)
+    first = validate._iqm(scores, c), validate._poi(scores["ours"], scores["sb3"], c)
+    after = np.random.random()
+    np.random.seed(1)
+    np.random.random(50)
+    second = validate._iqm(scores, c), validate._poi(scores["ours"], scores["sb3"], c)
+    for a, b in ((first[0][1], second[0][1]),):
+        assert all(np.array_equal(a[k], b[k]) for k in a)
+    assert first[1] == second[1]
+    np.random.seed(0)
+    assert np.random.random() == after  # the global RNG is restored, not advanced
+    other = validate._poi(scores["ours"], scores["sb3"], {"bootstrap": {"reps": 100, "seed": 8}})
+    assert other[0] == first[1][0] and other[1:] != first[1][1:]  # the seed does set the resamples
