@@ -16,6 +16,9 @@ every mutant of a function). Writes to docs/results/mutation/<part>/:
   scores.csv   per module: mutants, killed, timeouts, equivalent, slow only, survived, the score
                (killed + timeouts) / (mutants - equivalent) of the fast tier
   report.md    the table, every survivor listed in neither file (with its diff), and the listed ones
+  run.json     the part's wall-clock [s] (``--seconds``, measured by make mutation), cores, commit
+
+and docs/results/mutation/report.md, every module of every part reported so far in one table.
 
 A mutant is named by its function and the mutated line (``equivalent.yaml`` keys), not by
 mutmut's number, so the list stays valid when unrelated code changes. Exit 1 if any module
@@ -72,10 +75,42 @@ def _key(name: str, diff: str) -> str:
     return f"{func}: {added[0] if added else '(line removed)'}"
 
 
+def _index() -> None:
+    """docs/results/mutation/report.md: every part's scores.csv (and run.json) in one table."""
+    lines = ["# Mutation testing: every core module", "",
+             "`make mutation` runs four parts (`PART=algos|loop|plant|physics`), each its own mutmut run over the fast test tier; "
+             "each part's survivors, equivalent and slow-only mutants are in `<part>/report.md`. "
+             f"Score: what the fast tier kills, (killed + timeouts) / (mutants - equivalent). Accounted: also counting the mutants "
+             f"listed in `slow_only.yaml` (only a slow test reaches them); target {TARGET:.0%} per module.", "",
+             "| part | module | mutants | killed | timeouts | equivalent | slow only | survived | score | accounted |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    times = []
+    for part in PARTS:
+        scores = LISTS / part / "scores.csv"
+        if not scores.is_file():
+            lines.append(f"| {part} | (not run) | | | | | | | | |")
+            continue
+        with open(scores, newline="") as f:
+            for r in csv.DictReader(f):
+                lines.append(f"| {part} | {r['module']} | {r['mutants']} | {r['killed']} | {r['timeouts']} | {r['equivalent']} | "
+                             f"{r['slow_only']} | {r['survived']} | {float(r['score']):.1%} | {float(r['accounted']):.1%} |")
+        run = LISTS / part / "run.json"
+        if run.is_file():
+            t = json.loads(run.read_text())
+            times.append(f"- {part}: {t['seconds'] / 60:.1f} min on {t['cores']} cores (commit {t['commit']})")
+        else:
+            times.append(f"- {part}: not timed")
+    lines += ["", "Wall-clock of each part's `mutmut run` from an empty `mutants/` (the first part run also collects "
+              "mutmut's per-test coverage, once for all):", ""] + times
+    (LISTS / "report.md").write_text("\n".join(lines) + "\n")
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--part", required=True, choices=sorted(PARTS))
     ap.add_argument("--globs", action="store_true", help="print the part's mutant name globs for mutmut run, and stop")
+    ap.add_argument("--seconds", type=float, help="the part's mutmut run, wall-clock [s] (make mutation measures it)")
+    ap.add_argument("--cores", type=int, help="mutmut run --max-children of that run")
     args = ap.parse_args()
     out = LISTS / args.part
     configured = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["mutmut"]["only_mutate"]
@@ -150,6 +185,10 @@ def main() -> int:
     if stale:
         lines += ["## Listed but not found (the code changed: review equivalent.yaml / slow_only.yaml)", ""] + [f"- `{k}`" for k in stale]
     (out / "report.md").write_text("\n".join(lines) + "\n")
+    if args.seconds is not None:
+        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, cwd=ROOT).stdout.strip()
+        (out / "run.json").write_text(json.dumps({"seconds": round(args.seconds), "cores": args.cores, "commit": commit or None}) + "\n")
+    _index()
     print("\n".join(lines[5 : 7 + len(rows) + 1]))
     print(f"wrote {out / 'scores.csv'} and {out / 'report.md'}; {len(survivors)} unexplained survivors")
     return 0 if all(r["accounted"] >= TARGET for r in rows) else 1
