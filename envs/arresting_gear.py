@@ -369,4 +369,4 @@ class ArrestingGearEnv(gym.Env):
 
     def step(self, action):
         obs, rew, term, trunc, info = self._vec.step(np.asarray(action, dtype=np.float64).reshape(1, 1))
-        return obs[0], float(rew[0]), bool(term[0]), bool(trunc[0]), {k: (v[0].item() if hasattr(v[0], "item") else v[0]) for k, v in info.items() if k in INFO_KEYS}
+        return obs[0], float(rew[0]), bool(term[0]), bool(trunc[0]), {k: v[0].item() for k, v in info.items() if k in INFO_KEYS}

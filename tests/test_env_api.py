@@ -45,8 +45,16 @@ def test_action_maps_to_force_and_is_clipped():
 def test_non_finite_action_raises():
     env = ArrestingGearVectorEnv(3)
     env.reset(seed=0)
-    with pytest.raises(ValueError, match=r"non-finite action in environments \[1\]"):
+    with pytest.raises(ValueError, match=r"^non-finite action in environments \[1\]: \[nan\]$"):
         env.step(np.array([[0.0], [np.nan], [0.0]]))
+    many = ArrestingGearVectorEnv(13)
+    many.reset(seed=0)
+    a = np.zeros((13, 1))
+    a[1:] = np.inf
+    a[2] = -np.inf
+    with pytest.raises(ValueError) as e:  # the first 10, with their values
+        many.step(a)
+    assert str(e.value) == "non-finite action in environments [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]: [inf, -inf, inf, inf, inf, inf, inf, inf, inf, inf]"
 
 
 def _rollout(env, actions):
@@ -186,3 +194,56 @@ def test_the_step_that_leaves_the_safe_range_is_inside_the_observation_space():
         if term or trunc:
             break
     assert term and info["x"] > load_preset("literal").episode.safe_x_max
+
+
+def test_the_single_env_is_the_batched_one_at_n_1_with_its_seed_options_and_python_scalars():
+    p = load_preset("towing", **{"scenario.x0_range": 0.2, "episode.max_steps": 3})
+    env = ArrestingGearEnv(p, render_mode="rgb_array")
+    assert env.params is p and env.render_mode == "rgb_array"
+    first = env.reset(seed=5)[0]
+    again = env.reset(seed=5)[0]
+    assert first[0] == again[0] != env.reset(seed=6)[0][0]  # the seed reaches the draws
+    obs, _ = env.reset(seed=5, options={"state": {"x": 1.25, "v": -0.025}})  # and the options reach the state
+    np.testing.assert_array_equal(obs, np.array([0.5, -0.5], np.float32))
+    for t in range(3):
+        obs, r, term, trunc, info = env.step(np.array([0.0], dtype=np.float32))
+    assert (term, trunc) == (False, True) and type(trunc) is bool and type(term) is bool and type(r) is float
+    assert set(info) == set(INFO_KEYS) and all(type(info[k]) is (bool if k == "success" else float) for k in INFO_KEYS)
+    vec = ArrestingGearVectorEnv(1, p, autoreset_mode="disabled")  # the same arithmetic
+    vec.reset(seed=5, options={"state": {"x": 1.25, "v": -0.025}})
+    for t in range(3):
+        v_obs, v_r, *_ = vec.step(np.zeros((1, 1)))
+    np.testing.assert_array_equal(obs, v_obs[0])
+    assert r == v_r[0]
+
+
+def test_the_single_env_does_not_reset_itself_when_an_episode_ends():
+    """Gymnasium's single-env contract: the terminating step returns the state it reached (the
+    batched env's SAME_STEP autoreset would return the next episode's first observation)."""
+    env = ArrestingGearEnv("towing")
+    env.reset(seed=0, options={"state": {"x": 0.05, "v": 0.0}})
+    obs, _, term, _, info = env.step(np.array([-1.0]))
+    assert term and info["success"]
+    assert obs[0] == np.float32(info["x"] / 2.5) and abs(obs[0]) < 0.04  # not the reset state x0 / x_max = 1
+
+
+def test_a_non_finite_state_names_the_first_bad_environment_its_state_and_parameters():
+    """Which environments (the first 10), and for the first: the step, x, v, P_L, where it came
+    from and the action, and its plant constants. Any one non-finite component counts."""
+    env = ArrestingGearVectorEnv(16, "towing")
+    env.reset(seed=0)
+    env.steps[:] = np.arange(16)
+    env.P[3] = np.nan  # only the pressure of env 3
+    env.v[5:] = np.inf  # only the speed of envs 5-15
+    x_prev, a = np.linspace(0.0, 1.5, 16), np.linspace(-1.0, 1.0, 16)
+    with pytest.raises(FloatingPointError) as e:
+        env._check_finite(x_prev, a)
+    params = {k: float(v[3]) for k, v in env.values.items()}
+    assert str(e.value) == (f"non-finite simulator state in environments [3, 5, 6, 7, 8, 9, 10, 11, 12, 13] at step 3: "
+                            f"x={env.x[3]}, v={env.v[3]}, P_L=nan (from x={x_prev[3]}, action={a[3]}); parameters of env 3: {params}")
+    env.x[:] = np.nan  # x alone
+    env.P[3], env.v[5:] = 0.0, 0.0
+    with pytest.raises(FloatingPointError, match=r"^non-finite simulator state in environments \[0, 1, 2, 3, 4, 5, 6, 7, 8, 9\] at step 0: x=nan"):
+        env._check_finite(x_prev, a)
+    env.x[:] = 1.0
+    env._check_finite(x_prev, a)  # all finite: nothing raised

@@ -263,3 +263,70 @@ def test_stribeck_shape_factor_other_than_one_is_a_power():
     mu = friction.stribeck_mu(np.array([0.02, -0.02]), 0.3, 0.1, 0.01, 2.0)
     np.testing.assert_allclose(mu, 0.1 + 0.2 * math.exp(-4.0), rtol=1e-12)
     assert friction.stribeck_mu(0.005, 0.3, 0.1, 0.01, 3.0, viscous=2.0) == pytest.approx(0.1 + 0.2 * math.exp(-0.125) + 0.01)
+
+
+# ------------------------------------------------------------------ the integrator itself
+def test_frictionless_towing_conserves_the_energy_of_a_constant_tension(run):
+    """mu = 0 and no water force: m dv/dt = -2 g(x) F with g = x / sqrt(x^2 + L^2) = d/dx sqrt(x^2 + L^2),
+    so E = m v^2 / 2 + 2 F sqrt(x^2 + L^2) stays constant (the tension's work in both legs); Heun's
+    error per step is O(h^3). A predictor with the wrong force would not conserve it."""
+    F, L = 300.0, 1.0
+    p = load_preset("literal", **{"drive.model": "ideal", "hydro.thrust": 0.0, "hydro.drag_coeff": 1e-12, "hydro.bias": 0.0,
+                                   "friction.mu_s": 0.0, "friction.mu_c": 0.0, "friction.viscous": 0.0})
+    out = run(p, np.full(300, F))
+    x, v, m = out["x"][:, 0], out["v"][:, 0], p.uuv.mass
+    energy = 0.5 * m * v**2 + 2.0 * F * np.sqrt(x**2 + L**2)
+    kinetic = 0.5 * m * v[-1] ** 2
+    assert kinetic > 100.0 and x[-1] < 2.2  # it has moved: ~0.4 m, ~300 J of kinetic energy
+    assert np.max(np.abs(energy - 2.0 * F * math.sqrt(2.5**2 + L**2))) < 1e-4 * kinetic
+
+
+def test_substeps_are_steps_of_dt_over_n(run):
+    """n mechanical substeps of one control step (ideal drive: the command is held either way)
+    are n steps of dt / n, with friction on: the state after each control step equals the fine
+    run's every n-th state, and the reported arresting force is the mean of the fine steps'."""
+    n, forces = 4, np.repeat([1800.0, 900.0, 1200.0], [40, 40, 40])
+    coarse = run(load_preset("towing", **{"drive.model": "ideal", "episode.substeps": n}), forces)
+    fine = run(load_preset("towing", **{"drive.model": "ideal", "episode.dt": 0.1 / n, "episode.max_steps": 4000}), np.repeat(forces, n))
+    assert np.ptp(coarse["v"]) > 0.01  # it moves, through the friction band's changes of the slip speed
+    np.testing.assert_allclose(coarse["x"], fine["x"][n - 1 :: n], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(coarse["v"], fine["v"][n - 1 :: n], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(coarse["arresting_force"], fine["arresting_force"].reshape(-1, n, 1).mean(1), rtol=1e-12)
+
+
+def test_friction_power_is_the_friction_force_times_the_mean_slip_speed_of_the_step(run):
+    """friction_power = (drive force - exit tension) x the slip speed the friction law used: the
+    mean of |w| at the step's start (g(x) v) and at Heun's predictor (g(x + v h) v_new), signed as w."""
+    p = load_preset("towing", **{"drive.model": "ideal"})
+    out = run(p, np.full(200, 1500.0))
+    L, h = p.geometry.half_span, p.episode.dt
+    x = np.concatenate([[2.5], out["x"][:-1, 0]])  # each step's start
+    v = np.concatenate([[0.0], out["v"][:-1, 0]])
+    v1 = out["v"][:, 0]
+    sliding = (v != 0.0) & (v1 != 0.0) & (np.sign(v) == np.sign(v1))
+    w0 = -direction_cosine(x, L) * v
+    slip = np.copysign(0.5 * (np.abs(w0) + np.abs(direction_cosine(x + v * h, L) * v1)), w0)
+    assert sliding.sum() > 150 and np.all(out["friction_force"][sliding, 0] > 0)
+    np.testing.assert_allclose(out["friction_power"][sliding, 0], out["friction_force"][sliding, 0] * slip[sliding], rtol=1e-12)
+
+
+@pytest.mark.parametrize("model", ["ideal", "hydraulic"])
+def test_reported_valve_current_and_load_pressure_of_each_drive_model(model):
+    """Ideal drive: no valve (current 0 A) and the pressure that would give the drive force,
+    P_L = F_drive r / (eta_m D_m); hydraulic: the load pressure the step ended with [Pa] (the
+    drive force is the step's mean)."""
+    from envs import ArrestingGearVectorEnv
+
+    p = load_preset("towing", **{"drive.model": model})
+    env = ArrestingGearVectorEnv(2, p, autoreset_mode="disabled")
+    env.reset(seed=0)
+    _, _, _, _, info = env.step(np.array([[0.2], [-0.5]]))  # one step from rest: the pressure still rising
+    d = p.drive
+    if model == "ideal":
+        assert info["valve_current"].dtype == np.float64 and np.array_equal(info["valve_current"], np.zeros(2))
+        np.testing.assert_allclose(info["load_pressure"], info["drive_force"] * d.drum_radius / (d.eta_m * d.D_m), rtol=1e-12)
+    else:
+        assert np.all(info["valve_current"] != 0.0)
+        np.testing.assert_array_equal(info["load_pressure"], env.P)
+        # the end of the step's rise, not the step's mean (which the drive force is)
+        assert np.all(info["load_pressure"] > 1.01 * info["drive_force"] * d.drum_radius / (d.eta_m * d.D_m))
