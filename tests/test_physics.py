@@ -330,3 +330,33 @@ def test_reported_valve_current_and_load_pressure_of_each_drive_model(model):
         np.testing.assert_array_equal(info["load_pressure"], env.P)
         # the end of the step's rise, not the step's mean (which the drive force is)
         assert np.all(info["load_pressure"] > 1.01 * info["drive_force"] * d.drum_radius / (d.eta_m * d.D_m))
+
+
+@pytest.mark.parametrize("F, way", [(300.0, "out"), (1700.0, "in"), (None, "edge")])
+def test_breaking_away_from_rest_accelerates_by_the_net_force_at_the_bands_edge(run, F, way):
+    """From rest at x = 2.5 m (literal preset, H0 = 1450 N out), outside the stiction band the
+    cable slips with the exit tension at the band's edge nearest to holding: below it
+    (F e^{mu_s phi} too weak) T = F e^{mu_s phi} and the UUV moves out, above it T = F e^{-mu_s phi}
+    and it moves in; after the first step v = (H0 - 2 g T) h / m exactly. ``edge``: 1 mN short of
+    the lower edge still slips."""
+    p = load_preset("literal", **{"drive.model": "ideal"})
+    k, g, H0, m, h = math.exp(0.37 * PHI), direction_cosine(2.5, 1.0), 1450.0, p.uuv.mass, p.episode.dt
+    if F is None:
+        F = (H0 - 1e-3) / (2.0 * g * k)
+    out = run(p, np.full(1, F))
+    T = F * k if way in ("out", "edge") else F / k
+    assert out["v"][0, 0] == pytest.approx((H0 - 2.0 * g * T) * h / m, rel=1e-9)
+    assert (out["v"][0, 0] > 0) if way != "in" else (out["v"][0, 0] < 0)
+    assert out["exit_tension"][0, 0] == pytest.approx(T, rel=1e-12)
+
+
+def test_coming_to_rest_inside_a_step_keeps_the_travel_before_it_stopped(run):
+    """Moving out at 0.5 mm/s against a cable held inside the stiction band (F = 1000 N at x = 2.5 m):
+    the UUV stops inside the first step and is held; it travelled v0 tau h / 2 with 0 < tau < 1
+    (the part of the step until it stopped, decelerating linearly), and stays there."""
+    p = load_preset("literal", **{"drive.model": "ideal"})
+    v0, h = 5e-4, p.episode.dt
+    out = run(p, np.full(20, 1000.0), x0=np.array([2.5]), v0=np.array([v0]))
+    dx = out["x"][0, 0] - 2.5
+    assert np.all(out["v"][:, 0] == 0.0) and np.all(out["x"][:, 0] == out["x"][0, 0])
+    assert 0.0 < dx < 0.5 * v0 * h
