@@ -42,6 +42,25 @@ def test_action_maps_to_force_and_is_clipped():
     np.testing.assert_allclose(info["force_cmd"], [0.0, 900.0, 1800.0, 1800.0])
 
 
+def test_step_before_reset_raises():
+    with pytest.raises(RuntimeError, match=r"^call reset\(\) before step\(\)$"):
+        ArrestingGearVectorEnv(2).step(np.zeros((2, 1)))
+
+
+def test_a_float32_action_is_read_in_float64():
+    """The policy's float32 action becomes float64 before the force map: the force command and
+    the step are those of the same value given in float64."""
+    a32 = np.array([[0.1], [-0.3]], dtype=np.float32)
+    steps = []
+    for a in (a32, a32.astype(np.float64)):
+        env = ArrestingGearVectorEnv(2, "towing")
+        env.reset(seed=0)
+        steps.append(env.step(a))
+    assert steps[0][4]["force_cmd"].dtype == np.float64
+    np.testing.assert_array_equal(steps[0][4]["force_cmd"], steps[1][4]["force_cmd"])
+    np.testing.assert_array_equal(steps[0][4]["force_cmd"], (a32[:, 0].astype(np.float64) + 1.0) * 900.0)
+
+
 def test_non_finite_action_raises():
     env = ArrestingGearVectorEnv(3)
     env.reset(seed=0)

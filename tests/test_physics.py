@@ -34,17 +34,19 @@ def test_capstan_ratio_formula_both_ways():
     assert lo == pytest.approx(1000 * math.exp(-0.74)) and hi == pytest.approx(1000 * math.exp(0.74))
 
 
-@pytest.mark.parametrize("v0,sign", [(-0.03, -1.0), (0.03, +1.0)])
-def test_capstan_ratio_in_the_simulator(run, v0, sign):
-    """Reeling in (v < 0 at x > 0) the exit tension is F_d e^{-mu phi}, paying out F_d e^{+mu phi}."""
+@pytest.mark.parametrize("v0,sign,viscous", [(-0.03, -1.0, 0.0), (0.03, +1.0, 0.0), (0.03, +1.0, 2.0)])
+def test_capstan_ratio_in_the_simulator(run, v0, sign, viscous):
+    """Reeling in (v < 0 at x > 0) the exit tension is F_d e^{-mu phi}, paying out F_d e^{+mu phi};
+    mu is Stribeck's plus the viscous term viscous |w| [s/m]."""
     # a vehicle so heavy that v stays v0 over the step: the slip speed is known exactly
-    p = load_preset("towing", **{"drive.model": "ideal", "uuv.mass": 1e15})
+    p = load_preset("towing", **{"drive.model": "ideal", "uuv.mass": 1e15, "friction.viscous": viscous})
     out = run(p, [700.0], x0=2.0, v0=v0)
     w = -direction_cosine(2.0, 1.0) * v0
-    mu = 0.30 + 0.07 * math.exp(-abs(w) / 0.1)
+    mu = 0.30 + 0.07 * math.exp(-abs(w) / 0.1) + viscous * abs(w)
     ratio = out["exit_tension"][0, 0] / out["drive_force"][0, 0]
-    # (the slip speed still drifts by g'(x) v dt within the step: 1e-5 relative)
-    assert ratio == pytest.approx(math.exp(sign * mu * PHI), rel=1e-5)
+    # (the slip speed still drifts by g'(x) v dt within the step: 1e-5 relative, ~1e-5 more through the
+    # viscous term; the viscous term itself is 2 x 0.028 = 0.056 of mu, 12% of the ratio)
+    assert ratio == pytest.approx(math.exp(sign * mu * PHI), rel=1e-5 if viscous == 0.0 else 5e-5)
 
 
 # ------------------------------------------------------------------ hydraulics
