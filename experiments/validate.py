@@ -89,7 +89,7 @@ def our_overrides(t: dict, c: dict) -> list[str]:
 def train_sb3(t: dict, c: dict, seed: int, run_dir: Path) -> dict:
     """Stable-Baselines3 PPO with the task's settings; writes episodes.csv, its diagnostics
     (approx_kl, clip_fraction, explained_variance, std, ...) to run_dir/tb/ (TensorBoard, beside
-    ours) and summary.json in the layout of our runs."""
+    ours), the trained model (model.zip, vecnormalize.pkl) and summary.json in the layout of our runs."""
     import gymnasium as gym
     import stable_baselines3
     import torch
@@ -114,6 +114,9 @@ def train_sb3(t: dict, c: dict, seed: int, run_dir: Path) -> dict:
     t0 = time.perf_counter()
     model.learn(total_timesteps=t["total_steps"])
     elapsed = time.perf_counter() - t0
+    model.save(run_dir / "model.zip")  # the trained policy (and below its normalisation), to look at after the run
+    if t["normalize"]:
+        venv.save(str(run_dir / "vecnormalize.pkl"))
     with open(run_dir / "monitor.monitor.csv") as f:
         f.readline()  # the monitor's JSON header
         rows = list(csv.DictReader(f))
