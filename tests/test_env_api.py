@@ -40,6 +40,9 @@ def test_action_maps_to_force_and_is_clipped():
     env.reset(seed=0)
     _, _, _, _, info = env.step(np.array([[-1.0], [0.0], [1.0], [3.0]]))
     np.testing.assert_allclose(info["force_cmd"], [0.0, 900.0, 1800.0, 1800.0])
+    env.reset(seed=0)
+    _, _, _, _, info = env.step(np.array([[-1.5], [-3.0], [-1e9], [-0.999]]))  # a cable cannot push: never below 0 N
+    np.testing.assert_allclose(info["force_cmd"], [0.0, 0.0, 0.0, 0.9], rtol=1e-9)
 
 
 def test_step_before_reset_raises():
@@ -266,3 +269,25 @@ def test_a_non_finite_state_names_the_first_bad_environment_its_state_and_parame
         env._check_finite(x_prev, a)
     env.x[:] = 1.0
     env._check_finite(x_prev, a)  # all finite: nothing raised
+    env.reset(seed=0)  # through step: where the state came from and the action
+    env.values["uuv.mass"][2] = np.nan
+    with pytest.raises(FloatingPointError, match=r"environments \[2\] at step 1: x=nan, v=nan, P_L=[0-9.e+]+ \(from x=2\.5, action=0\.25\)"):
+        env.step(np.full((16, 1), 0.25))
+
+
+def test_the_box_and_the_safe_range_are_open_at_their_bounds():
+    """Docked: |x| < success_x_tol and |v| < success_v_tol; unsafe: x < safe_x_min, x > safe_x_max
+    or |v| > safe_v_max (all strict). A UUV of 1e300 kg keeps its speed to the last bit (its
+    acceleration is ~1e-298 m/s^2) and at rest its position, so a state can sit exactly on each bound."""
+    p = load_preset("towing", **{"uuv.mass": 1e300})
+    e, h = p.episode, p.episode.dt
+    x = np.array([e.success_x_tol, 0.05, 0.05, e.safe_x_min, e.safe_x_max, 1.0, 1.0, 0.05])
+    v = np.array([0.0, -e.success_v_tol, -0.0099, 0.0, 0.0, e.safe_v_max, 0.5001, 0.0])
+    env = ArrestingGearVectorEnv(len(x), p, autoreset_mode="disabled")
+    env.reset(seed=0, options={"state": {"x": x, "v": v}})
+    _, _, term, _, info = env.step(np.zeros((len(x), 1)))
+    np.testing.assert_allclose(info["v"], v, rtol=0, atol=1e-250)
+    np.testing.assert_array_equal(info["v"][v != 0], v[v != 0])
+    np.testing.assert_array_equal(info["x"][[0, 3, 4, 7]], x[[0, 3, 4, 7]])
+    assert info["success"].tolist() == [False, False, True, False, False, False, False, True]
+    assert term.tolist() == [False, False, True, False, False, False, True, True]  # success or unsafe
