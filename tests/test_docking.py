@@ -169,6 +169,34 @@ def test_default_reward_is_the_paper_reward_in_the_environment():
     np.testing.assert_array_equal(np.array(outs[0]), np.array(outs[1]))
 
 
+def test_the_env_pays_the_stop_point_reward_of_the_state_it_reached_and_a_zero_terminal_potential():
+    """Stepped through the env (not reward_terms alone): with both terms on the stop point and
+    the speed capped at the envelope, the base term and the potential are those of the state each
+    step reached (CoastModel.nominal by hand), and under pbrs_terminal=zero the terminating step's
+    shaping is gamma * 0 - Phi_prev."""
+    from envs import reward as R
+
+    p = P.replace(**{"reward.penalty_position": "stop_point", "reward.pbrs_position": "stop_point",
+                     "reward.stop_speed_cap": "envelope", "reward.pbrs_terminal": "zero", "episode.terminate_on_success": True})
+    env = ArrestingGearVectorEnv(2, p, autoreset_mode="disabled")
+    env.reset(seed=0, options={"state": {"x": np.array([1.2, 0.06]), "v": np.array([-0.045, -0.002])}})
+    coast, r = CoastModel.nominal(p), p.reward
+    phi_prev = R.potential(coast.stop_point(np.array([1.2, 0.06]), np.array([-0.045, -0.002]), R.velocity_limit(np.array([1.2, 0.06]), r)), r)
+    for t in range(3):
+        _, _, term, _, info = env.step(np.array([[0.0], [-1.0]]))
+        if t == 0:
+            assert term.tolist() == [False, True]  # env 1 docks on the first step
+        x, v = info["x"], info["v"]
+        xs = coast.stop_point(x, v, R.velocity_limit(x, r))
+        assert not np.allclose(xs, x, atol=0.01)  # the stop point is not the position: the test can tell them apart
+        phi = R.potential(xs, r)
+        np.testing.assert_allclose(info["r_base"][0], R.base_penalty(x, v, r, xs)[0], rtol=1e-12)
+        np.testing.assert_allclose(info["r_pbrs"][0], r.gamma * phi[0] - phi_prev[0], rtol=1e-12)
+        if t == 0:
+            np.testing.assert_allclose(info["r_pbrs"][1], -phi_prev[1], rtol=1e-12)  # Phi(terminal) = 0
+        phi_prev = phi
+
+
 # ----------------------------------------------------------------------------- configs and switches
 def _compose(*overrides):
     with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
