@@ -132,6 +132,32 @@ def test_thrust_tied_to_drag_keeps_the_bias():
     assert np.ptp(env._H0) > 100.0  # 10% of c u_w^2 = 145 N either way
 
 
+def test_thrust_tied_to_drag_without_perturbation_follows_the_given_drag():
+    """thrust: tied on the nominal plant with a drag coefficient of its own (2 x the one that
+    balances 1450 N): the thrust is c u_w^2 all the same, so H(0) = b."""
+    p = load_preset("towing", **{"hydro.drag_coeff": 46400.0, "scenario.thrust": "tied"})
+    env = ArrestingGearVectorEnv(2, p)
+    env.reset(seed=0)
+    np.testing.assert_allclose(env.values["hydro.thrust"], 46400.0 * 0.25**2)
+    np.testing.assert_allclose(env._H0, 100.0, atol=1e-9)
+
+
+def test_a_reset_mask_of_integers_is_read_as_booleans_and_a_wrong_shape_is_refused():
+    p = load_preset("towing", **{"scenario.perturb": PERTURB_ALL})
+    envs_ = [ArrestingGearVectorEnv(3, p, autoreset_mode="disabled") for _ in range(2)]
+    for env, mask in zip(envs_, ([0, 1, 1], np.array([False, True, True]))):
+        env.reset(seed=0)
+        env.step(np.ones((3, 1)))
+        env.reset(options={"reset_mask": mask})
+    a, b = envs_
+    assert a.steps.tolist() == [1, 0, 0]
+    for name in ("x", "v", "P", "_mu_s", "_k_s", "_H0", "_F_gain"):
+        np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
+    np.testing.assert_array_equal(a._zoh.E1, b._zoh.E1)
+    with pytest.raises(ValueError, match=r"^reset_mask must have shape \(3,\), got \(2,\)$"):
+        a.reset(options={"reset_mask": [True, False]})
+
+
 @pytest.mark.parametrize("preset", ["towing", "literal"])
 def test_no_nan_over_full_episodes_random_and_extreme(preset):
     p = load_preset(preset, **{"scenario.perturb": PERTURB_ALL, "scenario.x0_range": 0.2, "scenario.v0_range": 0.02})
