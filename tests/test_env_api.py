@@ -247,7 +247,7 @@ def test_the_step_that_leaves_the_safe_range_is_inside_the_observation_space():
 def test_the_single_env_is_the_batched_one_at_n_1_with_its_seed_options_and_python_scalars():
     p = load_preset("towing", **{"scenario.x0_range": 0.2, "episode.max_steps": 3})
     env = ArrestingGearEnv(p, render_mode="rgb_array")
-    assert env.params is p and env.render_mode == "rgb_array"
+    assert env.params is p and env.render_mode == "rgb_array" == ArrestingGearVectorEnv(2, p, render_mode="rgb_array").render_mode
     first = env.reset(seed=5)[0]
     again = env.reset(seed=5)[0]
     assert first[0] == again[0] != env.reset(seed=6)[0][0]  # the seed reaches the draws

@@ -334,18 +334,18 @@ def test_reported_valve_current_and_load_pressure_of_each_drive_model(model):
         assert np.all(info["load_pressure"] > 1.01 * info["drive_force"] * d.drum_radius / (d.eta_m * d.D_m))
 
 
-@pytest.mark.parametrize("F, way", [(300.0, "out"), (1700.0, "in"), (None, "edge")])
-def test_breaking_away_from_rest_accelerates_by_the_net_force_at_the_bands_edge(run, F, way):
-    """From rest at x = 2.5 m (literal preset, H0 = 1450 N out), outside the stiction band the
-    cable slips with the exit tension at the band's edge nearest to holding: below it
-    (F e^{mu_s phi} too weak) T = F e^{mu_s phi} and the UUV moves out, above it T = F e^{-mu_s phi}
-    and it moves in; after the first step v = (H0 - 2 g T) h / m exactly. ``edge``: 1 mN short of
-    the lower edge still slips."""
+@pytest.mark.parametrize("F, way, x0", [(300.0, "out", 2.5), (1700.0, "in", 2.5), (None, "edge", 2.5), (500.0, "out", 0.0005)])
+def test_breaking_away_from_rest_accelerates_by_the_net_force_at_the_bands_edge(run, F, way, x0):
+    """From rest (literal preset, H0 = 1450 N out), outside the stiction band the cable slips with
+    the exit tension at the band's edge nearest to holding: below it (F e^{mu_s phi} too weak)
+    T = F e^{mu_s phi} and the UUV moves out, above it T = F e^{-mu_s phi} and it moves in; after
+    the first step v = (H0 - 2 g T) h / m exactly. ``edge``: 0.1 mN short of the lower edge still
+    slips; at x = 0.5 mm (g = 5e-4) the legs are nearly square to the motion and hold nothing."""
     p = load_preset("literal", **{"drive.model": "ideal"})
-    k, g, H0, m, h = math.exp(0.37 * PHI), direction_cosine(2.5, 1.0), 1450.0, p.uuv.mass, p.episode.dt
+    k, g, H0, m, h = math.exp(0.37 * PHI), direction_cosine(x0, 1.0), 1450.0, p.uuv.mass, p.episode.dt
     if F is None:
-        F = (H0 - 1e-3) / (2.0 * g * k)
-    out = run(p, np.full(1, F))
+        F = (H0 - 1e-4) / (2.0 * g * k)
+    out = run(p, np.full(1, F), x0=np.array([x0]))
     T = F * k if way in ("out", "edge") else F / k
     assert out["v"][0, 0] == pytest.approx((H0 - 2.0 * g * T) * h / m, rel=1e-9)
     assert (out["v"][0, 0] > 0) if way != "in" else (out["v"][0, 0] < 0)
@@ -362,3 +362,27 @@ def test_coming_to_rest_inside_a_step_keeps_the_travel_before_it_stopped(run):
     dx = out["x"][0, 0] - 2.5
     assert np.all(out["v"][:, 0] == 0.0) and np.all(out["x"][:, 0] == out["x"][0, 0])
     assert 0.0 < dx < 0.5 * v0 * h
+
+
+def test_a_uuv_at_rest_with_no_force_on_it_stays_exactly_where_it_is(run):
+    """No water force (literal preset, no thrust, no drag) and no drive force: v stays 0 and x
+    does not move by a bit, through the at-rest branch of the integrator."""
+    p = load_preset("literal", **{"drive.model": "ideal", "hydro.thrust": 0.0, "hydro.drag_coeff": 1e-12})
+    out = run(p, np.zeros(20), x0=np.array([1.3]))
+    assert np.all(out["v"][:, 0] == 0.0) and np.all(out["x"][:, 0] == 1.3)
+
+
+@pytest.mark.parametrize("F", [1000.0, 1750.0])
+def test_coming_to_rest_inside_a_step_matches_a_hundred_times_finer_run(run, F):
+    """Moving out at 0.5 mm/s at x = 2.5 m (literal preset) against a cable inside the stiction band
+    (1000 N: it stops and is held) or above it (1750 N: it stops and reels in within the same step).
+    The step splits at the fraction tau of h where the speed crosses zero; after one 0.1 s step the
+    state agrees with 100 steps of 1 ms to 1% of what the step changed."""
+    kw = {"drive.model": "ideal"}
+    coarse = run(load_preset("literal", **kw), np.full(1, F), x0=np.array([2.5]), v0=np.array([5e-4]))
+    fine = run(load_preset("literal", **kw, **{"episode.dt": 0.001, "episode.max_steps": 2000}), np.full(100, F),
+               x0=np.array([2.5]), v0=np.array([5e-4]))
+    dx_c, dx_f = coarse["x"][0, 0] - 2.5, fine["x"][-1, 0] - 2.5
+    assert dx_f != 0.0 and abs(dx_c - dx_f) < 0.01 * abs(dx_f)
+    assert coarse["v"][0, 0] == pytest.approx(fine["v"][-1, 0], rel=0.01, abs=1e-12)
+    assert (coarse["v"][0, 0] == 0.0) if F == 1000.0 else (coarse["v"][0, 0] < 0.0)
