@@ -75,6 +75,12 @@ def _key(name: str, diff: str) -> str:
     return f"{func}: {added[0] if added else '(line removed)'}"
 
 
+def _row(r: dict, *lead: str) -> str:
+    """One module's (or the total's) row of a scores table; r as in scores.csv."""
+    cells = [*lead, r["module"], *(str(r[k]) for k in ("mutants", "killed", "timeouts", "equivalent", "slow_only", "survived"))]
+    return "| " + " | ".join(cells) + f" | {float(r['score']):.1%} | {float(r['accounted']):.1%} |"
+
+
 def _index() -> None:
     """docs/results/mutation/report.md: every part's scores.csv (and run.json) in one table."""
     lines = ["# Mutation testing: every core module", "",
@@ -91,17 +97,15 @@ def _index() -> None:
             lines.append(f"| {part} | (not run) | | | | | | | | |")
             continue
         with open(scores, newline="") as f:
-            for r in csv.DictReader(f):
-                lines.append(f"| {part} | {r['module']} | {r['mutants']} | {r['killed']} | {r['timeouts']} | {r['equivalent']} | "
-                             f"{r['slow_only']} | {r['survived']} | {float(r['score']):.1%} | {float(r['accounted']):.1%} |")
+            lines += [_row(r, part) for r in csv.DictReader(f)]
         run = LISTS / part / "run.json"
         if run.is_file():
             t = json.loads(run.read_text())
             times.append(f"- {part}: {t['seconds'] / 60:.1f} min on {t['cores']} cores (commit {t['commit']})")
         else:
             times.append(f"- {part}: not timed")
-    lines += ["", "Wall-clock of each part's `mutmut run` from an empty `mutants/` (the first part run also collects "
-              "mutmut's per-test coverage, once for all):", ""] + times
+    lines += ["", "Wall-clock of each part's `mutmut run` as make mutation last ran it (make mutation empties `mutants/` "
+              "once; the first part of that run also collects mutmut's per-test coverage for all):", ""] + times
     (LISTS / "report.md").write_text("\n".join(lines) + "\n")
 
 
@@ -169,11 +173,10 @@ def main() -> int:
              f"Accounted = (killed + timeouts + slow only) / (mutants - equivalent): target {TARGET:.0%} per module. "
              "Equivalent mutants and why: `../equivalent.yaml`; mutants only a slow test reaches, which one and why: `../slow_only.yaml`.", "",
              "| module | mutants | killed | timeouts | equivalent | slow only | survived | score | accounted |", "|---|---|---|---|---|---|---|---|---|"]
-    lines += [f"| {r['module']} | {r['mutants']} | {r['killed']} | {r['timeouts']} | {r['equivalent']} | {r['slow_only']} | {r['survived']} | "
-              f"{r['score']:.1%} | {r['accounted']:.1%} |" for r in rows]
     denom = max(1, tot["mutants"] - tot["equivalent"])
-    lines += [f"| all | {tot['mutants']} | {tot['killed']} | {tot['timeouts']} | {tot['equivalent']} | {tot['slow_only']} | {tot['survived']} | "
-              f"{(tot['killed'] + tot['timeouts']) / denom:.1%} | {(tot['killed'] + tot['timeouts'] + tot['slow_only']) / denom:.1%} |", ""]
+    total = {**tot, "module": "all", "score": (tot["killed"] + tot["timeouts"]) / denom,
+             "accounted": (tot["killed"] + tot["timeouts"] + tot["slow_only"]) / denom}
+    lines += [_row(r) for r in rows] + [_row(total), ""]
     lines += ["## Survivors not listed", ""] + (["None."] if not survivors else [])
     for module, name, key, code, diff in survivors:
         lines += [f"### {name} (exit code {code})", f"`{key}`", "", "```diff", diff, "```", ""]

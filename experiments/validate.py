@@ -296,7 +296,7 @@ def _pairs(runs: list[dict], task: str, key: str) -> tuple[np.ndarray, np.ndarra
 
 
 @contextmanager
-def _quiet(seed: int):
+def _seeded_quiet_rliable(seed: int):
     """rliable, quiet and seeded. It logs a line per estimate (logging.info): not in the tables'
     console. Its bootstraps (rliable 1.2.0, StratifiedBootstrap.update_indices) draw their resamples
     from NumPy's *global* RNG, whatever random_state is passed, so the intervals changed from one
@@ -317,7 +317,7 @@ def _iqm(scores: dict[str, np.ndarray], c: dict) -> tuple[dict, dict]:
     from rliable import metrics
 
     b = c["bootstrap"]
-    with _quiet(b["seed"]):
+    with _seeded_quiet_rliable(b["seed"]):
         return rly.get_interval_estimates(scores, lambda x: np.array([metrics.aggregate_iqm(x)]), reps=b["reps"])
 
 
@@ -327,7 +327,7 @@ def _poi(ours: np.ndarray, sb3: np.ndarray, c: dict) -> tuple[float, float, floa
     from rliable import metrics
 
     b = c["bootstrap"]
-    with _quiet(b["seed"]):
+    with _seeded_quiet_rliable(b["seed"]):
         pt, ci = rly.get_interval_estimates({"p": (ours, sb3)}, metrics.probability_of_improvement, reps=b["reps"])
     return float(np.ravel(pt["p"])[0]), float(np.ravel(ci["p"][0])[0]), float(np.ravel(ci["p"][1])[0])
 
@@ -438,7 +438,7 @@ def profiles(mats: dict[str, np.ndarray], path: Path, bootstrap: dict) -> None:
 
     plt = _pyplot()
     taus = np.linspace(min(m.min() for m in mats.values()) - 0.05, max(m.max() for m in mats.values()) + 0.05, 101)
-    with _quiet(bootstrap["seed"]):
+    with _seeded_quiet_rliable(bootstrap["seed"]):
         dist, cis = rly.create_performance_profile(mats, taus, reps=bootstrap["reps"])
     fig, ax = plt.subplots(figsize=(5.2, 3.6))
     for algo, color in (("ours", "C0"), ("sb3", "C1")):
