@@ -124,3 +124,17 @@ probes:                     # seed 0, chosen between on the validation draws (va
     change: "experiment=safe_docking with an 8 mm/s cost margin under the envelope (env.reward.cost_margin=0.008)"
     seeds: [0]
     overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, algo.constraint.method=lagrangian, total_episodes=4200, env.reward.cost_margin=0.008]
+  # Added 2026-12-16 (second round), from the validation draws only (seed 4242; the held-out draws
+  # not looked at): of envelope_constraint seed 0's 97 validation compound failures, 56 docked but left
+  # the envelope, every one of them while crossing the dock (x from +0.02 to -0.004 m at 7-19 mm/s
+  # against the envelope's 6-18 mm/s there): the reward aims the rest point at the dock itself, where
+  # the cable has no braking authority left, so a plant that coasts further than the nominal one
+  # crosses it. These aim the stop-point reading inside the box instead (env.reward.stop_aim).
+  - name: probe_stop_aim3
+    change: "experiment=safe_docking with the stop-point reading aimed 0.03 m short of the dock (env.reward.stop_aim=0.03)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, algo.constraint.method=lagrangian, total_episodes=4200, env.reward.stop_aim=0.03]
+  - name: probe_stop_aim5
+    change: "experiment=safe_docking with the stop-point reading aimed 0.05 m short of the dock (env.reward.stop_aim=0.05)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, algo.constraint.method=lagrangian, total_episodes=4200, env.reward.stop_aim=0.05]

@@ -200,9 +200,9 @@ class ArrestingGearVectorEnv(VectorEnv):
 
     def _stop_point(self, x, v):
         """The reward's stop point [m] (nominal constants; speed capped at the envelope under
-        ``reward.stop_speed_cap: envelope``)."""
+        ``reward.stop_speed_cap: envelope``), measured from the aim point ``reward.stop_aim``."""
         r = self.params.reward
-        return self._coast.stop_point(x, v, reward.velocity_limit(x, r) if r.stop_speed_cap == "envelope" else None)
+        return self._coast.stop_point(x, v, reward.velocity_limit(x, r) if r.stop_speed_cap == "envelope" else None) - r.stop_aim
 
     def _obs(self) -> np.ndarray:
         """The normalised measured state; sets ``x_meas``, ``v_meas`` (the true state when no

@@ -124,6 +124,10 @@ class RewardParams:
     # "envelope": the reward's stop point is computed with the approach speed capped at v_limit(x), so
     # speed above the envelope buys no stop-point reward (beyond the paper; "none" = off)
     stop_speed_cap: str = "none"
+    # aim point [m] of the stop-point reading: the k1 penalty, the overshoot penalty and the potential read
+    # x_s - stop_aim, so the reward's target is stop_aim short of the dock, inside the success box (beyond
+    # the paper; 0 = the dock itself)
+    stop_aim: float = 0.0
     # the per-step cost info["cost"] = max(0, |v| - v_limit(x) + cost_margin) / cost_unit (Safety-Gymnasium's
     # convention: a cost per step beside the reward); cost_unit [m/s] per cost unit, cost_margin [m/s]
     cost_unit: float = 0.001
@@ -370,6 +374,10 @@ def validate(p: EnvParams) -> None:
         _require(val in ("x", "stop_point"), f"reward.{key}", f"must be 'x' or 'stop_point', got {val!r}")
         _require(val == "x" or p.hydro.mode == "towing", f"reward.{key}", "stop_point needs hydro.mode: towing (the literal thrust never lets the UUV coast to rest)")
     _require(p.reward.stop_speed_cap in ("none", "envelope"), "reward.stop_speed_cap", f"must be 'none' or 'envelope', got {p.reward.stop_speed_cap!r}")
+    _require(0.0 <= p.reward.stop_aim < p.episode.success_x_tol, "reward.stop_aim",
+             f"must be in [0, episode.success_x_tol = {p.episode.success_x_tol}) m (an aim inside the success box), got {p.reward.stop_aim}")
+    _require(p.reward.stop_aim == 0.0 or "stop_point" in (p.reward.penalty_position, p.reward.pbrs_position), "reward.stop_aim",
+             "is the aim of the stop-point reading: it needs reward.penalty_position or reward.pbrs_position: stop_point")
     e = p.episode
     _require(e.max_steps >= 1, "episode.max_steps", f"must be >= 1, got {e.max_steps}")
     _require(e.substeps >= 1, "episode.substeps", f"must be >= 1, got {e.substeps}")

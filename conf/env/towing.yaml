@@ -91,6 +91,13 @@ reward:                     # paper 4.2, Table 1
   # ~0.05 m closer to the dock, worth ~0.25 per step at k1 = 5 against k2 x 0.001 = 0.1 of envelope
   # penalty, so the shaped reward pays for breaching the envelope; capped, a breach buys nothing.
   stop_speed_cap: none
+  # Beyond the paper (a safe_docking probe, conf/ladder_safe.yaml): the aim point [m] of the stop-point
+  # reading. The k1 penalty, the overshoot penalty and the potential read x_s - stop_aim, so the reward
+  # aims the rest point stop_aim short of the dock, inside the 0.1 m box. Near the dock the cable has no
+  # braking authority (g(x) = x / sqrt(L^2 + x^2) -> 0), the UUV coasts on its own drag, and a plant the
+  # policy does not know coasts +-several cm further or shorter than the nominal stop point says; aimed
+  # at the dock itself, half of those cross it faster than the envelope's 6 mm/s there. 0 = the dock.
+  stop_aim: 0.0
   # The envelope as a constraint (Safety-Gymnasium's convention): every step reports
   # info["cost"] = max(0, |v| - v_limit(x) + cost_margin) / cost_unit, the excess over the envelope
   # in mm/s. Reported always; only a constrained algorithm (algo.constraint) reads it.
