@@ -283,6 +283,38 @@ def test_stop_speed_cap_changes_the_reward_only_where_the_speed_is_above_the_env
     np.testing.assert_array_equal(env._stop_point(xs, vs), CoastModel.nominal(capped).stop_point(xs, np.full(3, -0.05)))
 
 
+
+def test_stop_aim_moves_only_the_stop_point_reading_by_the_aim():
+    """The reward's stop point is read from the aim point: x_s - stop_aim; observations, costs and
+    the envelope term do not change, and a state that would rest exactly at the aim pays no k1."""
+    base = load_preset("towing", **{"reward.penalty_position": "stop_point", "reward.pbrs_position": "stop_point",
+                                    "reward.k_overshoot": 20.0})
+    aimed = base.replace(**{"reward.stop_aim": 0.05})
+    x0, v0 = np.array([2.0, 1.0, 0.3]), np.array([-0.03, -0.02, -0.01])
+    out = {}
+    for name, p in (("base", base), ("aimed", aimed)):
+        env = ArrestingGearVectorEnv(3, p)
+        obs0, _ = env.reset(seed=0, options={"state": {"x": x0, "v": v0}})
+        out[name] = (obs0, *env.step(np.zeros((3, 1))), env)
+    for i in (0, 1):  # observations before and after
+        np.testing.assert_array_equal(out["base"][i], out["aimed"][i])
+    np.testing.assert_array_equal(out["base"][5]["cost"], out["aimed"][5]["cost"])
+    xs, vs = np.array([0.5, 0.2]), np.array([-0.01, -0.004])
+    np.testing.assert_allclose(out["aimed"][6]._stop_point(xs, vs), out["base"][6]._stop_point(xs, vs) - 0.05, rtol=0, atol=1e-15)
+    # by hand: the aimed reading shifts the k1 penalty and the potential by the aim
+    from envs.reward import base_penalty, potential
+
+    r = aimed.reward
+    x_s = CoastModel.nominal(aimed).stop_point(out["aimed"][6].x, out["aimed"][6].v)
+    phi0 = potential(CoastModel.nominal(aimed).stop_point(x0, v0) - 0.05, r)
+    want = base_penalty(out["aimed"][6].x, out["aimed"][6].v, r, x_s - 0.05) + r.gamma * potential(x_s - 0.05, r) - phi0
+    np.testing.assert_allclose(out["aimed"][2], want, rtol=1e-12)
+    assert (out["aimed"][2] != out["base"][2]).all()
+    # a state inside the envelope whose stop point is the aim pays no position penalty; 1 cm past it pays k1 + k_overshoot
+    assert base_penalty(0.2, -0.01, r, 0.05 - 0.05) == 0.0
+    assert base_penalty(0.2, -0.01, r, 0.04 - 0.05) == pytest.approx(-(5.0 + 20.0) * 0.01)
+
+
 # ---------------------------------------------------------------------------- configs
 def _compose(*overrides):
     from hydra import compose, initialize_config_dir
@@ -356,7 +388,9 @@ def test_the_constraint_switches_are_off_everywhere_but_safe_docking():
                                           ("algo.constraint.pid_delta_p_ema_alpha=1.0", "algo.constraint.pid_delta_p_ema_alpha"),
                                           ("+algo.constraint.typo=1", "algo.constraint.typo"),
                                           ("env.reward.stop_speed_cap=always", "env.reward.stop_speed_cap"),
-                                          ("env.reward.cost_unit=0", "env.reward.cost_unit")])
+                                          ("env.reward.cost_unit=0", "env.reward.cost_unit"),
+                                          ("env.reward.stop_aim=0.1", "env.reward.stop_aim"),
+                                          ("env.reward.stop_aim=-0.01", "env.reward.stop_aim")])
 def test_bad_constraint_values_are_refused_naming_the_key(override, key):
     from envs import ConfigError
     from wsr_ppo.run.config import settings

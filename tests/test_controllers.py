@@ -171,6 +171,37 @@ def test_bound_says_when_docking_is_impossible(towing):
     assert time_optimal.bound(PlantModel.nominal(q), 2.5, 0.0, q)[0] == math.inf
 
 
+
+def test_the_envelope_bound_also_crosses_the_dock_inside_the_envelope(towing):
+    """After entering the box before the dock the UUV still coasts across it, where the envelope is
+    v_min = 6 mm/s and the cable cannot brake. (1) The cap before the dock is the slack-cable coast
+    from (0, v_min), against the closed form of envs.braking: d(C(x)) - d(v_min) = x. (2) A plant
+    whose water cannot slow it below 8 mm/s (a net inward push at rest) can enter the box at 10 mm/s,
+    so it docks without the envelope, but never crosses the dock inside it: no bound there."""
+    from envs.braking import CoastModel
+
+    p = towing
+    model = PlantModel.nominal(p)
+    X = np.linspace(2.5, -0.1, 26001)[:, None]
+    dx = np.array([X[0, 0] - X[1, 0]])
+    E = time_optimal._dock_crossing(model, X, dx, p.reward.v_min)
+    before = X[:, 0] > 0
+    assert np.isinf(E[~before]).all()
+    coast = CoastModel.nominal(p)
+    C = np.sqrt(2.0 * E[before, 0])
+    np.testing.assert_allclose(coast.distance(C) - coast.distance(p.reward.v_min), X[before, 0], atol=2e-5)
+    c, u_w = p.drag_coeff, p.hydro.rel_water_speed
+    s_term = 0.008  # m/s: H(s) = A + 2 c u_w s - c s^2 = 0 there
+    bias = -(p.hydro.thrust - c * u_w**2) - 2.0 * c * u_w * s_term + c * s_term**2
+    q = p.replace(**{"hydro.bias": bias})
+    m = PlantModel.nominal(q)
+    assert m.hydro(np.array([-s_term]))[0] == pytest.approx(0.0, abs=1e-6) and m.hydro(np.array([-0.01]))[0] > 0
+    assert math.isfinite(time_optimal.bound(m, 2.5, 0.0, q, envelope=False)[0])
+    assert time_optimal.bound(m, 2.5, 0.0, q, envelope=True)[0] == math.inf
+    # the nominal plant's bound is the one committed (78.07 s): its coast already crosses the dock slowly enough
+    assert time_optimal.bound(model, 2.5, 0.0, p)[0] == pytest.approx(78.07, abs=0.01)
+
+
 # ----------------------------------------------------------------------------- tuning
 def test_rank_orders_docked_then_inside_envelope_then_time_or_distance():
     success = np.array([False, True, True, True, False])

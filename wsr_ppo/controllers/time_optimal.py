@@ -7,7 +7,11 @@ position x exceed
     can have built up by x,
   * the backward curves B_e(x): maximum braking, integrated backwards from entering the success
     box at x_e with |v| = delta_v, the most speed from which the box can still be entered at x_e,
-  * the velocity envelope of paper 4.2 (``envelope=True``) and the safe speed.
+  * the velocity envelope of paper 4.2 (``envelope=True``) and the safe speed; with the envelope
+    also the dock-crossing curve: the slack-cable coast backwards from (0, v_min). An exit before
+    the dock still coasts across it afterwards, where the cable cannot brake and the envelope is
+    v_min; a plant whose water cannot slow it to v_min there (a net inward push at rest) has no
+    bound inside the envelope, though it may enter the box at delta_v.
 So every trajectory takes at least  T_e = integral dx / min(F, B_e, envelope)  to dock at x_e, and
 the bound is min over x_e of T_e. "Full pull" is the largest steady drive force of the hydraulics
 at full command, times the capstan ratio at the slip speed (breakaway at mu_s); "maximum braking"
@@ -94,6 +98,7 @@ def solve(model: PlantModel, x0, v0, params: EnvParams, envelope: bool = True, g
     cap = np.full_like(X, 0.5 * e.safe_v_max**2)
     if envelope:
         cap = np.minimum(cap, 0.5 * velocity_limit(X, r) ** 2)
+        cap = np.minimum(cap, _dock_crossing(model, X, dx, velocity_limit(0.0, r)))
 
     # --- forward curve: full pull from the start, never above the caps (energies per mass, u^2 / 2)
     Ef = np.empty_like(X)
@@ -116,6 +121,24 @@ def solve(model: PlantModel, x0, v0, params: EnvParams, envelope: bool = True, g
     i = np.arange(n)
     T, U, Ub = _backward(model, X, dx, cap, Ef, i, k_exit[j_best, i], k_prev[j_best, i], e.success_v_tol, store=True)
     return Solution(time=t0 + T, x=X, speed=U, braking=Ub, k_exit=k_exit[j_best, i])
+
+
+def _dock_crossing(model: PlantModel, X, dx, v_dock: float):
+    """u^2 / 2 [m^2/s^2] of the fastest approach at each grid position X before the dock from which
+    the UUV still crosses it no faster than v_dock [m/s]: the slack-cable coast integrated backwards
+    from (0, v_dock); inf at and past the dock. 0 where even a UUV at rest there would arrive faster
+    (a net inward force at rest, H(0) < 0: the cable cannot push back)."""
+    E = np.full(X.shape, np.inf)
+    k0 = np.argmax(X <= 0.0, axis=0)  # first grid point at or past the dock
+    Ek = np.full(X.shape[1], 0.5 * v_dock**2)
+    for k in range(X.shape[0] - 2, -1, -1):
+        live = k < k0
+        E0 = np.where(k + 1 >= k0, 0.5 * v_dock**2, Ek)
+        b0 = _brake(model, X[k + 1], np.sqrt(2.0 * E0))
+        b1 = _brake(model, X[k], np.sqrt(2.0 * np.maximum(E0 + b0 * dx, 0.0)))
+        Ek = np.where(live, np.maximum(E0 + 0.5 * (b0 + b1) * dx, 0.0), Ek)
+        E[k] = np.where(live, Ek, np.inf)
+    return E
 
 
 def _backward(model, X, dx, cap, Ef, cols, kx, kp, v_tol: float, store: bool = False):
