@@ -138,3 +138,17 @@ probes:                     # seed 0, chosen between on the validation draws (va
     change: "experiment=safe_docking with the stop-point reading aimed 0.05 m short of the dock (env.reward.stop_aim=0.05)"
     seeds: [0]
     overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, algo.constraint.method=lagrangian, total_episodes=4200, env.reward.stop_aim=0.05]
+  # Added 2026-12-16 (second round), from the training logs and the corrected ceiling: ~8% of the
+  # compound plants cannot dock inside the envelope (a net inward push at the dock that the water
+  # does not brake below 6 mm/s); their cost alone (~100 per episode) exceeds the cost limit of 1, so
+  # lambda rises for the whole run (1.7-2.0 at the end) and the cost never meets the limit (15-40).
+  # These train on the plants that can dock inside the envelope (env.scenario.feasible=envelope);
+  # validation and held-out draws stay all plants.
+  - name: probe_feasible
+    change: "experiment=safe_docking trained only on compound plants that can dock inside the envelope (env.scenario.feasible=envelope)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, algo.constraint.method=lagrangian, total_episodes=4200, env.scenario.feasible=envelope]
+  - name: probe_feasible_margin4
+    change: "probe_feasible with probe_cost_margin4's 4 mm/s cost margin under the envelope (env.reward.cost_margin=0.004)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, algo.constraint.method=lagrangian, total_episodes=4200, env.scenario.feasible=envelope, env.reward.cost_margin=0.004]

@@ -178,10 +178,10 @@ class ArrestingGearVectorEnv(VectorEnv):
             return
         perturbed = bool(self.params.scenario.perturb) or self.params.scenario.thrust == "tied"
         for i in idx:  # only at resets, never in the step
-            x0, v0, factors = scenarios.draw(self.params, self._rngs[i])
+            x0, v0, vals = scenarios.draw_plant(self.params, self._rngs[i])
             self.x[i], self.v[i] = x0, v0
             if perturbed:
-                for name, val in scenarios.perturbed_values(self.params, factors).items():
+                for name, val in vals.items():
                     self.values[name][i] = val
         if perturbed:
             self._refresh_derived(mask)

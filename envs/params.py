@@ -164,6 +164,9 @@ class ScenarioParams:
     v0_range: float
     perturb: Mapping[str, float] = field(default_factory=dict)
     thrust: str = "independent"
+    # "envelope": plants that cannot dock inside the velocity envelope (envs.scenarios.dockable_in_envelope)
+    # are drawn again (beyond the paper; a training switch of the safe_docking probes; "all" = off)
+    feasible: str = "all"
     x_noise: float = 0.0
     v_noise: float = 0.0
     x_drift: float = 0.0
@@ -376,6 +379,7 @@ def validate(p: EnvParams) -> None:
     _require(p.reward.stop_speed_cap in ("none", "envelope"), "reward.stop_speed_cap", f"must be 'none' or 'envelope', got {p.reward.stop_speed_cap!r}")
     _require(0.0 <= p.reward.stop_aim < p.episode.success_x_tol, "reward.stop_aim",
              f"must be in [0, episode.success_x_tol = {p.episode.success_x_tol}) m (an aim inside the success box), got {p.reward.stop_aim}")
+    _require(p.scenario.feasible in ("all", "envelope"), "scenario.feasible", f"must be 'all' or 'envelope', got {p.scenario.feasible!r}")
     _require(p.reward.stop_aim == 0.0 or "stop_point" in (p.reward.penalty_position, p.reward.pbrs_position), "reward.stop_aim",
              "is the aim of the stop-point reading: it needs reward.penalty_position or reward.pbrs_position: stop_point")
     e = p.episode

@@ -9,7 +9,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from envs.hydrodynamics import net_hydro_force
 from envs.params import PERTURBABLE, EnvParams
+
+#: draws of ``scenario.feasible: envelope`` before giving up on finding a plant that can dock inside the envelope
+MAX_REDRAWS = 1000
 
 
 def env_generators(seed: int | None, indices) -> list[np.random.Generator]:
@@ -50,3 +54,26 @@ def perturbed_values(p: EnvParams, factors: dict[str, float]) -> dict[str, float
     if p.scenario.thrust == "tied":
         vals["hydro.thrust"] = vals["hydro.drag_coeff"] * vals["hydro.rel_water_speed"] ** 2
     return vals
+
+
+def dockable_in_envelope(p: EnvParams, vals: dict[str, float]) -> bool:
+    """Whether a plant with constants ``vals`` can dock inside the velocity envelope: its water still
+    brakes it at the envelope's dock speed, H(-v_min) > 0. Near the dock the cable cannot brake
+    (g -> 0) and cannot push, so a plant with a net inward push there crosses the dock faster than
+    v_min whatever the controller does (wsr_ppo.controllers.time_optimal; it agrees with the
+    in-envelope bound on 997 of 1000 compound draws, the 3 others impossible for other reasons)."""
+    v = -p.reward.v_min
+    return bool(net_hydro_force(v, vals["hydro.thrust"], vals["hydro.drag_coeff"], vals["hydro.rel_water_speed"], vals["hydro.bias"],
+                                p.hydro.mode == "towing") > 0.0)
+
+
+def draw_plant(p: EnvParams, rng: np.random.Generator) -> tuple[float, float, dict[str, float]]:
+    """One episode's (x0 [m], v0 [m/s], {dotted name: value}). With ``scenario.feasible: envelope``
+    a plant that cannot dock inside the envelope (``dockable_in_envelope``) is drawn again, so the
+    number of uniforms drawn then depends on the outcome."""
+    for _ in range(MAX_REDRAWS):
+        x0, v0, factors = draw(p, rng)
+        vals = perturbed_values(p, factors)
+        if p.scenario.feasible == "all" or dockable_in_envelope(p, vals):
+            return x0, v0, vals
+    raise RuntimeError(f"scenario.feasible: envelope: no plant of {MAX_REDRAWS} draws can dock inside the envelope")

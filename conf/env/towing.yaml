@@ -134,3 +134,9 @@ scenario:                   # nominal: no draws (paper 5.3 scenarios live in con
   command_delay: 0          # steps: the command reaches the valve this many steps late
   perturb: {}               # dotted name -> relative half-width, e.g. {friction.mu_s: 0.1}
   thrust: independent       # independent | tied (thrust := drag_coeff * rel_water_speed^2)
+  # Beyond the paper (a safe_docking probe, conf/ladder_safe.yaml): all | envelope. envelope draws a plant
+  # again while it cannot dock inside the velocity envelope (its water no longer brakes it at the
+  # envelope's 6 mm/s at the dock, where the cable cannot: envs/scenarios.py). For training only: the
+  # constraint's cost limit cannot be met on the ~8% of compound plants that breach whatever the policy
+  # does, so their cost keeps the Lagrange multiplier rising. Evaluation always draws "all".
+  feasible: all

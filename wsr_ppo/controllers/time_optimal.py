@@ -86,8 +86,11 @@ class Solution:
     k_exit: np.ndarray  # (n,) grid index of the best exit e* (nan in the profiles beyond it)
 
 
-def solve(model: PlantModel, x0, v0, params: EnvParams, envelope: bool = True, grid: int = 4000, exits: int = 81) -> Solution:
-    """The bound per environment and the speed profiles that attain it (see the module)."""
+def solve(model: PlantModel, x0, v0, params: EnvParams, envelope: bool = True, grid: int = 4000, exits: int = 81,
+          speed_cap=None) -> Solution:
+    """The bound per environment and the speed profiles that attain it (see the module).
+    ``speed_cap``: an extra cap on the approach speed, u(x) [m/s] of positions x [m] (a callable on
+    arrays), e.g. a coast curve that other plants keep (wsr_ppo.analysis.frontier)."""
     x0 = np.broadcast_to(np.asarray(x0, dtype=float), (model.n,)).copy()
     v0 = np.broadcast_to(np.asarray(v0, dtype=float), (model.n,)).copy()
     e, r = params.episode, params.reward
@@ -99,6 +102,8 @@ def solve(model: PlantModel, x0, v0, params: EnvParams, envelope: bool = True, g
     if envelope:
         cap = np.minimum(cap, 0.5 * velocity_limit(X, r) ** 2)
         cap = np.minimum(cap, _dock_crossing(model, X, dx, velocity_limit(0.0, r)))
+    if speed_cap is not None:
+        cap = np.minimum(cap, 0.5 * np.asarray(speed_cap(X), dtype=float) ** 2)
 
     # --- forward curve: full pull from the start, never above the caps (energies per mass, u^2 / 2)
     Ef = np.empty_like(X)
@@ -121,6 +126,14 @@ def solve(model: PlantModel, x0, v0, params: EnvParams, envelope: bool = True, g
     i = np.arange(n)
     T, U, Ub = _backward(model, X, dx, cap, Ef, i, k_exit[j_best, i], k_prev[j_best, i], e.success_v_tol, store=True)
     return Solution(time=t0 + T, x=X, speed=U, braking=Ub, k_exit=k_exit[j_best, i])
+
+
+def dock_crossing_speed(model: PlantModel, X, v_dock: float) -> np.ndarray:
+    """(K, n) [m/s]: at positions X [m] ((K, n), descending from the start to the dock or past it,
+    evenly spaced per column), the fastest approach speed of each plant from which the slack-cable coast
+    still crosses the dock no faster than v_dock [m/s]; inf at and past the dock."""
+    X = np.asarray(X, dtype=float)
+    return np.sqrt(2.0 * _dock_crossing(model, X, X[0] - X[1], v_dock))
 
 
 def _dock_crossing(model: PlantModel, X, dx, v_dock: float):
