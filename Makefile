@@ -22,7 +22,7 @@ LAUNCH_ARGS ?=
 LAUNCH := hydra/launcher=$(LAUNCHER) $(LAUNCH_ARGS)
 
 .DEFAULT_GOAL := help
-.PHONY: help install run smoke test test-fast mutation bench validate model-figures simulate tune robustness compare figures ladder ladder-safe reproduce clean
+.PHONY: help install run smoke test test-fast mutation bench validate model-figures simulate tune robustness frontier compare figures ladder ladder-safe reproduce clean
 
 help: ## list the targets
 	@grep -E '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | awk 'BEGIN {FS = ":.*## "}; {printf "  make %-14s %s\n", $$1, $$2}'
@@ -97,6 +97,10 @@ tune: $(STAMP) ## the classical controllers' tunings -> docs/results/tuning/: th
 robustness: $(STAMP) ## the fair robustness table, its headline and Fig 16 from the committed policies -> docs/results/robustness/ (22 min measured beside another job)
 	$(PY) experiments/robustness.py
 	$(PY) experiments/figures.py
+
+# The robust frontier on the compound held-out draws with every controller of the robustness table on it
+frontier: $(STAMP) ## the robust frontier of (x, v) controllers, every controller placed on it -> docs/results/safe_docking/frontier.* (5 min; needs make robustness)
+	$(PY) experiments/frontier.py
 
 # Trained agents of the committed results live in RUNS/<algo>_seed<k> (ignored). Each is trained
 # once with the paper's settings (experiment=paper), as a Hydra multirun through LAUNCHER (SWEEP

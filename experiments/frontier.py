@@ -34,14 +34,14 @@ from wsr_ppo.run.cli import clean_errors, require_int
 from wsr_ppo.run.train import load_actor
 
 ROOT = Path(__file__).resolve().parent.parent
-sys_path = str(ROOT / "experiments")
+_EXPERIMENTS = str(ROOT / "experiments")
 
 
 def _members(c: dict):
     import sys
 
-    if sys_path not in sys.path:
-        sys.path.insert(0, sys_path)
+    if _EXPERIMENTS not in sys.path:
+        sys.path.insert(0, _EXPERIMENTS)
     from robustness import members
 
     return members(c)
@@ -124,7 +124,7 @@ def figure(front: list[dict], pts: list[dict], path: Path) -> None:
     ax.set_xlabel("nominal recovery / in-envelope time-optimal bound")
     ax.set_ylabel("compound draws docked inside the envelope [%]")
     ax.set_xlim(0.98, 2.0)
-    ax.set_ylim(0, 100)
+    ax.set_ylim(-2, 100)
     ax.grid(alpha=0.3)
     ax.legend(loc="lower right", fontsize=7.5, framealpha=0.95)
     fig.tight_layout()

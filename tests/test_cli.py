@@ -50,6 +50,9 @@ def _cases(tmp: Path):
         ("validate", ["tasks=[nope]"], r"tasks: unknown task 'nope'"),
         ("validate", ["algos=[ours,rllib]"], r"algos: unknown algorithm 'rllib'"),
         ("validate", ["eval_episodes=0"], r"eval_episodes: must be an integer >= 1"),
+        ("frontier", ["shares=[0.5,1.5]", f"out_dir={tmp / 'fr'}"], r"shares: a list of numbers in \(0, 1\]"),
+        ("frontier", ["scenario=initial_position", f"out_dir={tmp / 'fr'}"], r"scenario: the frontier compares plants from one start"),
+        ("frontier", [f"robustness_csv={tmp / 'none.csv'}", f"out_dir={tmp / 'fr'}"], r"robustness_csv: .*none\.csv does not exist"),
     ]
 
 
@@ -104,7 +107,7 @@ def test_a_multirun_job_with_its_own_run_dir_writes_hydra_files_there(tmp_path):
     assert [r["status"] for r in csv.DictReader(open(tmp_path / "sweep2" / "multirun_report.csv"))] == ["SKIPPED"]
 
 
-@pytest.mark.parametrize("script", ["train", "evaluate", "compare", "tune", "robustness", "simulate", "reproduce", "ladder", "validate", "figures", "bench", "model_figures"])
+@pytest.mark.parametrize("script", ["train", "evaluate", "compare", "tune", "robustness", "simulate", "reproduce", "ladder", "validate", "figures", "bench", "model_figures", "frontier"])
 def test_every_entry_point_has_help(script, tmp_path):
     args = ["--help"]
     p = _run(script, *args, cwd=tmp_path)
