@@ -49,6 +49,19 @@ rungs:
     base: envelope_constraint
     change: "envelope_constraint with a 4 mm/s cost margin under the envelope (env.reward.cost_margin=0.004): the constrained policy keeps that much below it, for the plant it does not know"
     overrides: [env.reward.cost_margin=0.004]
+  # Second round (2026-12-16), chosen on the validation draws by the rule below: probe_feasible_margin4
+  # (66.0% of the validation compound draws docked inside the envelope, nominal 1.067 x the bound) over
+  # probe_cost_margin4 (65.5%, 1.073; within 2 points, slower) and every other probe. Both steps are rungs,
+  # so the ladder shows what each does: training on the feasible plants alone (probe_feasible: 58.5%,
+  # 1.048, the first probe inside 1.05 x the bound), then the margin on top. Seeds 0 are the probes' runs.
+  - name: feasible_plants
+    base: envelope_constraint
+    change: "envelope_constraint trained only on compound plants that can dock inside the envelope (env.scenario.feasible=envelope); evaluated on all plants"
+    overrides: [env.scenario.feasible=envelope]
+  - name: feasible_margin
+    base: feasible_plants
+    change: "feasible_plants with a 4 mm/s cost margin under the envelope (env.reward.cost_margin=0.004)"
+    overrides: [env.reward.cost_margin=0.004]
 
 # The choice (written before the held-out draws were evaluated): among the variants whose seed-0
 # policy docks on the nominal plant inside the envelope (<= 0.5% of the steps above it, <= 0.5 mm/s
