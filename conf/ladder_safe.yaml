@@ -54,6 +54,12 @@ rungs:
   # probe_cost_margin4 (65.5%, 1.073; within 2 points, slower) and every other probe. Both steps are rungs,
   # so the ladder shows what each does: training on the feasible plants alone (probe_feasible: 58.5%,
   # 1.048, the first probe inside 1.05 x the bound), then the margin on top. Seeds 0 are the probes' runs.
+  # What experiment=safe_docking becomes (written 2026-12-16 while these rungs trained, before any of
+  # their seeds 1-4 was evaluated; the lesson of cost_margin, whose seed 0 was a lucky draw): among
+  # envelope_constraint, feasible_plants and feasible_margin, the rung whose 5 seeds all dock on the
+  # nominal plant inside the envelope and, pooled, dock the most *validation* compound draws inside
+  # the envelope (stage=validation evaluates every seed); ties within 2 points go to the lower median
+  # nominal recovery / bound. Only then the held-out draws.
   - name: feasible_plants
     base: envelope_constraint
     change: "envelope_constraint trained only on compound plants that can dock inside the envelope (env.scenario.feasible=envelope); evaluated on all plants"
