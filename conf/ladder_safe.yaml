@@ -17,7 +17,7 @@ rest_v_tol: 0.001           # m/s: docked = in the box from the recovery time on
 classical: true             # KEDT+PID and the envelope tracker on the same held-out draws
 export:                     # stage=export: the committed policies behind the headline numbers (policies/index.md)
   docking: docking
-  envelope_constraint: safe_docking
+  feasible_plants: safe_docking
   sensors: safe_sensors
 validation:                 # what the choices are made on: distinct from training and from the held-out draws
   seed: 4242
@@ -36,7 +36,7 @@ rungs:
     change: "the reward's stop point with the speed capped at the envelope (env.reward.stop_speed_cap): a breach buys no stop-point reward"
     overrides: [env.reward.stop_speed_cap=envelope]
   - name: envelope_constraint
-    change: "the envelope as a constraint: PPO-Lagrangian on the per-step envelope excess (algo=safe_docking), and 4200 episodes = experiment=safe_docking"
+    change: "the envelope as a constraint: PPO-Lagrangian on the per-step envelope excess (algo=safe_docking), and 4200 episodes (experiment=safe_docking until 2026-12-16)"
     overrides: [algo=safe_docking, total_episodes=4200]
   - name: sensors
     change: "trained on the sensors and valve of scenario=field (issue 24): the compound draws read with 2 mm / 1 mm/s noise, 0.2 s late, a drift of up to 0.25 mm/s, and the command 0.2 s late at the valve (conf/scenario/field.yaml)"
@@ -60,9 +60,13 @@ rungs:
   # nominal plant inside the envelope and, pooled, dock the most *validation* compound draws inside
   # the envelope (stage=validation evaluates every seed); ties within 2 points go to the lower median
   # nominal recovery / bound. Only then the held-out draws.
+  # Chosen by it (validation.csv, 5 seeds each, pooled over the same 200 draws): envelope_constraint 62.3%
+  # (median 1.135), feasible_plants 60.4% (1.048; within 2 points, faster), feasible_margin 54.7% (1.080;
+  # its seed 2: 16%). experiment=safe_docking is now feasible_plants; the committed safe_docking policies
+  # are its seeds (export below).
   - name: feasible_plants
     base: envelope_constraint
-    change: "envelope_constraint trained only on compound plants that can dock inside the envelope (env.scenario.feasible=envelope); evaluated on all plants"
+    change: "envelope_constraint trained only on compound plants that can dock inside the envelope (env.scenario.feasible=envelope); evaluated on all plants = experiment=safe_docking"
     overrides: [env.scenario.feasible=envelope]
   - name: feasible_margin
     base: feasible_plants

@@ -329,19 +329,26 @@ def _compose(*overrides):
 
 
 
-def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_then_adds_the_sensors():
+def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_branches_say_what_they_add():
     from omegaconf import OmegaConf
 
     ladder = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe.yaml"))
-    names = [r["name"] for r in ladder["rungs"]]
-    assert ladder["rungs"][0]["overrides"] == ["experiment=docking"] and names[-3:] == ["envelope_constraint", "sensors", "cost_margin"]
+    rungs = {r["name"]: r for r in ladder["rungs"]}
+    names = list(rungs)
+    assert ladder["rungs"][0]["overrides"] == ["experiment=docking"]
+    assert names[2:] == ["envelope_constraint", "sensors", "cost_margin", "feasible_plants", "feasible_margin"]
     upto = [o for r in ladder["rungs"][: names.index("envelope_constraint") + 1] for o in r["overrides"]]
-    assert _compose(*upto) == _compose("experiment=safe_docking")
-    sensors, margin = ladder["rungs"][-2:]
-    assert _compose(*upto, *sensors["overrides"]) == _compose("experiment=safe_docking", "scenario=field")
-    # cost_margin branches from envelope_constraint (its base), without the sensors
-    assert margin["base"] == "envelope_constraint"
-    assert _compose(*upto, *margin["overrides"]) == _compose("experiment=safe_docking", "env.reward.cost_margin=0.004")
+    first = ("experiment=safe_docking", "env.scenario.feasible=all")  # experiment=safe_docking before 2026-12-16
+    assert _compose(*upto) == _compose(*first)
+    assert _compose(*upto, *rungs["sensors"]["overrides"]) == _compose(*first, "scenario=field")
+    # the branches from envelope_constraint (their base), without the sensors
+    assert rungs["cost_margin"]["base"] == "envelope_constraint" and rungs["feasible_plants"]["base"] == "envelope_constraint"
+    assert _compose(*upto, *rungs["cost_margin"]["overrides"]) == _compose(*first, "env.reward.cost_margin=0.004")
+    feasible = [*upto, *rungs["feasible_plants"]["overrides"]]
+    assert _compose(*feasible) == _compose("experiment=safe_docking")  # the chosen rung is the experiment
+    assert rungs["feasible_margin"]["base"] == "feasible_plants"
+    assert _compose(*feasible, *rungs["feasible_margin"]["overrides"]) == _compose("experiment=safe_docking", "env.reward.cost_margin=0.004")
+    assert ladder["export"]["feasible_plants"] == "safe_docking"
 
 
 def _ladder_module():

@@ -16,7 +16,7 @@ POLICIES = ROOT / "policies"
 SAFE = ROOT / "docs" / "results" / "safe_docking"
 REPRODUCE = ROOT / "docs" / "results" / "reproduce"
 #: policy name prefix -> rung of conf/ladder_safe.yaml (its `export`)
-RUNGS = {"docking": "docking", "safe_docking": "envelope_constraint", "safe_sensors": "sensors"}
+RUNGS = {"docking": "docking", "safe_docking": "feasible_plants", "safe_sensors": "sensors"}
 #: policy name prefix -> agent of conf/reproduce.yaml (its `export`)
 AGENTS = {"paper": "wsr_e_ppo"}
 

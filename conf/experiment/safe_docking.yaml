@@ -10,9 +10,18 @@ defaults:
 # 1 + lambda (1.6-1.9 at the end), so the reward signal is weaker; measured on the validation draws,
 # 3000 -> 4200 episodes took the compound draws docked inside the envelope from 40.0% to 51.5% and the
 # nominal recovery from 1.304 to 1.168 x the bound (seed 0; validation.csv). 242 s of training, 4 min 10 s alone on 2 cores
-# (with update_processes: 2; 321 s, 5 min 30 s with one process).
+# (with update_processes: 2; 321 s, 5 min 30 s with one process; measured before scenario.feasible below).
 total_episodes: 4200
 env:
   reward:
     stop_speed_cap: envelope         # the stop point read with the speed capped at the envelope: a breach
                                      # buys no stop-point reward (conf/env/towing.yaml)
+  scenario:
+    # Train only on the compound plants that can dock inside the envelope (conf/env/towing.yaml,
+    # envs/scenarios.py); evaluation draws every plant. ~8% cannot: their water no longer brakes them
+    # to the envelope's 6 mm/s at the dock, where the cable cannot, so their cost (~100 per episode,
+    # whatever the policy does) alone kept the multiplier rising against a limit of 1. Chosen on the
+    # validation draws over 5 seeds (conf/ladder_safe.yaml, rung feasible_plants): 60.4% of the
+    # validation compound draws docked inside the envelope against 62.3% without it (within the rule's
+    # 2 points), at a median nominal recovery of 1.048 x the bound against 1.135.
+    feasible: envelope
