@@ -1,6 +1,7 @@
 """The committed policies (policies/index.md) reload and reproduce the committed nominal comparison
-rows they stand behind, without training: docs/results/safe_docking/variants.csv (the docking and
-safe-docking variants, 200 s) and docs/results/reproduce/nominal.csv (the paper-settings seeds, 100 s)."""
+rows they stand behind, without training: docs/results/safe_docking/validation.csv (the docking and
+safe-docking variants' nominal columns, 200 s, the same as variants.csv's) and
+docs/results/reproduce/nominal.csv (the paper-settings seeds, 100 s)."""
 
 from __future__ import annotations
 
@@ -22,7 +23,7 @@ AGENTS = {"paper": "wsr_e_ppo"}
 
 
 def _rows():
-    with open(SAFE / "variants.csv", newline="") as f:
+    with open(SAFE / "validation.csv", newline="") as f:
         return {(r["variant"], int(r["seed"])): r for r in csv.DictReader(f)}
 
 
