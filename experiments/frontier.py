@@ -104,11 +104,9 @@ def _frontier_at(front: list[dict], ratio: float) -> float | None:
 
 
 def figure(front: list[dict], pts: list[dict], path: Path) -> None:
-    import matplotlib
+    from wsr_ppo.analysis.plots import _pyplot
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = _pyplot()
     f = [r for r in front if math.isfinite(r["nominal_over_bound"])]
     fig, ax = plt.subplots(figsize=(7.5, 4.8))
     ax.plot([r["nominal_over_bound"] for r in f], [100 * r["kept_in_envelope"] for r in f], "k-", lw=1.5, label="frontier: one coast curve for every plant")
