@@ -50,13 +50,13 @@ def _members(c: dict):
 def points(c: dict, params) -> list[dict]:
     """Every group of the robustness table: nominal recovery / bound and the compound rate."""
     with open(ROOT / c["robustness_csv"], newline="") as f:
-        rob = [r for r in csv.DictReader(f) if r["scenario"] == c["scenario"] and r["measure"] == "docked_in_envelope"]
+        rob = [r for r in csv.DictReader(f) if r["scenario"] == c["plants"] and r["measure"] == "docked_in_envelope"]
     spec = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "compare.yaml"))["controllers"]
     out = []
     for group, mems in _members(c).items():
         mine = [r for r in rob if r["group"] == group and r["member"] == ("pooled" if len(mems) > 1 else mems[0][0])]
         if len(mine) != 1 or int(mine[0]["episodes"]) != c["episodes"] * len(mems) or int(float(mine[0]["episodes"])) == 0:
-            raise ConfigError(f"robustness_csv: no {c['scenario']} row of {group} over {c['episodes']} draws x {len(mems)} in {c['robustness_csv']} "
+            raise ConfigError(f"robustness_csv: no {c['plants']} row of {group} over {c['episodes']} draws x {len(mems)} in {c['robustness_csv']} "
                               "(`python experiments/robustness.py` writes it)")
         pols = {n: force_policy(load_actor(n)[0], params) if t == "learned" else controllers.make(spec[n], params, f"controllers.{n}") for n, t in mems}
         rows = compare.compare(params, pols, 1, 0, c["horizon_s"], c["rest_v_tol"], keep_runs=False)[0]
@@ -78,7 +78,7 @@ def _write(path: Path, rows: list[dict]) -> None:
 def report(front: list[dict], pts: list[dict], c: dict) -> str:
     ceiling = pts[0]["docking_possible"]
     lines = ["# The robust frontier on the compound draws (experiments/frontier.py, conf/frontier.yaml)", "",
-             f"{c['episodes']} held-out {c['scenario']} draws (seed {c['seed']}), {c['horizon_s']:g} s. The frontier: a controller that brings every plant to the same "
+             f"{c['episodes']} held-out {c['plants']} draws (seed {c['seed']}), {c['horizon_s']:g} s. The frontier: a controller that brings every plant to the same "
              "states (as one cruising at the envelope's 0.05 m/s does) and follows the dock-crossing curve that a share q of the plants keep; "
              "'kept' = the draws whose own curve lies above it everywhere (they cross the dock at <= 6 mm/s), 'nominal / bound' = the nominal "
              "plant's in-envelope bound under that curve over its in-envelope bound. Not a bound for every policy on (x, v) "
@@ -135,8 +135,8 @@ def figure(front: list[dict], pts: list[dict], path: Path) -> None:
 def main(cfg: DictConfig) -> None:
     c = OmegaConf.to_container(cfg, resolve=True)
     require_int(c, "episodes", 1), require_int(c, "seed"), require_int(c, "grid", 10)
-    if c["scenario"] not in ("compound", "compound_tied"):
-        raise ConfigError(f"scenario: the frontier compares plants from one start: 'compound' or 'compound_tied', got {c['scenario']!r}")
+    if c["plants"] not in ("compound", "compound_tied"):
+        raise ConfigError(f"plants: the frontier compares plants from one start: 'compound' or 'compound_tied', got {c['plants']!r}")
     shares = c["shares"]
     if not shares or any(isinstance(q, bool) or not isinstance(q, (int, float)) or not 0 < q <= 1 for q in shares):
         raise ConfigError(f"shares: a list of numbers in (0, 1], got {shares!r}")
@@ -148,7 +148,7 @@ def main(cfg: DictConfig) -> None:
         for name in g:
             load_actor(name)  # a missing policy fails here, before any work
     params = compare.horizon_params(params, c["horizon_s"])
-    front = frontier(params, compare.scenario_params(params, c["scenario"]), c["episodes"], c["seed"], shares, c["grid"])
+    front = frontier(params, compare.scenario_params(params, c["plants"]), c["episodes"], c["seed"], shares, c["grid"])
     pts = points(c, params)
     out = Path(c["out_dir"])
     out.mkdir(parents=True, exist_ok=True)

@@ -51,7 +51,7 @@ def _cases(tmp: Path):
         ("validate", ["algos=[ours,rllib]"], r"algos: unknown algorithm 'rllib'"),
         ("validate", ["eval_episodes=0"], r"eval_episodes: must be an integer >= 1"),
         ("frontier", ["shares=[0.5,1.5]", f"out_dir={tmp / 'fr'}"], r"shares: a list of numbers in \(0, 1\]"),
-        ("frontier", ["scenario=initial_position", f"out_dir={tmp / 'fr'}"], r"scenario: the frontier compares plants from one start"),
+        ("frontier", ["plants=initial_position", f"out_dir={tmp / 'fr'}"], r"plants: the frontier compares plants from one start"),
         ("frontier", [f"robustness_csv={tmp / 'none.csv'}", f"out_dir={tmp / 'fr'}"], r"robustness_csv: .*none\.csv does not exist"),
     ]
 
