@@ -99,7 +99,7 @@ robustness: $(STAMP) ## the fair robustness table, its headline and Fig 16 from 
 	$(PY) experiments/figures.py
 
 # The robust frontier on the compound held-out draws with every controller of the robustness table on it
-frontier: $(STAMP) ## the robust frontier of (x, v) controllers, every controller placed on it -> docs/results/safe_docking/frontier.* (5 min; needs make robustness)
+frontier: $(STAMP) ## the robust frontier of (x, v) controllers, every controller placed on it -> docs/results/safe_docking/frontier.* (2 min; needs make robustness)
 	$(PY) experiments/frontier.py
 
 # Trained agents of the committed results live in RUNS/<algo>_seed<k> (ignored). Each is trained
