@@ -379,7 +379,6 @@ def validate(p: EnvParams) -> None:
     _require(p.reward.stop_speed_cap in ("none", "envelope"), "reward.stop_speed_cap", f"must be 'none' or 'envelope', got {p.reward.stop_speed_cap!r}")
     _require(0.0 <= p.reward.stop_aim < p.episode.success_x_tol, "reward.stop_aim",
              f"must be in [0, episode.success_x_tol = {p.episode.success_x_tol}) m (an aim inside the success box), got {p.reward.stop_aim}")
-    _require(p.scenario.feasible in ("all", "envelope"), "scenario.feasible", f"must be 'all' or 'envelope', got {p.scenario.feasible!r}")
     _require(p.reward.stop_aim == 0.0 or "stop_point" in (p.reward.penalty_position, p.reward.pbrs_position), "reward.stop_aim",
              "is the aim of the stop-point reading: it needs reward.penalty_position or reward.pbrs_position: stop_point")
     e = p.episode
@@ -391,6 +390,7 @@ def validate(p: EnvParams) -> None:
     _require(e.safe_x_min < lo and hi < e.safe_x_max, "episode.x0", f"initial positions [{lo}, {hi}] must lie inside the safe range")
     _require(abs(e.v0) + s.v0_range < e.safe_v_max, "episode.v0", "initial speeds must lie inside the safe range")
     _require(s.thrust in ("independent", "tied"), "scenario.thrust", f"must be 'independent' or 'tied', got {s.thrust!r}")
+    _require(s.feasible in ("all", "envelope"), "scenario.feasible", f"must be 'all' or 'envelope', got {s.feasible!r}")
     for name, r in s.perturb.items():
         _require(name in PERTURBABLE, f"scenario.perturb.{name}", f"not a perturbable parameter (known: {list(PERTURBABLE)})")
         _require(0 <= r < 1, f"scenario.perturb.{name}", f"relative half-width must be in [0, 1), got {r}")

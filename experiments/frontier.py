@@ -55,7 +55,7 @@ def points(c: dict, params) -> list[dict]:
     out = []
     for group, mems in _members(c).items():
         mine = [r for r in rob if r["group"] == group and r["member"] == ("pooled" if len(mems) > 1 else mems[0][0])]
-        if len(mine) != 1 or int(mine[0]["episodes"]) != c["episodes"] * len(mems) or int(float(mine[0]["episodes"])) == 0:
+        if len(mine) != 1 or int(mine[0]["episodes"]) != c["episodes"] * len(mems):
             raise ConfigError(f"robustness_csv: no {c['plants']} row of {group} over {c['episodes']} draws x {len(mems)} in {c['robustness_csv']} "
                               "(`python experiments/robustness.py` writes it)")
         pols = {n: force_policy(load_actor(n)[0], params) if t == "learned" else controllers.make(spec[n], params, f"controllers.{n}") for n, t in mems}

@@ -138,20 +138,14 @@ def dock_crossing_speed(model: PlantModel, X, v_dock: float) -> np.ndarray:
 
 def _dock_crossing(model: PlantModel, X, dx, v_dock: float):
     """u^2 / 2 [m^2/s^2] of the fastest approach at each grid position X before the dock from which
-    the UUV still crosses it no faster than v_dock [m/s]: the slack-cable coast integrated backwards
-    from (0, v_dock); inf at and past the dock. 0 where even a UUV at rest there would arrive faster
-    (a net inward force at rest, H(0) < 0: the cable cannot push back)."""
-    E = np.full(X.shape, np.inf)
-    k0 = np.argmax(X <= 0.0, axis=0)  # first grid point at or past the dock
-    Ek = np.full(X.shape[1], 0.5 * v_dock**2)
-    for k in range(X.shape[0] - 2, -1, -1):
-        live = k < k0
-        E0 = np.where(k + 1 >= k0, 0.5 * v_dock**2, Ek)
-        b0 = _brake(model, X[k + 1], np.sqrt(2.0 * E0))
-        b1 = _brake(model, X[k], np.sqrt(2.0 * np.maximum(E0 + b0 * dx, 0.0)))
-        Ek = np.where(live, np.maximum(E0 + 0.5 * (b0 + b1) * dx, 0.0), Ek)
-        E[k] = np.where(live, Ek, np.inf)
-    return E
+    the UUV still crosses it no faster than v_dock [m/s]: maximum braking (``_backward``, uncapped)
+    integrated backwards from (0, v_dock); inf at and past the dock. 0 where even a UUV at rest there
+    would arrive faster (a net inward force at rest, H(0) < 0: the cable cannot push back)."""
+    n = X.shape[1]
+    k0 = np.argmax(X <= 0.0, axis=0)  # first grid point at or past the dock: the "exit" of the coast
+    free = np.full(X.shape, np.inf)
+    Ub = _backward(model, X, dx, free, free, np.arange(n), k0, k0, v_dock, store=True)[2]
+    return np.where(np.arange(X.shape[0])[:, None] < k0, 0.5 * Ub**2, np.inf)
 
 
 def _backward(model, X, dx, cap, Ef, cols, kx, kp, v_tol: float, store: bool = False):
