@@ -468,7 +468,7 @@ def safe_ladder_figure(safe: Path, out: Path, p) -> None:
     axes[1].set(xlim=(-0.3, 6.5), xlabel="steps above the velocity envelope [% of 2000]\n(nominal; one square per seed)", title="(b) the envelope")
     for ax in axes[:2]:
         ax.set_yticks(y, [f"{i}. {n}" for i, n in enumerate(rungs)], fontsize=9)
-        ax.set_ylim(-0.6, len(rungs) + 0.4)
+        ax.set_ylim(-0.6, len(rungs) + 1.2)  # room for the legend above the top rung
         ax.grid(alpha=0.3, axis="x")
         ax.legend(fontsize=7, loc="upper center", ncol=2, framealpha=0.95)
     # (c) held-out compound draws: docked, and docked inside the envelope, rungs and classical controllers
@@ -502,7 +502,9 @@ def safe_ladder_figure(safe: Path, out: Path, p) -> None:
     axes[3].set(xlim=(2.55, -0.05), ylim=(0, 62), xlabel="position x [m] (dock at 0)", ylabel="approach speed -v [mm/s]", title="(d) nominal approach, seed 0")
     axes[3].legend(fontsize=7, loc="lower center", framealpha=0.9)
     axes[3].grid(alpha=0.3)
-    fig.suptitle("Safe docking (conf/ladder_safe.yaml): experiment=docking (top) to the envelope as a constraint, then its branches (sensors, cost margin); 5 seeds each, evaluated to 200 s")
+    branches = rungs[rungs.index("envelope_constraint") + 1:] if "envelope_constraint" in rungs else []
+    fig.suptitle("Safe docking (conf/ladder_safe.yaml): experiment=docking (top) to the envelope as a constraint"
+                 + (f", then its branches ({', '.join(branches)})" if branches else "") + "; 5 seeds each, evaluated to 200 s")
     save(fig, out / "fig_safe_docking.png")
 
 
