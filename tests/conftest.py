@@ -7,10 +7,26 @@ import os
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("MKL_NUM_THREADS", "1")
 
+import json
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from envs import ArrestingGearVectorEnv, load_preset
+
+
+def pytest_collection_modifyitems(config, items):
+    """Under make mutation (mutmut sets MUTANT_UNDER_TEST to the mutant's name), the selected tests
+    run cheapest first by the durations of mutmut's stats run: with ``-x`` a mutant stops at its first
+    failing test, so a slip in the plant that test_physics kills in 0.01 s no longer waits behind
+    the 20 s controller tests that sort before it. The order changes no verdict, only the time."""
+    mutant = os.environ.get("MUTANT_UNDER_TEST", "")
+    stats = Path(__file__).resolve().parent.parent / "mutmut-stats.json"
+    if mutant in ("", "stats", "list_all_tests") or not stats.is_file():
+        return
+    seconds = json.loads(stats.read_text()).get("duration_by_test", {})
+    items.sort(key=lambda item: seconds.get(item.nodeid, 0.0))
 
 
 @pytest.fixture

@@ -370,6 +370,35 @@ def test_a_uuv_at_rest_with_no_force_on_it_stays_exactly_where_it_is(run):
     p = load_preset("literal", **{"drive.model": "ideal", "hydro.thrust": 0.0, "hydro.drag_coeff": 1e-12})
     out = run(p, np.zeros(20), x0=np.array([1.3]))
     assert np.all(out["v"][:, 0] == 0.0) and np.all(out["x"][:, 0] == 1.3)
+    assert np.all(out["arresting_force"][:, 0] == 0.0) and np.all(out["exit_tension"][:, 0] == 0.0)  # a slack cable
+
+
+def test_a_held_uuv_hangs_on_the_cable_by_exactly_its_water_force(run):
+    """Held inside the stiction band (literal preset, F = 1000 N at x = 2.5 m, H(0) = 1450 N out) the
+    cable carries the water force: 2 g T = H(0). Coming to rest inside the first step (v0 = 0.5 mm/s
+    out) the step's mean arresting force also took out the momentum: H(0) + m v0 / h (the drag at
+    0.5 mm/s is 1e-7 of it)."""
+    p = load_preset("literal", **{"drive.model": "ideal"})
+    held = run(p, np.full(5, 1000.0))
+    np.testing.assert_allclose(held["arresting_force"][:, 0], 1450.0, rtol=1e-12)
+    v0 = 5e-4
+    stop = run(p, np.full(5, 1000.0), x0=np.array([2.5]), v0=np.array([v0]))
+    assert np.all(stop["v"][:, 0] == 0.0)
+    assert stop["arresting_force"][0, 0] == pytest.approx(1450.0 + p.uuv.mass * v0 / p.episode.dt, rel=1e-6)
+    np.testing.assert_allclose(stop["arresting_force"][1:, 0], 1450.0, rtol=1e-12)
+
+
+def test_at_rest_on_the_dock_with_no_water_force_the_cable_holds_at_the_bands_lower_edge(run):
+    """At x = 0 exactly (g = 0) with H(0) = 0 the hook needs no tension at all: the held exit
+    tension is the band's lower edge F e^{-mu_s phi}, finite, and the cable applies no force."""
+    p = load_preset("literal", **{"drive.model": "ideal", "hydro.thrust": 0.0, "hydro.drag_coeff": 1e-12,
+                                   "episode.terminate_on_success": False})
+    F = 600.0
+    out = run(p, np.full(5, F), x0=np.array([0.0]))
+    assert np.all(out["x"][:, 0] == 0.0) and np.all(out["v"][:, 0] == 0.0)
+    lo, _ = friction.stiction_band(F, p.friction.mu_s, PHI)
+    np.testing.assert_allclose(out["exit_tension"][:, 0], lo, rtol=1e-12)
+    assert np.all(out["arresting_force"][:, 0] == 0.0)
 
 
 @pytest.mark.parametrize("F", [1000.0, 1750.0])
