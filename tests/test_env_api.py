@@ -6,6 +6,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import envs
+from gymnasium.vector import AutoresetMode
 from envs import INFO_KEYS, ArrestingGearEnv, ArrestingGearVectorEnv, load_preset
 
 PERTURB_ALL = {name: 0.1 for name in envs.params.PERTURBABLE if name not in ("hydro.drag_coeff",)}
@@ -317,3 +318,27 @@ def test_the_box_and_the_safe_range_are_open_at_their_bounds():
     np.testing.assert_array_equal(info["x"][[0, 3, 4, 7]], x[[0, 3, 4, 7]])
     assert info["success"].tolist() == [False, False, True, False, False, False, False, True]
     assert term.tolist() == [False, False, True, False, False, False, True, True]  # success or unsafe
+
+
+@pytest.mark.parametrize("name", ["same_step", "SAME_STEP", "SameStep", AutoresetMode.SAME_STEP])
+def test_the_autoreset_mode_is_read_from_its_name_any_case_or_its_gymnasium_value(name):
+    assert ArrestingGearVectorEnv(1, "towing", autoreset_mode=name).autoreset_mode is AutoresetMode.SAME_STEP
+
+
+def test_a_reset_env_is_bitwise_a_fresh_one():
+    """After 40 steps under full force (spool, pressure and step count all moved), reset(seed)
+    leaves nothing behind: the next 20 steps equal those of a new env reset with the same seed,
+    bit for bit, and the valve, pressure and step count restart from 0."""
+    p = load_preset("towing", **{"scenario.perturb": PERTURB_ALL, "scenario.x0_range": 0.2, "scenario.v0_range": 0.02})
+    used, fresh = (ArrestingGearVectorEnv(2, p, autoreset_mode="disabled") for _ in range(2))
+    used.reset(seed=5)
+    for _ in range(40):
+        used.step(np.ones((2, 1)))
+    assert np.all(used.P != 0.0) and np.all(used.x_v != 0.0)
+    a, b = used.reset(seed=9)[0], fresh.reset(seed=9)[0]
+    np.testing.assert_array_equal(a, b)
+    assert np.all(used.P == 0.0) and np.all(used.x_v == 0.0) and np.all(used.steps == 0)
+    for t in range(20):
+        act = np.full((2, 1), 0.3 - 0.05 * t)
+        for key, (u, f) in zip(("obs", "reward"), zip(used.step(act)[:2], fresh.step(act)[:2])):
+            np.testing.assert_array_equal(u, f, err_msg=f"{key} at step {t}")
