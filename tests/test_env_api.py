@@ -342,3 +342,30 @@ def test_a_reset_env_is_bitwise_a_fresh_one():
         act = np.full((2, 1), 0.3 - 0.05 * t)
         for key, (u, f) in zip(("obs", "reward"), zip(used.step(act)[:2], fresh.step(act)[:2])):
             np.testing.assert_array_equal(u, f, err_msg=f"{key} at step {t}")
+
+
+def test_the_constructors_defaults_and_spaces():
+    """One towing env, same-step autoreset, global index 0, no rendering; observation (x / x_max,
+    v / v_max) unbounded float32, action in [-1, 1] float32, both batched over num_envs."""
+    env = ArrestingGearVectorEnv()
+    assert env.num_envs == 1 and env.params == load_preset("towing") and env.env_index_offset == 0 and env.render_mode is None
+    assert env.autoreset_mode is AutoresetMode.SAME_STEP and env.metadata["autoreset_mode"] is AutoresetMode.SAME_STEP
+    env = ArrestingGearVectorEnv(3, "literal", autoreset_mode="disabled", env_index_offset=7)
+    assert env.params == load_preset("literal") and env.metadata["autoreset_mode"] is AutoresetMode.DISABLED
+    assert ArrestingGearVectorEnv.metadata["autoreset_mode"] is AutoresetMode.SAME_STEP  # the class's is left alone
+    assert env._indices().tolist() == [7, 8, 9]
+    obs, act = env.single_observation_space, env.single_action_space
+    assert obs.shape == (2,) and obs.dtype == np.float32 and np.all(obs.low == -np.inf) and np.all(obs.high == np.inf)
+    assert act.shape == (1,) and act.dtype == np.float32 and np.all(act.low == -1.0) and np.all(act.high == 1.0)
+    assert env.observation_space.shape == (3, 2) and env.action_space.shape == (3, 1)
+
+
+@pytest.mark.parametrize("kwargs,error,message", [
+    ({"num_envs": 0}, ValueError, r"^num_envs must be >= 1, got 0$"),
+    ({"params": 3.5}, TypeError, r"^params must be EnvParams, a preset name or None, got float$"),
+    ({"autoreset_mode": "next_step"}, ValueError, r"'next_step' is not a valid AutoresetMode"),
+    ({"autoreset_mode": AutoresetMode.NEXT_STEP}, ValueError, r"^autoreset_mode AutoresetMode.NEXT_STEP is not supported; use SAME_STEP or DISABLED$"),
+])
+def test_the_constructor_refuses_bad_arguments_with_a_message_naming_them(kwargs, error, message):
+    with pytest.raises(error, match=message):
+        ArrestingGearVectorEnv(**kwargs)
