@@ -66,6 +66,7 @@ def main(cfg: DictConfig) -> None:
     c = OmegaConf.to_container(cfg, resolve=True)
     params = from_dict(c["env"])
     policies = build_policies(c, params)
+    torch.set_num_threads(1)  # one thread: with 2 each beside another job, make robustness ran ~10x slower (2026-12-16); the committed results used 1
     outdir = Path(c["out_dir"] or HydraConfig.get().runtime.output_dir)
     outdir.mkdir(parents=True, exist_ok=True)
     rows, runs, sol = compare.compare(params, policies, c["episodes"], c["seed"], c.get("horizon_s"), c.get("rest_v_tol"))

@@ -392,6 +392,8 @@ def main(cfg: DictConfig) -> dict | None:
         raise ConfigError("job: set by the training multirun only; stage=train trains every missing run")
     if c["stage"] in ("all", "train"):
         train(c, runs_dir, hc)
+    if c["stage"] in ("all", "validation", "evaluate"):
+        torch.set_num_threads(1)  # one thread: with 2 each beside another job, make robustness ran ~10x slower (2026-12-16); the committed results used 1
     if c["stage"] == "validation":
         validate(c, runs_dir, out)
     if c["stage"] in ("all", "evaluate"):

@@ -171,6 +171,9 @@ def main(cfg: DictConfig) -> None:
     for g in (c["learned"] or {}).values():
         for name in g:
             load_actor(name)  # a missing policy fails here, before any work
+    import torch
+
+    torch.set_num_threads(1)  # one thread: with 2 each beside another job, make robustness ran ~10x slower (2026-12-16); the committed results used 1
     rows = evaluate(c, params)
     out = Path(c["out_dir"])
     out.mkdir(parents=True, exist_ok=True)
