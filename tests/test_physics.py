@@ -34,15 +34,15 @@ def test_capstan_ratio_formula_both_ways():
     assert lo == pytest.approx(1000 * math.exp(-0.74)) and hi == pytest.approx(1000 * math.exp(0.74))
 
 
-@pytest.mark.parametrize("v0,sign,viscous", [(-0.03, -1.0, 0.0), (0.03, +1.0, 0.0), (0.03, +1.0, 2.0)])
-def test_capstan_ratio_in_the_simulator(run, v0, sign, viscous):
+@pytest.mark.parametrize("v0,sign,viscous,delta", [(-0.03, -1.0, 0.0, 1.0), (0.03, +1.0, 0.0, 1.0), (0.03, +1.0, 2.0, 1.0), (0.03, +1.0, 0.0, 2.0)])
+def test_capstan_ratio_in_the_simulator(run, v0, sign, viscous, delta):
     """Reeling in (v < 0 at x > 0) the exit tension is F_d e^{-mu phi}, paying out F_d e^{+mu phi};
-    mu is Stribeck's plus the viscous term viscous |w| [s/m]."""
+    mu is Stribeck's, with its shape factor delta, plus the viscous term viscous |w| [s/m]."""
     # a vehicle so heavy that v stays v0 over the step: the slip speed is known exactly
-    p = load_preset("towing", **{"drive.model": "ideal", "uuv.mass": 1e15, "friction.viscous": viscous})
+    p = load_preset("towing", **{"drive.model": "ideal", "uuv.mass": 1e15, "friction.viscous": viscous, "friction.delta": delta})
     out = run(p, [700.0], x0=2.0, v0=v0)
     w = -direction_cosine(2.0, 1.0) * v0
-    mu = 0.30 + 0.07 * math.exp(-abs(w) / 0.1) + viscous * abs(w)
+    mu = 0.30 + 0.07 * math.exp(-((abs(w) / 0.1) ** delta)) + viscous * abs(w)
     ratio = out["exit_tension"][0, 0] / out["drive_force"][0, 0]
     # (the slip speed still drifts by g'(x) v dt within the step: 1e-5 relative, ~1e-5 more through the
     # viscous term; the viscous term itself is 2 x 0.028 = 0.056 of mu, 12% of the ratio)
@@ -77,9 +77,11 @@ def test_steady_pressure_for_a_current():
     assert float(hydraulics.steady_pressure(0.5, 0.0, 0.05, 3e-12, 5e-5, 0.5)) == pytest.approx(8.333e9, rel=1e-3)
 
 
-def test_inner_loop_delivers_the_commanded_force_at_rest(run):
-    """Stuck UUV (literal preset, 1200 N holds it): drive force -> command, P -> F r_d / (eta D_m)."""
-    p = load_preset("literal")
+@pytest.mark.parametrize("K_c,C_tm", [(3e-12, 0.0), (2e-12, 1e-12)])
+def test_inner_loop_delivers_the_commanded_force_at_rest(run, K_c, C_tm):
+    """Stuck UUV (literal preset, 1200 N holds it): drive force -> command, P -> F r_d / (eta D_m);
+    the leakage K_ce = K_c + C_tm, whether lumped into K_c (the presets) or split."""
+    p = load_preset("literal", **{"drive.K_c": K_c, "drive.C_tm": C_tm})
     out = run(p, np.full(30, 1200.0))
     assert np.all(out["v"] == 0.0)
     P_ref = 1200.0 * 0.5 / (0.92 * 5e-5)
