@@ -9,8 +9,8 @@ defaults:
 # 4200 episodes (the paper's; experiment=docking trains 3000): the penalised advantage is divided by
 # 1 + lambda (1.6-1.9 at the end), so the reward signal is weaker; measured on the validation draws,
 # 3000 -> 4200 episodes took the compound draws docked inside the envelope from 40.0% to 51.5% and the
-# nominal recovery from 1.304 to 1.168 x the bound (seed 0; validation.csv). 242 s of training, 4 min 10 s alone on 2 cores
-# (with update_processes: 2; 321 s, 5 min 30 s with one process; measured before scenario.feasible below).
+# nominal recovery from 1.304 to 1.168 x the bound (seed 0; validation.csv). With scenario.feasible below: 234 s of
+# training, 4 min 01 s alone on 2 cores (update_processes: 2; measured 2026-12-17; 242 s before it).
 total_episodes: 4200
 env:
   reward:
