@@ -4,9 +4,9 @@ import gymnasium as gym
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
+from gymnasium.vector import AutoresetMode
 
 import envs
-from gymnasium.vector import AutoresetMode
 from envs import INFO_KEYS, ArrestingGearEnv, ArrestingGearVectorEnv, load_preset
 
 PERTURB_ALL = {name: 0.1 for name in envs.params.PERTURBABLE if name not in ("hydro.drag_coeff",)}

@@ -378,8 +378,8 @@ def test_a_uuv_at_rest_with_no_force_on_it_stays_exactly_where_it_is(run):
 def test_a_held_uuv_hangs_on_the_cable_by_exactly_its_water_force(run):
     """Held inside the stiction band (literal preset, F = 1000 N at x = 2.5 m, H(0) = 1450 N out) the
     cable carries the water force: 2 g T = H(0). Coming to rest inside the first step (v0 = 0.5 mm/s
-    out) the step's mean arresting force also took out the momentum: H(0) + m v0 / h (the drag at
-    0.5 mm/s is 1e-7 of it)."""
+    out) the step's mean arresting force also took out the momentum: H(0) + m v0 / h (the drag over
+    the part of the step before it stopped moves it by 7e-7 of that)."""
     p = load_preset("literal", **{"drive.model": "ideal"})
     held = run(p, np.full(5, 1000.0))
     np.testing.assert_allclose(held["arresting_force"][:, 0], 1450.0, rtol=1e-12)
