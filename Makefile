@@ -58,13 +58,14 @@ test-fast: $(STAMP) ## the fast tier: every test not marked slow (-m "not slow")
 # Mutation testing (not in CI): mutmut plants small bugs in the core modules ([tool.mutmut] in
 # pyproject.toml), one at a time in a copy of the tree (mutants/), and runs the fast tier against
 # each; the report lists every survivor not explained in docs/results/mutation/equivalent.yaml or
-# slow_only.yaml. Four parts, each its own mutmut run and report (docs/results/mutation/<part>/, the
+# slow_only.yaml. Five parts, each its own mutmut run and report (docs/results/mutation/<part>/, the
 # parts in experiments/mutation_report.py): algos (wsr_ppo/algos), loop (rollout, run, analysis),
-# plant (envs/arresting_gear, braking), physics (the other envs modules); e.g. make mutation PART=plant.
+# plant-step (envs/arresting_gear's step path), plant-setup (its construction and reset, braking),
+# physics (the other envs modules); e.g. make mutation PART=plant-step. Each stays within ~15 min.
 # The parts share one mutants/ (mutmut's per-test coverage is collected once, by the first part).
 # One thread per test process: a forked child that inherits an OpenMP pool spins until mutmut's CPU limit.
-PART ?= algos loop plant physics
-mutation: $(STAMP) ## mutation testing of the core modules with the fast tests -> docs/results/mutation/<part>/ (4 parts, PART=algos|loop|plant|physics)
+PART ?= algos loop plant-step plant-setup physics
+mutation: $(STAMP) ## mutation testing of the core modules with the fast tests -> docs/results/mutation/<part>/ (5 parts, PART=algos|loop|plant-step|plant-setup|physics)
 	$(PY) -m pip install -q -e ".[dev,mutation]"
 	rm -rf mutants
 	status=0; for part in $(PART); do \

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import fnmatch
 import json
 import subprocess
 import sys
@@ -44,13 +45,45 @@ TIMEOUT = {36, 24, -24, 152, 255}
 
 
 LISTS = ROOT / "docs" / "results" / "mutation"
-#: the parts of make mutation: path prefixes of [tool.mutmut] only_mutate
+#: the parts of make mutation: path prefixes of [tool.mutmut] only_mutate, or '<module path>::<function>'
+#: for one function ('Class.method') of a module split over parts, so that each part stays within ~15 min
+_STEP = ("ArrestingGearVectorEnv.step", "ArrestingGearVectorEnv._mechanics", "ArrestingGearVectorEnv._physics",
+         "ArrestingGearVectorEnv._exit_tension", "ArrestingGearVectorEnv._obs", "ArrestingGearVectorEnv._stop_point",
+         "ArrestingGearVectorEnv._check_finite", "ArrestingGearVectorEnv._indices", "ArrestingGearEnv.step")
+_SETUP = ("ArrestingGearVectorEnv.__init__", "ArrestingGearVectorEnv._refresh_derived", "ArrestingGearVectorEnv._reset_envs",
+          "ArrestingGearVectorEnv.reset", "ArrestingGearEnv.__init__", "ArrestingGearEnv.reset", "_autoreset_mode", "_params")
 PARTS = {
     "algos": ("wsr_ppo/algos/",),
     "loop": ("wsr_ppo/rollout/", "wsr_ppo/run/", "wsr_ppo/analysis/"),
-    "plant": ("envs/arresting_gear.py", "envs/braking.py"),
+    "plant-step": tuple(f"envs/arresting_gear.py::{f}" for f in _STEP),
+    "plant-setup": ("envs/braking.py", *(f"envs/arresting_gear.py::{f}" for f in _SETUP)),
     "physics": ("envs/friction.py", "envs/geometry.py", "envs/hydraulics.py", "envs/hydrodynamics.py", "envs/reward.py", "envs/sensors.py"),
 }
+
+
+def _glob(module: str, function: str | None) -> str:
+    """mutmut's name glob of a module's mutants (module 'envs/x.py'), or of one function's ('Class.method' or 'func')."""
+    dotted = module.removesuffix(".py").replace("/", ".")
+    if function is None:
+        return dotted + ".*"
+    mangled = "xǁ" + function.replace(".", "ǁ") if "." in function else "x_" + function
+    return f"{dotted}.{mangled}__mutmut_*"
+
+
+def _owns(module: str, function: str | None, key: str) -> bool:
+    """Whether a listed key ('<module>.<function>: <line>', see _key) is a mutant of the module (or of its function)."""
+    dotted, func = module.removesuffix(".py").replace("/", "."), key.split(": ", 1)[0]
+    return func.startswith(dotted + ".") if function is None else func == f"{dotted}.{function}"
+
+
+def _selection(part: str, configured: list[str]) -> dict[str, list[str | None]]:
+    """{module path: the part's functions of it, [None] for the whole module} for the modules of only_mutate it covers."""
+    out: dict[str, list[str | None]] = {}
+    for spec in PARTS[part]:
+        path, _, function = spec.partition("::")
+        for module in (m for m in configured if (m == path if function else m.startswith(path))):
+            out.setdefault(module, []).append(function or None)
+    return out
 
 
 def _listed(path: Path) -> dict[str, str]:
@@ -84,7 +117,7 @@ def _row(r: dict, *lead: str) -> str:
 def _index() -> None:
     """docs/results/mutation/report.md: every part's scores.csv (and run.json) in one table."""
     lines = ["# Mutation testing: every core module", "",
-             "`make mutation` runs four parts (`PART=algos|loop|plant|physics`), each its own mutmut run over the fast test tier; "
+             "`make mutation` runs five parts (`PART=algos|loop|plant-step|plant-setup|physics`), each its own mutmut run over the fast test tier; "
              "each part's survivors, equivalent and slow-only mutants are in `<part>/report.md`. "
              f"Score: what the fast tier kills, (killed + timeouts) / (mutants - equivalent). Accounted: also counting the mutants "
              f"listed in `slow_only.yaml` (only a slow test reaches them); target {TARGET:.0%} per module.", "",
@@ -118,11 +151,12 @@ def main() -> int:
     args = ap.parse_args()
     out = LISTS / args.part
     configured = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["mutmut"]["only_mutate"]
-    modules = [m for m in configured if m.startswith(PARTS[args.part])]
+    selection = _selection(args.part, configured)
     if args.globs:
-        print(" ".join(m.removesuffix(".py").replace("/", ".") + ".*" for m in modules))
+        print(" ".join(_glob(m, f) for m, functions in selection.items() for f in functions))
         return 0
-    orphans = [m for m in configured if not any(m.startswith(PARTS[p]) for p in PARTS)]
+    covered = {p: _selection(p, configured) for p in PARTS}
+    orphans = [m for m in configured if not any(m in c for c in covered.values())]
     if orphans:
         print(f"[tool.mutmut] only_mutate: {orphans} belong to no part of experiments/mutation_report.py PARTS", file=sys.stderr)
         return 2
@@ -131,12 +165,18 @@ def main() -> int:
         print(f"listed both as equivalent and as slow only: {sorted(set(equivalent) & set(slow_only))}", file=sys.stderr)
         return 2
     rows, survivors, used, used_slow = [], [], set(), set()
-    for module in modules:
+    for module, functions in selection.items():
         meta = ROOT / "mutants" / f"{module}.meta"
         if not meta.is_file():
             print(f"{meta}: missing; run `make mutation` (mutmut run) first", file=sys.stderr)
             return 2
-        codes = json.loads(meta.read_text())["exit_code_by_key"]
+        every = json.loads(meta.read_text())["exit_code_by_key"]
+        split = [_glob(module, f) for c in covered.values() for f in c.get(module, [])]
+        unowned = sorted({k.split("__mutmut_")[0] for k in every if not any(fnmatch.fnmatch(k, g) for g in split)})
+        if unowned:
+            print(f"{module}: the mutants of {unowned} belong to no part of experiments/mutation_report.py PARTS", file=sys.stderr)
+            return 2
+        codes = {k: c for k, c in every.items() if any(fnmatch.fnmatch(k, _glob(module, f)) for f in functions)}
         if any(c is None for c in codes.values()):
             print(f"{meta}: {sum(c is None for c in codes.values())} mutants not checked yet; run `mutmut run` to the end", file=sys.stderr)
             return 2
@@ -158,7 +198,8 @@ def main() -> int:
                 alive.append((name, key, code, diff))
         score = (killed + timeouts) / max(1, len(codes) - n_eq)
         accounted = (killed + timeouts + n_slow) / max(1, len(codes) - n_eq)  # killed, or listed as out of the fast tier's reach
-        rows.append({"module": module, "mutants": len(codes), "killed": killed, "timeouts": timeouts, "equivalent": n_eq,
+        label = module if functions == [None] else f"{module} ({len(functions)} functions)"
+        rows.append({"module": label, "mutants": len(codes), "killed": killed, "timeouts": timeouts, "equivalent": n_eq,
                      "slow_only": n_slow, "survived": len(alive), "score": round(score, 4), "accounted": round(accounted, 4)})
         survivors += [(module, *a) for a in alive]
     out.mkdir(parents=True, exist_ok=True)
@@ -183,8 +224,8 @@ def main() -> int:
     lines += ["## Mutants only the slow tier reaches: the test that kills each, and why the fast tier cannot", ""]
     lines += [f"- `{k}`: {slow_only[k]}" for k in sorted(used_slow)] or ["None."]
     lines += ["", "## Equivalent mutants of this run, and why", ""] + [f"- `{k}`: {equivalent[k]}" for k in sorted(used)] + [""]
-    prefix = tuple(m.removesuffix(".py").replace("/", ".") + "." for m in modules)
-    stale = sorted(k for k in (set(equivalent) - used) | (set(slow_only) - used_slow) if k.startswith(prefix))
+    stale = sorted(k for k in (set(equivalent) - used) | (set(slow_only) - used_slow)
+                   if any(_owns(m, f, k) for m, functions in selection.items() for f in functions))
     if stale:
         lines += ["## Listed but not found (the code changed: review equivalent.yaml / slow_only.yaml)", ""] + [f"- `{k}`" for k in stale]
     (out / "report.md").write_text("\n".join(lines) + "\n")
