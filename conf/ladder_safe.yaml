@@ -23,6 +23,12 @@ validation:                 # what the choices are made on: distinct from traini
   seed: 4242
   episodes: 200
   scenarios: [compound]
+# The third round's held-out seed (2026-12-17), committed alone before any of that round's variants
+# was trained or chosen: the round's rungs, the rung they branch from and the classical controllers
+# are judged on these draws, which no choice of the first two rounds (or of this one) has seen.
+heldout_round3:
+  seed: 20261217
+  episodes: 1000
 robustness:                 # held out: 1000 distinct draws per scenario, the same for every policy and seed
   episodes: ${heldout.episodes}
   seed: ${heldout.seed}
