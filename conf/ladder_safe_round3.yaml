@@ -1,0 +1,50 @@
+# experiments/ladder.py --config-name ladder_safe_round3: the safe-docking ladder's third round
+# (2026-12-17), judged on its own held-out seed (conf/ladder_safe.yaml: heldout_round3, committed
+# alone before anything here was trained), beside the rung it branches from and the classical
+# controllers on the same draws (make ladder-safe-round3):
+#   python experiments/ladder.py --config-name ladder_safe_round3 stage=train
+#   python experiments/ladder.py --config-name ladder_safe_round3 stage=validation
+#   python experiments/ladder.py --config-name ladder_safe_round3 stage=evaluate
+# Why this round (from the second round's held-out evaluation, docs/results/safe_docking/ladder.md):
+# experiment=safe_docking (rung feasible_plants) is trained from one start, x0 = 2.5 m at rest, and
+# keeps the envelope on only 88.5% of the held-out x0 +-0.2 m draws (target 99%) although it docks
+# on all of them. The probes here train on the initial-state spread of the robustness scenarios as
+# well (env.scenario.x0_range, v0_range), on top of the feasible compound plants. The validation
+# draws now cover all four target scenarios (the second round's chose on compound alone).
+defaults:
+  - ladder_safe
+  - _self_
+
+out_dir: docs/results/safe_docking/round3
+robustness:                 # held out: the third round's own seed, 1000 distinct draws per scenario
+  episodes: ${heldout_round3.episodes}
+  seed: ${heldout_round3.seed}
+  scenarios: [initial_position, initial_velocity, compound, compound_tied]
+validation:                 # what this round's choice is made on: seed 4242 as before, all four scenarios
+  seed: 4242
+  episodes: 200
+  scenarios: [initial_position, initial_velocity, compound, compound_tied]
+export: {}
+
+# The choice (written 2026-12-17, before any probe below was trained): a probe becomes a rung if its
+# seed-0 policy docks on the nominal plant inside the envelope (<= 0.5% of the steps above it,
+# <= 0.5 mm/s over) and, on the validation draws, the mean over the four scenarios of the share
+# docked inside the envelope beats feasible_plants seed 0's by more than 2 points without losing
+# more than 2 points on compound; of two such probes, the higher mean (ties within 2 points: the
+# lower nominal recovery / bound). The rung then trains seeds 1-4 (its seed 0 is the probe's run,
+# copied: the same config and code), and the held-out draws are evaluated once, after that.
+rungs:
+  - name: feasible_plants
+    change: "experiment=safe_docking as committed (rung feasible_plants of conf/ladder_safe.yaml, the same runs)"
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope]
+probes:
+  - name: probe_initial_spread
+    change: "feasible_plants trained on the robustness scenarios' initial-state spread as well: x0 +-0.2 m, v0 +-0.02 m/s"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope,
+                env.scenario.x0_range=0.2, env.scenario.v0_range=0.02]
+  - name: probe_initial_spread_wide
+    change: "probe_initial_spread with 1.5 x the spread (x0 +-0.3 m, v0 +-0.03 m/s): the robustness draws' edges inside the training set"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope,
+                env.scenario.x0_range=0.3, env.scenario.v0_range=0.03]
