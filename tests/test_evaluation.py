@@ -87,6 +87,9 @@ class _Recorder:
         self.seen.append(obs.clone())
         return torch.full((obs.shape[0], 1), self.action), None
 
+    def mu(self, obs):  # the deterministic policy reads the mean alone
+        return self.act(obs, True)[0]
+
 
 def test_the_evaluation_policy_sees_exactly_the_environments_observation():
     # x_max = 2.5 m and v_max = 0.05 m/s differ by 50x: a swapped scaling shows at once

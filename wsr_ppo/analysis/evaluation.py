@@ -28,8 +28,12 @@ def force_policy(actor, params: EnvParams, deterministic: bool = True, generator
     r, fmax = params.reward, params.drive.force_max
 
     def policy(x, v):
-        obs = np.stack((x / r.x_max, v / r.v_max), axis=1).astype(np.float32)
-        a, _ = actor.act(torch.from_numpy(obs), deterministic=deterministic, generator=generator)
+        obs = torch.from_numpy(np.stack((x / r.x_max, v / r.v_max), axis=1).astype(np.float32))
+        if deterministic:  # the mean alone: Actor.act would also compute a log-prob (a second forward pass)
+            with torch.no_grad():
+                a = actor.mu(obs)
+        else:
+            a, _ = actor.act(obs, deterministic=False, generator=generator)
         return (np.clip(a[:, 0].numpy().astype(np.float64), -1.0, 1.0) + 1.0) * (0.5 * fmax)
 
     return policy
