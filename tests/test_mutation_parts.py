@@ -29,6 +29,8 @@ def _functions(module: str) -> list[str]:
     return out
 
 
+# under mutmut the tests run in its copy of the tree, mutants/, whose modules it has rewritten
+@pytest.mark.skipif(ROOT.name == "mutants", reason="reads the module source, which mutmut rewrites (x_f__mutmut_orig, trampolines)")
 @pytest.mark.parametrize("module", CONFIGURED)
 def test_every_function_of_every_mutated_module_is_in_exactly_one_part(module):
     dotted = module.removesuffix(".py").replace("/", ".")
