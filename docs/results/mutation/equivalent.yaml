@@ -97,18 +97,12 @@
 # The stiction branch's sign tests: these mutants differ from the code only where a product or a
 # divisor is exactly 0.0 (a force balance or a speed to the last bit), which no draw or test state
 # reaches; not equivalent in exact arithmetic, equivalent on every reachable float state.
-"envs.arresting_gear.ArrestingGearVectorEnv._mechanics: stick = f_lo / f_hi <= 0.0": "same sign as f_lo * f_hi unless f_hi is exactly 0.0 N"
-"envs.arresting_gear.ArrestingGearVectorEnv._mechanics: stick = f_lo * f_hi < 0.0": "differs only where f_lo * f_hi is exactly 0.0 (a band edge to the last bit)"
 "envs.arresting_gear.ArrestingGearVectorEnv._mechanics: reel_in = gr / f_lo < 0.0  # breaking away toward the dock (sign(f_lo) = direction of motion)": "same sign as gr * f_lo unless f_lo is exactly 0.0 N"
 "envs.arresting_gear.ArrestingGearVectorEnv._mechanics: reel_in = gr * f_lo <= 0.0  # breaking away toward the dock (sign(f_lo) = direction of motion)": "differs only where gr * f_lo is exactly 0.0 (x = 0 to the bit, or a band edge)"
-"envs.arresting_gear.ArrestingGearVectorEnv._mechanics: rest = np.flatnonzero(v / v_slide <= 0.0)  # at rest, or came to rest inside the step": "same sign as v * v_slide unless v_slide is exactly 0.0; there the sliding branch gives the same x and v (tau = 1, or both at rest)"
 "envs.arresting_gear.ArrestingGearVectorEnv._mechanics: tau = np.where(moving, vr / np.where(moving, vr - vs, 2.0), 0.0)  # fraction of h to rest": "the inner default only guards the division where the UUV is not moving, where the outer where picks 0 anyway"
 # t_hold is read only where the cable sticks, and sticking means f_lo f_hi <= 0, i.e. H0 / 2g lies
 # in [lo, hi] already: the clip and the g = 0 guard act only at g = 0 exactly (x = 0.0 m to the bit).
-"envs.arresting_gear.ArrestingGearVectorEnv._mechanics: t_hold = np.clip(H0 / np.where(gr == 0.0, np.inf, 2.0 * gr), None, hi)": "where the cable sticks H0 / 2g is in [lo, hi] already; the lower clip acts only at g = 0 exactly"
 "envs.arresting_gear.ArrestingGearVectorEnv._mechanics: t_hold = np.clip(H0 / np.where(gr == 0.0, np.inf, 2.0 * gr), lo, None)": "where the cable sticks H0 / 2g is in [lo, hi] already; the upper clip never acts"
-"envs.arresting_gear.ArrestingGearVectorEnv._mechanics: t_hold = np.clip(H0 / np.where(None, np.inf, 2.0 * gr), lo, hi)": "differs only at g = 0 exactly (x = 0.0 m to the bit), where the guard avoids H0 / 0"
-"envs.arresting_gear.ArrestingGearVectorEnv._mechanics: t_hold = np.clip(H0 / np.where(gr == 0.0, None, 2.0 * gr), lo, hi)": "differs only at g = 0 exactly (x = 0.0 m to the bit), where the guard avoids H0 / 0"
 "envs.arresting_gear.ArrestingGearVectorEnv.__init__: self.single_observation_space = spaces.Box(-np.inf, np.inf, shape=(2,), )": "Box's default dtype is np.float32, the one given"
 "envs.arresting_gear.ArrestingGearVectorEnv.__init__: self.single_action_space = spaces.Box(-1.0, 1.0, shape=None, dtype=np.float32)": "a Box with scalar bounds and no shape is of shape (1,), the one given"
 "envs.arresting_gear.ArrestingGearVectorEnv.__init__: self.single_action_space = spaces.Box(-1.0, 1.0, dtype=np.float32)": "a Box with scalar bounds and no shape is of shape (1,), the one given"
