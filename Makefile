@@ -152,6 +152,9 @@ ladder-safe: $(STAMP) ## the safe-docking ladder: train (53 runs two at a time, 
 	$(PY) experiments/ladder.py --config-name ladder_safe stage=train runs_dir=$(SAFE_RUNS) $(LAUNCH)
 	$(PY) experiments/ladder.py --config-name ladder_safe stage=validation runs_dir=$(SAFE_RUNS)
 	$(PY) experiments/ladder.py --config-name ladder_safe stage=evaluate runs_dir=$(SAFE_RUNS)
+	$(PY) experiments/ladder.py --config-name ladder_safe_round3 stage=train runs_dir=$(SAFE_RUNS) $(LAUNCH)
+	$(PY) experiments/ladder.py --config-name ladder_safe_round3 stage=validation runs_dir=$(SAFE_RUNS)
+	$(PY) experiments/ladder.py --config-name ladder_safe_round3 stage=evaluate runs_dir=$(SAFE_RUNS)
 	$(PY) experiments/figures.py
 
 model-figures: $(STAMP) ## regenerate the open-loop figures of docs/model.md

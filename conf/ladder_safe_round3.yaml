@@ -33,10 +33,18 @@ export: {}
 # more than 2 points on compound; of two such probes, the higher mean (ties within 2 points: the
 # lower nominal recovery / bound). The rung then trains seeds 1-4 (its seed 0 is the probe's run,
 # copied: the same config and code), and the held-out draws are evaluated once, after that.
+# Chosen by it (validation.csv, 2026-12-17; mean over the four scenarios of the share docked inside the
+# envelope, seed 0): feasible_plants 79.1% (compound 58.5%, nominal 1.048 x the bound); probe_initial_spread
+# 91.1% (67.0%, 1.063); probe_initial_spread_wide 90.4% (65.5%, 1.053). Both beat feasible_plants by more
+# than 2 points and gain on compound; within 2 points of each other, the faster: probe_initial_spread_wide
+# becomes the rung initial_spread (its seed 0 is that probe's run, copied).
 rungs:
   - name: feasible_plants
     change: "experiment=safe_docking as committed (rung feasible_plants of conf/ladder_safe.yaml, the same runs)"
     overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope]
+  - name: initial_spread
+    change: "feasible_plants trained on an initial-state spread as well: x0 +-0.3 m, v0 +-0.03 m/s (1.5 x the robustness scenarios')"
+    overrides: [env.scenario.x0_range=0.3, env.scenario.v0_range=0.03]
 probes:
   - name: probe_initial_spread
     change: "feasible_plants trained on the robustness scenarios' initial-state spread as well: x0 +-0.2 m, v0 +-0.02 m/s"
