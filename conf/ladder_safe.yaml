@@ -17,8 +17,7 @@ rest_v_tol: 0.001           # m/s: docked = in the box from the recovery time on
 classical: true             # KEDT+PID and the envelope tracker on the same held-out draws
 export:                     # stage=export: the committed policies behind the headline numbers (policies/index.md)
   docking: docking
-  feasible_plants: safe_docking
-  sensors: safe_sensors
+  sensors: safe_sensors     # the safe_docking policies: conf/ladder_safe_round3.yaml (rung initial_spread since 2026-12-17)
 validation:                 # what the choices are made on: distinct from training and from the held-out draws
   seed: 4242
   episodes: 200

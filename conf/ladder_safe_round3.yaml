@@ -24,7 +24,9 @@ validation:                 # what this round's choice is made on: seed 4242 as 
   seed: 4242
   episodes: 200
   scenarios: [initial_position, initial_velocity, compound, compound_tied]
-export: {}
+# stage=export: the committed policies behind the headline numbers (policies/index.md)
+export:
+  initial_spread: safe_docking
 
 # The choice (written 2026-12-17, before any probe below was trained): a probe becomes a rung if its
 # seed-0 policy docks on the nominal plant inside the envelope (<= 0.5% of the steps above it,
@@ -45,6 +47,13 @@ rungs:
   - name: initial_spread
     change: "feasible_plants trained on an initial-state spread as well: x0 +-0.3 m, v0 +-0.03 m/s (1.5 x the robustness scenarios')"
     overrides: [env.scenario.x0_range=0.3, env.scenario.v0_range=0.03]
+# What experiment=safe_docking becomes (written 2026-12-17 from validation.csv, 5 seeds each, before any
+# held-out draw of this round was evaluated): initial_spread. Pooled over the same 200 validation draws
+# per scenario, docked inside the envelope: x0 100% (feasible_plants 87.4%: its seeds 0-2 70-88%),
+# v0 100% (100%), compound 63.2% (60.4%), tied thrust 92.0% (85.5%); all 5 seeds dock on the nominal
+# plant inside the envelope; its nominal recovery / bound is 1.045-1.078, median 1.053 (feasible_plants
+# 1.045-1.109, median 1.048): 2 of 5 seeds within 1.05 against 3 of 5. Its seeds are the committed
+# safe_docking policies (export above).
 probes:
   - name: probe_initial_spread
     change: "feasible_plants trained on the robustness scenarios' initial-state spread as well: x0 +-0.2 m, v0 +-0.02 m/s"

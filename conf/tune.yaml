@@ -89,6 +89,27 @@ robust:
         margin: [0.3, 1.0]
         k: [0.0, 40.0]
       fixed: {}
+    # The same distribution as experiment=safe_docking (2026-12-17): it trains on the compound plants
+    # that can dock inside the envelope (env.scenario.feasible: envelope), so these searches draw
+    # only those (feasible: envelope; default all). The widest space of each controller, 200 trials
+    # of 100 draws each; the best trial is <controller>_robust_feasible in conf/compare.yaml.
+    kedt_pid_feasible:
+      controller: kedt_pid
+      feasible: envelope
+      space:
+        v_c: [0.02, 0.05]
+        x_b: [0.25, 2.5]
+        kp: [1.0e3, 1.0e6, log]
+        ki: [1.0, 1.0e6, log]
+        kd: [1.0e2, 1.0e6, log]
+      fixed: {tf: 0.5}
+    envelope_tracking_feasible:
+      controller: envelope_tracking
+      feasible: envelope
+      space:
+        margin: [0.3, 1.0]
+        k: [0.0, 40.0]
+      fixed: {}
 
 # out_dir= is where the results go: Hydra then makes no folder of its own (no .hydra/ among results)
 hydra:

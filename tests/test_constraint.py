@@ -338,17 +338,28 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     assert ladder["rungs"][0]["overrides"] == ["experiment=docking"]
     assert names[2:] == ["envelope_constraint", "sensors", "cost_margin", "feasible_plants", "feasible_margin"]
     upto = [o for r in ladder["rungs"][: names.index("envelope_constraint") + 1] for o in r["overrides"]]
-    first = ("experiment=safe_docking", "env.scenario.feasible=all")  # experiment=safe_docking before 2026-12-16
+    first = ("experiment=safe_docking", "env.scenario.feasible=all", "env.scenario.x0_range=0.0", "env.scenario.v0_range=0.0")  # before 2026-12-16
     assert _compose(*upto) == _compose(*first)
     assert _compose(*upto, *rungs["sensors"]["overrides"]) == _compose(*first, "scenario=field")
     # the branches from envelope_constraint (their base), without the sensors
     assert rungs["cost_margin"]["base"] == "envelope_constraint" and rungs["feasible_plants"]["base"] == "envelope_constraint"
     assert _compose(*upto, *rungs["cost_margin"]["overrides"]) == _compose(*first, "env.reward.cost_margin=0.004")
     feasible = [*upto, *rungs["feasible_plants"]["overrides"]]
-    assert _compose(*feasible) == _compose("experiment=safe_docking")  # the chosen rung is the experiment
+    second = ("experiment=safe_docking", "env.scenario.x0_range=0.0", "env.scenario.v0_range=0.0")  # 2026-12-16 to 17
+    assert _compose(*feasible) == _compose(*second)  # the second round's chosen rung
     assert rungs["feasible_margin"]["base"] == "feasible_plants"
-    assert _compose(*feasible, *rungs["feasible_margin"]["overrides"]) == _compose("experiment=safe_docking", "env.reward.cost_margin=0.004")
-    assert ladder["export"]["feasible_plants"] == "safe_docking"
+    assert _compose(*feasible, *rungs["feasible_margin"]["overrides"]) == _compose(*second, "env.reward.cost_margin=0.004")
+    # the third round (its own file) starts from that rung, and its chosen rung is the experiment
+    third = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round3.yaml"))
+    r3 = {r["name"]: r for r in third["rungs"]}
+    assert list(r3) == ["feasible_plants", "initial_spread"]
+    assert _compose(*r3["feasible_plants"]["overrides"]) == _compose(*feasible)  # the same runs (outputs/ladder_safe)
+    assert _compose(*r3["feasible_plants"]["overrides"], *r3["initial_spread"]["overrides"]) == _compose("experiment=safe_docking")
+    assert third["export"] == {"initial_spread": "safe_docking"} and "feasible_plants" not in ladder["export"]
+    # judged on its own held-out seed (committed alone before the round), chosen on the same validation seed
+    first_round = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder.yaml"))["heldout"]["seed"]
+    assert third["robustness"]["seed"] == "${heldout_round3.seed}" and ladder["heldout_round3"]["seed"] not in (first_round, ladder["validation"]["seed"])
+    assert third["validation"]["seed"] == ladder["validation"]["seed"]
 
 
 def _ladder_module():

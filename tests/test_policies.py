@@ -1,6 +1,7 @@
 """The committed policies (policies/index.md) reload and reproduce the committed nominal comparison
-rows they stand behind, without training: docs/results/safe_docking/validation.csv (the docking and
-safe-docking variants' nominal columns, 200 s, the same as variants.csv's) and
+rows they stand behind, without training: docs/results/safe_docking/validation.csv and
+round3/validation.csv (the docking and safe-docking variants' nominal columns, 200 s, the same as
+variants.csv's) and
 docs/results/reproduce/nominal.csv (the paper-settings seeds, 100 s)."""
 
 from __future__ import annotations
@@ -16,15 +17,18 @@ ROOT = Path(__file__).resolve().parent.parent
 POLICIES = ROOT / "policies"
 SAFE = ROOT / "docs" / "results" / "safe_docking"
 REPRODUCE = ROOT / "docs" / "results" / "reproduce"
-#: policy name prefix -> rung of conf/ladder_safe.yaml (its `export`)
-RUNGS = {"docking": "docking", "safe_docking": "feasible_plants", "safe_sensors": "sensors"}
+#: policy name prefix -> (the validation.csv of its ladder round, its rung there: the round's `export`)
+RUNGS = {"docking": (SAFE, "docking"), "safe_docking": (SAFE / "round3", "initial_spread"), "safe_sensors": (SAFE, "sensors")}
 #: policy name prefix -> agent of conf/reproduce.yaml (its `export`)
 AGENTS = {"paper": "wsr_e_ppo"}
 
 
 def _rows():
-    with open(SAFE / "validation.csv", newline="") as f:
-        return {(r["variant"], int(r["seed"])): r for r in csv.DictReader(f)}
+    out = {}
+    for folder in {f for f, _ in RUNGS.values()}:
+        with open(folder / "validation.csv", newline="") as f:
+            out.update({(r["variant"], int(r["seed"])): r for r in csv.DictReader(f)})
+    return out
 
 
 def _committed():
@@ -73,7 +77,7 @@ def test_the_committed_policies_reproduce_their_nominal_comparison_rows():
     committed = _rows()
     for name in names:
         prefix, _, seed = name.rpartition("_seed")
-        want, row = committed[(RUNGS[prefix], int(seed))], rows[name]
+        want, row = committed[(RUNGS[prefix][1], int(seed))], rows[name]
         assert (row["docked"] == 1.0) == (want["docked"] == "True"), name
         if want["docked"] == "True":
             assert abs(row["recovery_time_s"] - float(want["recovery_time_s"])) <= 0.1 + 1e-9, name

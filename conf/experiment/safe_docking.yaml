@@ -25,3 +25,11 @@ env:
     # validation compound draws docked inside the envelope against 62.3% without it (within the rule's
     # 2 points), at a median nominal recovery of 1.048 x the bound against 1.135.
     feasible: envelope
+    # Train from a spread of initial states too, x0 = 2.5 +- 0.3 m, v0 = 0 +- 0.03 m/s (1.5 x the
+    # robustness scenarios' +-0.2 m, +-0.02 m/s; evaluation draws its own). Trained from one start,
+    # three of five seeds left the envelope on 12-30% of the x0 +-0.2 m validation draws. Chosen on the
+    # validation draws over 5 seeds (conf/ladder_safe_round3.yaml, rung initial_spread; 2026-12-17):
+    # docked inside the envelope x0 100% (87.4% without), compound 63.2% (60.4%), tied thrust 92.0%
+    # (85.5%), at a median nominal recovery of 1.053 x the bound (1.048).
+    x0_range: 0.3                    # m
+    v0_range: 0.03                   # m/s
