@@ -89,7 +89,7 @@ validate: $(STAMP) ## our PPO vs Stable-Baselines3, paired seeds, TOST and rliab
 	$(PY) -m pip install -q -e ".[dev,validate]"
 	$(PY) experiments/validate.py $(LAUNCH) $(VALIDATE_ARGS)
 
-tune: $(STAMP) ## the classical controllers' tunings -> docs/results/tuning/: the nominal grid (~10 s), the five robust Optuna searches (14.5 min)
+tune: $(STAMP) ## the classical controllers' tunings -> docs/results/tuning/: the nominal grid (~10 s), the seven robust Optuna searches (14.5 min for the five on every plant, 5.5 min for the two on the feasible plants)
 	$(PY) experiments/tune.py out_dir=docs/results/tuning
 	$(PY) experiments/tune.py mode=robust out_dir=docs/results/tuning
 

@@ -60,6 +60,21 @@ controllers:
     kind: envelope          #   (its nominal tuning on the same draws: 76%, 32%, 1.068)
     margin: 0.554929051265258   # -
     k: 9.253548931887273        # 1/s
+  # Tuned on the distribution experiment=safe_docking trains on (2026-12-17): the same compound draws
+  # (seed 31415, 100, 200 s) but only the plants that can dock inside the envelope (scenario.feasible:
+  # envelope), the widest search space of each, 200 trials (robust_<controller>_feasible.csv).
+  kedt_pid_robust_feasible: # robust_kedt_pid_feasible.csv trial 54: 89% docked, 89% inside the envelope, 1.900 x bound
+    kind: kedt_pid          #   (its nominal tuning on the same draws: 75%, 59%, 1.253)
+    v_c: 0.02746954933503484    # m/s
+    x_b: 2.416121038509364      # m
+    kp: 256164.11880252833      # N s/m
+    ki: 73710.81064012976       # N/m
+    kd: 682052.5295888269       # N s^2/m
+    tf: 0.5                     # s (fixed)
+  envelope_tracking_robust_feasible: # robust_envelope_tracking_feasible.csv trial 173: 99% docked, 95% inside, 1.618 x bound
+    kind: envelope          #   (its nominal tuning on the same draws: 90%, 40%, 1.064)
+    margin: 0.5544405490152979  # -
+    k: 10.757488330032697       # 1/s
 
 policies: {}                # name: a run directory or checkpoint of experiments/train.py
 

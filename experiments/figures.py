@@ -300,6 +300,8 @@ def main(results: Path, out: Path) -> None:
         ladder_figures(dock, out, p)
     if (results / "safe_docking" / "variants.csv").is_file():
         safe_ladder_figure(results / "safe_docking", out, p)
+    if (results / "safe_docking" / "round3" / "variants.csv").is_file():
+        round_figure(results / "safe_docking" / "round3", out, "fig_safe_docking_round3.png")
     if (results / "robustness" / "robustness.csv").is_file():
         fair_robustness_figures(results / "robustness", out)
 
@@ -440,6 +442,48 @@ def fair_robustness_figures(rob: Path, out: Path) -> None:
         print(f"wrote {out / name}")
 
 
+def robust_bars(ax, rob: list[dict], scen: str) -> None:
+    """The held-out draws of one scenario (robustness.csv rows of experiments/ladder.py): each
+    variant's (seeds pooled) or controller's share docked and docked inside the envelope, with
+    Wilson 95% intervals per distinct draw, beside both ceilings."""
+    held = [r for r in rob if r.get("draws", "heldout") == "heldout" and r["scenario"] == scen]
+    names = list(dict.fromkeys(r["variant"] for r in held))
+    yy = np.arange(len(names))[::-1]
+    for yi, name in zip(yy, names):
+        for j, (measure, color) in enumerate((("docked", "C0"), ("docked_in_envelope", "C2"))):
+            q = [r for r in held if r["variant"] == name and r["measure"] == measure]
+            k, n, d = sum(int(r["count"]) for r in q), sum(int(r["episodes"]) for r in q), int(q[0]["episodes"])
+            lo, hi = pooled_wilson_interval(k, n, d)
+            ax.barh(yi + (0.18 if j == 0 else -0.18), 100 * k / n, 0.34, color=color, xerr=[[100 * (k / n - lo)], [100 * (hi - k / n)]], capsize=2,
+                    label=("docked" if j == 0 else "docked inside the envelope") if yi == yy[0] else None)
+    pos, free_pos = float(held[0]["docking_possible"]), float(held[0]["docking_possible_free"])
+    ax.axvline(100 * pos, color="k", ls="--", lw=1, label=f"possible inside the envelope {100 * pos:.1f}%")
+    ax.axvline(100 * free_pos, color="0.5", ls="-.", lw=1, label=f"possible under actuator limits {100 * free_pos:.1f}%")
+    ax.set_yticks(yy, names, fontsize=8)
+    ax.set(xlim=(0, 135), ylim=(-0.6, len(names) + 1.6),
+           xlabel=f"held-out {scen} draws [%]\n(rungs: seeds pooled; Wilson 95% per distinct draw)")
+    ax.legend(fontsize=7, loc="upper center", ncol=2, framealpha=0.95)
+    ax.grid(alpha=0.3, axis="x")
+
+
+def round_figure(safe: Path, out: Path, name: str) -> None:
+    """A later round of the safe-docking ladder (conf/ladder_safe_round3.yaml): its rungs and the
+    classical controllers on the round's own held-out draws, every scenario."""
+    rob, rows = read(safe / "robustness.csv"), read(safe / "variants.csv")
+    probes = {r["variant"] for r in rows if r["kind"] == "probe"}
+    rob = [r for r in rob if r["variant"] not in probes]
+    scens = list(dict.fromkeys(r["scenario"] for r in rob if r.get("draws", "heldout") == "heldout"))
+    fig, axes = plt.subplots(1, len(scens), figsize=(5.2 * len(scens), 5.4), sharey=True, squeeze=False)
+    for ax, scen in zip(axes[0], scens):
+        robust_bars(ax, rob, scen)
+        ax.set_title(scen, fontsize=10)
+    n = int(rob[0]["episodes"])
+    rungs = list(dict.fromkeys(r["variant"] for r in rows if r["kind"] == "rung"))
+    fig.suptitle(f"Safe docking, {safe.name}: the rungs {', '.join(rungs)} (5 seeds each) and the classical controllers "
+                 f"on the round's own {n} held-out draws per scenario, 200 s", fontsize=11)
+    save(fig, out / name)
+
+
 def safe_ladder_figure(safe: Path, out: Path, p) -> None:
     """The safe-docking ladder (conf/ladder_safe.yaml): what the constraint costs in recovery time
     and buys in envelope share, and the held-out compound draws beside the classical controllers
@@ -473,25 +517,8 @@ def safe_ladder_figure(safe: Path, out: Path, p) -> None:
         ax.legend(fontsize=7, loc="upper center", ncol=2, framealpha=0.95)
     # (c) held-out compound draws: docked, and docked inside the envelope, rungs and classical controllers
     probes = {r["variant"] for r in read(safe / "variants.csv") if r["kind"] == "probe"}
-    held = [r for r in rob if r.get("draws", "heldout") == "heldout" and r["scenario"] == "compound" and r["variant"] not in probes]
-    names = list(dict.fromkeys(r["variant"] for r in held))
-    yy = np.arange(len(names))[::-1]
-    for yi, name in zip(yy, names):
-        for j, (measure, color) in enumerate((("docked", "C0"), ("docked_in_envelope", "C2"))):
-            q = [r for r in held if r["variant"] == name and r["measure"] == measure]
-            k, n, d = sum(int(r["count"]) for r in q), sum(int(r["episodes"]) for r in q), int(q[0]["episodes"])
-            lo, hi = pooled_wilson_interval(k, n, d)
-            axes[2].barh(yi + (0.18 if j == 0 else -0.18), 100 * k / n, 0.34, color=color, xerr=[[100 * (k / n - lo)], [100 * (hi - k / n)]], capsize=2,
-                         label=("docked" if j == 0 else "docked inside the envelope") if yi == yy[0] else None)
-    pos = float(held[0]["docking_possible"])
-    free_pos = float(held[0]["docking_possible_free"])
-    axes[2].axvline(100 * pos, color="k", ls="--", lw=1, label=f"possible inside the envelope {100 * pos:.1f}%")
-    axes[2].axvline(100 * free_pos, color="0.5", ls="-.", lw=1, label=f"possible under actuator limits {100 * free_pos:.1f}%")
-    axes[2].set_yticks(yy, names, fontsize=8)
-    axes[2].set(xlim=(0, 135), ylim=(-0.6, len(names) + 1.6), xlabel="held-out compound +-10% draws [%]\n(rungs: 5 seeds pooled; Wilson 95% per distinct draw)",
-                title="(c) robustness, 200 s (classical: nominal and robust tuning)")
-    axes[2].legend(fontsize=7, loc="upper center", ncol=2, framealpha=0.95)
-    axes[2].grid(alpha=0.3, axis="x")
+    robust_bars(axes[2], [r for r in rob if r["variant"] not in probes], "compound")
+    axes[2].set(title="(c) robustness, 200 s (classical: nominal and robust tuning)")
     # (d) speed against position, seed 0 of each rung, beside the envelope
     T = columns(safe / "trajectories.csv")
     for name in rungs:

@@ -46,13 +46,13 @@ COLUMNS = ("scenario", "group", "member", "tuning", "measure", "episodes", "coun
 
 def members(c: dict) -> dict[str, list[tuple[str, str]]]:
     """group -> [(member name, tuning)]: the classical controllers are groups of one ("nominal" or
-    "robust" tuning, by the ``_robust`` suffix of conf/compare.yaml), the learned groups their policies."""
+    "robust" tuning, by ``_robust`` in the name in conf/compare.yaml), the learned groups their policies."""
     nominal = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "compare.yaml"))["controllers"]
     out = {}
     for name in c["classical"] or []:
         if name not in nominal:
             raise ConfigError(f"classical.{name}: not a controller of conf/compare.yaml (known: {sorted(nominal)})")
-        out[name] = [(name, "robust" if name.endswith("_robust") else "nominal")]
+        out[name] = [(name, "robust" if "_robust" in name else "nominal")]
     for group, names in (c["learned"] or {}).items():
         if group in out:
             raise ConfigError(f"learned.{group}: the name is a classical controller's")

@@ -8,7 +8,9 @@ Nominal: each CSV ranks every combination of the grid on the nominal scenario (b
 wsr_ppo.controllers.tuning.rank); the first row of each is what conf/compare.yaml uses.
 Robust: every trial of the Optuna search on the learned controller's training draws, in trial
 order (wsr_ppo.controllers.tuning.robust_search), one file per search; the best trial over the
-searches of a controller is ``<controller>_robust`` in conf/compare.yaml.
+searches of a controller is ``<controller>_robust`` in conf/compare.yaml, and over its searches
+with ``feasible: envelope`` (the draws that can dock inside the envelope, the training draws of
+experiment=safe_docking) ``<controller>_robust_feasible``.
 """
 
 from __future__ import annotations
@@ -59,6 +61,8 @@ def robust(c: dict, params, outdir: Path) -> None:
     for name, spec in searches.items():
         if spec.get("controller") not in nominal or nominal[spec["controller"]]["kind"] == "constant":
             raise ConfigError(f"robust.searches.{name}.controller: not a tunable controller of conf/compare.yaml, got {spec.get('controller')!r}")
+        if spec.get("feasible", "all") not in ("all", "envelope"):
+            raise ConfigError(f"robust.searches.{name}.feasible: must be 'all' or 'envelope', got {spec['feasible']!r}")
     p = horizon_params(scenario_params(params, r["scenario"]), r["horizon_s"])
     done = []
     for name, spec in searches.items():
@@ -66,7 +70,8 @@ def robust(c: dict, params, outdir: Path) -> None:
             continue
         ctrl = nominal[spec["controller"]]
         start = {k: v for k, v in ctrl.items() if k != "kind"}
-        rows = robust_search(ctrl["kind"], spec["space"], spec.get("fixed") or {}, start, p, r["draws"], r["seed"],
+        ps = p.replace(**{"scenario.feasible": spec.get("feasible", "all")})
+        rows = robust_search(ctrl["kind"], spec["space"], spec.get("fixed") or {}, start, ps, r["draws"], r["seed"],
                              r["trials"], r["sampler_seed"], r["rest_v_tol"])
         _write(rows, outdir / f"robust_{name}.csv")
         done.append(outdir / f"robust_{name}.csv")

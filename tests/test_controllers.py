@@ -238,10 +238,21 @@ def test_robust_search_starts_from_the_nominal_tuning_and_repeats_itself(towing)
         robust_search("envelope", {"k": [5.0, 1.0]}, {}, None, p, draws=1, seed=0, trials=1, sampler_seed=0)
 
 
-@pytest.mark.parametrize("name", [n for n in COMPARE["controllers"] if n.endswith("_robust")])
+ROBUST = [n for n in COMPARE["controllers"] if n.endswith(("_robust", "_robust_feasible"))]
+
+
+def _searches_of(name: str) -> dict:
+    """The robust searches behind conf/compare.yaml's <controller>_robust (every plant drawn) or
+    <controller>_robust_feasible (only the plants that can dock inside the envelope)."""
+    feasible = "envelope" if name.endswith("_feasible") else "all"
+    base = name.removesuffix("_feasible").removesuffix("_robust")
+    return {k: v for k, v in TUNE["robust"]["searches"].items() if v["controller"] == base and v.get("feasible", "all") == feasible}
+
+
+@pytest.mark.parametrize("name", ROBUST)
 def test_robustly_tuned_controllers_are_the_best_trial_of_their_committed_search(name):
-    base = name.removesuffix("_robust")
-    searches = {k: v for k, v in TUNE["robust"]["searches"].items() if v["controller"] == base}
+    base = name.removesuffix("_feasible").removesuffix("_robust")
+    searches = _searches_of(name)
     assert searches
     nominal, rows = COMPARE["controllers"][base], []
     for search, spec in searches.items():
@@ -255,17 +266,16 @@ def test_robustly_tuned_controllers_are_the_best_trial_of_their_committed_search
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", [n for n in COMPARE["controllers"] if n.endswith("_robust")])
+@pytest.mark.parametrize("name", ROBUST)
 def test_the_committed_best_trial_is_what_its_controller_does_on_the_tuning_draws(name):
     sys.path.insert(0, str(ROOT / "experiments"))
     from wsr_ppo.analysis.compare import scenario_params
 
     r = TUNE["robust"]
-    base = name.removesuffix("_robust")
-    rows = [row for search, spec in r["searches"].items() if spec["controller"] == base
-            for row in csv.DictReader(open(ROOT / "docs" / "results" / "tuning" / f"robust_{search}.csv"))]
+    rows = [row for search in _searches_of(name) for row in csv.DictReader(open(ROOT / "docs" / "results" / "tuning" / f"robust_{search}.csv"))]
     best = max(rows, key=lambda row: float(row["score"]))
     p = compare.horizon_params(scenario_params(load_preset("towing"), r["scenario"]), r["horizon_s"])
+    p = p.replace(**{"scenario.feasible": "envelope" if name.endswith("_feasible") else "all"})
     spec = {k: v for k, v in COMPARE["controllers"][name].items()}
     m = episode_metrics(run(p, controllers.make(spec, p), r["draws"], seed=r["seed"]), p, r["rest_v_tol"])
     assert m["docked"].mean() == pytest.approx(float(best["docked"]), abs=1.5 / r["draws"])
@@ -275,7 +285,7 @@ def test_the_committed_best_trial_is_what_its_controller_does_on_the_tuning_draw
 @pytest.mark.slow
 def test_configured_controllers_are_the_best_of_the_documented_search(towing):
     for name, spec in COMPARE["controllers"].items():
-        if name.endswith("_robust"):
+        if name in ROBUST:
             continue  # the robust search's: test_robustly_tuned_controllers_are_the_best_trial_of_their_committed_search
         kind = spec["kind"]
         best = grid_search(kind, TUNE["grids"][kind], towing)[0]
