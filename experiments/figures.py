@@ -373,8 +373,9 @@ def ladder_figures(dock: Path, out: Path, p) -> None:
 #: the fair robustness figures: group -> (label, colour)
 FAIR = {"paper": ("WSR-E-PPO, paper's settings", "C0"), "docking": ("docking variant", "C3"), "safe_docking": ("safe docking (PPO-Lagrangian)", "C2"),
         "safe_sensors": ("safe docking, trained with sensors", "C4"), "kedt_pid": ("KEDT+PID, nominal tuning", "0.55"),
-        "kedt_pid_robust": ("KEDT+PID, robust tuning", "0.3"), "envelope_tracking": ("envelope tracking, nominal tuning", "C1"),
-        "envelope_tracking_robust": ("envelope tracking, robust tuning", "C5")}
+        "kedt_pid_robust": ("KEDT+PID, robust tuning", "0.3"), "kedt_pid_robust_feasible": ("KEDT+PID, robust on feasible plants", "C7"),
+        "envelope_tracking": ("envelope tracking, nominal tuning", "C1"), "envelope_tracking_robust": ("envelope tracking, robust tuning", "C5"),
+        "envelope_tracking_robust_feasible": ("envelope tracking, robust on feasible plants", "C9")}
 
 
 def fair_robustness_figures(rob: Path, out: Path) -> None:
@@ -442,10 +443,11 @@ def fair_robustness_figures(rob: Path, out: Path) -> None:
         print(f"wrote {out / name}")
 
 
-def robust_bars(ax, rob: list[dict], scen: str) -> None:
+def robust_bars(ax, rob: list[dict], scen: str, legend: bool = True) -> tuple[float, float]:
     """The held-out draws of one scenario (robustness.csv rows of experiments/ladder.py): each
     variant's (seeds pooled) or controller's share docked and docked inside the envelope, with
-    Wilson 95% intervals per distinct draw, beside both ceilings."""
+    Wilson 95% intervals per distinct draw, beside both ceilings (returned: the shares possible
+    inside the envelope and under the actuator limits alone)."""
     held = [r for r in rob if r.get("draws", "heldout") == "heldout" and r["scenario"] == scen]
     names = list(dict.fromkeys(r["variant"] for r in held))
     yy = np.arange(len(names))[::-1]
@@ -460,10 +462,12 @@ def robust_bars(ax, rob: list[dict], scen: str) -> None:
     ax.axvline(100 * pos, color="k", ls="--", lw=1, label=f"possible inside the envelope {100 * pos:.1f}%")
     ax.axvline(100 * free_pos, color="0.5", ls="-.", lw=1, label=f"possible under actuator limits {100 * free_pos:.1f}%")
     ax.set_yticks(yy, names, fontsize=8)
-    ax.set(xlim=(0, 135), ylim=(-0.6, len(names) + 1.6),
+    ax.set(xlim=(0, 135), ylim=(-0.6, len(names) + (1.6 if legend else 0.2)),
            xlabel=f"held-out {scen} draws [%]\n(rungs: seeds pooled; Wilson 95% per distinct draw)")
-    ax.legend(fontsize=7, loc="upper center", ncol=2, framealpha=0.95)
+    if legend:
+        ax.legend(fontsize=7, loc="upper center", ncol=2, framealpha=0.95)
     ax.grid(alpha=0.3, axis="x")
+    return pos, free_pos
 
 
 def round_figure(safe: Path, out: Path, name: str) -> None:
@@ -473,15 +477,28 @@ def round_figure(safe: Path, out: Path, name: str) -> None:
     probes = {r["variant"] for r in rows if r["kind"] == "probe"}
     rob = [r for r in rob if r["variant"] not in probes]
     scens = list(dict.fromkeys(r["scenario"] for r in rob if r.get("draws", "heldout") == "heldout"))
-    fig, axes = plt.subplots(1, len(scens), figsize=(5.2 * len(scens), 5.4), sharey=True, squeeze=False)
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    fig, axes = plt.subplots(1, len(scens), figsize=(5.2 * len(scens), 5.6), sharey=True, squeeze=False)
     for ax, scen in zip(axes[0], scens):
-        robust_bars(ax, rob, scen)
-        ax.set_title(scen, fontsize=10)
-    n = int(rob[0]["episodes"])
+        pos, free = robust_bars(ax, rob, scen, legend=False)
+        if scen in PAPER["robustness"]:  # the paper's WSR-E-PPO, its success rate (Fig 16), above the top bar
+            ax.plot([100 * PAPER["robustness"][scen]], [ax.get_ylim()[1] - 0.45], **PAPER_STYLE)
+        ax.set_title(f"{scen}\npossible {100 * pos:.1f}% inside the envelope, {100 * free:.1f}% under the actuator limits", fontsize=9)
+    n = int(next(r for r in rob if r.get("draws", "heldout") == "heldout")["episodes"])
     rungs = list(dict.fromkeys(r["variant"] for r in rows if r["kind"] == "rung"))
+    handles = [Patch(color="C0", label="docked"), Patch(color="C2", label="docked inside the velocity envelope"),
+               Line2D([], [], color="k", ls="--", label="docking possible inside the envelope"),
+               Line2D([], [], color="0.5", ls="-.", label="possible under the actuator limits alone"),
+               Line2D([], [], **PAPER_STYLE, label="the paper's WSR-E-PPO (its success rate)")]
     fig.suptitle(f"Safe docking, {safe.name}: the rungs {', '.join(rungs)} (5 seeds each) and the classical controllers "
                  f"on the round's own {n} held-out draws per scenario, 200 s", fontsize=11)
-    save(fig, out / name)
+    fig.legend(handles=handles, loc="lower center", ncol=5, fontsize=8.5, bbox_to_anchor=(0.5, 0.01), framealpha=0.95)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
+    fig.savefig(out / name, dpi=110)  # not save(): its tight_layout would drop the legend's margin
+    plt.close(fig)
+    print(f"wrote {out / name}")
 
 
 def safe_ladder_figure(safe: Path, out: Path, p) -> None:

@@ -116,8 +116,9 @@ def figure(front: list[dict], pts: list[dict], path: Path) -> None:
         if not math.isfinite(p["nominal_over_bound_median"]):
             continue
         y = 100 * p["docked_in_envelope"]
-        ax.errorbar(p["nominal_over_bound_median"], y, yerr=[[y - 100 * p["wilson_lo"]], [100 * p["wilson_hi"] - y]], fmt=markers[p["tuning"]], ms=7,
-                    capsize=3, label=f"{p['group']} ({p['tuning']})")
+        hollow = p["group"].endswith("_feasible")  # tuned on the feasible plants: often on top of the all-plant tuning
+        ax.errorbar(p["nominal_over_bound_median"], y, yerr=[[y - 100 * p["wilson_lo"]], [100 * p["wilson_hi"] - y]], fmt=markers[p["tuning"]],
+                    ms=11 if hollow else 7, mfc="none" if hollow else None, mew=1.6 if hollow else None, capsize=3, label=f"{p['group']} ({p['tuning']})")
     ax.axvline(1.05, color="tab:red", ls=":", lw=1, label="target: 1.05 x bound")
     ax.set_xlabel("nominal recovery / in-envelope time-optimal bound")
     ax.set_ylabel("compound draws docked inside the envelope [%]")
