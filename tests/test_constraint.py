@@ -422,9 +422,10 @@ def test_bad_constraint_values_are_refused_naming_the_key(override, key):
 def test_on_a_cheap_budget_the_constrained_variant_keeps_the_envelope_where_the_docking_variant_breaks_it(tmp_path):
     """600 episodes of 40 s on the nominal plant, then the deterministic policy for 40 s. Measured
     (seed 0): experiment=docking rides above the envelope for 27.5% of the steps, up to 5.8 mm/s over;
-    experiment=safe_docking (the same budget) for none of them, and ends 0.99 m out. A constraint that
-    does not act (algo.constraint.lambda_lr=1e-12: lambda stays ~0) rides above it for 54.5% of the
-    steps, 8.5 mm/s over, and fails the test."""
+    experiment=safe_docking (the same budget, from its spread of starts) for none of them, >= 2.4 mm/s
+    below it, and ends 1.02 m out (0.99 m trained from one start, before 2026-12-17). A constraint that
+    does not act (algo.constraint.lambda_lr=1e-12: lambda stays ~0) rode above it for 54.5% of the
+    steps, 8.5 mm/s over (measured from one start), and fails the test."""
     from omegaconf import OmegaConf
 
     from envs.closed_loop import run
