@@ -1,7 +1,7 @@
 # experiments/ladder.py --config-name ladder_safe_round3: the safe-docking ladder's third round
 # (2026-12-17), judged on its own held-out seed (conf/ladder_safe.yaml: heldout_round3, committed
 # alone before anything here was trained), beside the rung it branches from and the classical
-# controllers on the same draws (make ladder-safe-round3):
+# controllers on the same draws (make ladder-safe runs it after the first two rounds):
 #   python experiments/ladder.py --config-name ladder_safe_round3 stage=train
 #   python experiments/ladder.py --config-name ladder_safe_round3 stage=validation
 #   python experiments/ladder.py --config-name ladder_safe_round3 stage=evaluate
