@@ -63,7 +63,7 @@ def test_every_committed_policy_is_indexed_and_small():
     for n in names:
         assert f"`{n}`" in index and (POLICIES / f"{n}.ts").is_file(), n
         total += (POLICIES / f"{n}.pt").stat().st_size + (POLICIES / f"{n}.ts").stat().st_size
-    assert total < 4 * 2**20  # the README states the size (20 policies, 3.1 MiB)
+    assert total < 4 * 2**20  # the README states the size (20 policies, 3.0 MiB)
 
 
 @pytest.mark.slow
