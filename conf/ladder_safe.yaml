@@ -67,8 +67,8 @@ rungs:
   # nominal recovery / bound. Only then the held-out draws.
   # Chosen by it (validation.csv, 5 seeds each, pooled over the same 200 draws): envelope_constraint 62.3%
   # (median 1.135), feasible_plants 60.4% (1.048; within 2 points, faster), feasible_margin 54.7% (1.080;
-  # its seed 2: 16%). experiment=safe_docking is now feasible_plants; the committed safe_docking policies
-  # are its seeds (export below).
+  # its seed 2: 16%). experiment=safe_docking was feasible_plants, and the committed safe_docking policies
+  # its seeds, until 2026-12-17; since then it is the third round's initial_spread (conf/ladder_safe_round3.yaml).
   - name: feasible_plants
     base: envelope_constraint
     change: "envelope_constraint trained only on compound plants that can dock inside the envelope (env.scenario.feasible=envelope); evaluated on all plants = experiment=safe_docking"
