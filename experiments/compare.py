@@ -22,7 +22,7 @@ from wsr_ppo.analysis import compare
 from wsr_ppo import controllers
 from wsr_ppo.analysis.evaluation import fmt_time, force_policy
 from wsr_ppo.run.train import load_actor
-from wsr_ppo.run.cli import clean_errors, require_bool, require_int
+from wsr_ppo.run.cli import clean_errors, one_torch_thread, require_bool, require_int
 
 
 def env_differences(trained, here) -> list[tuple[str, object, object]]:
@@ -66,7 +66,7 @@ def main(cfg: DictConfig) -> None:
     c = OmegaConf.to_container(cfg, resolve=True)
     params = from_dict(c["env"])
     policies = build_policies(c, params)
-    torch.set_num_threads(1)  # one thread: with 2 each beside another job, make robustness ran ~10x slower (2026-12-16); the committed results used 1
+    one_torch_thread()
     outdir = Path(c["out_dir"] or HydraConfig.get().runtime.output_dir)
     outdir.mkdir(parents=True, exist_ok=True)
     rows, runs, sol = compare.compare(params, policies, c["episodes"], c["seed"], c.get("horizon_s"), c.get("rest_v_tol"))

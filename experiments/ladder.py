@@ -58,7 +58,7 @@ from wsr_ppo.run.config import ConfigError
 from wsr_ppo.analysis.evaluation import force_policy
 from wsr_ppo.analysis.stats import pooled_wilson_interval, wilson_interval
 from wsr_ppo.run.train import load_actor
-from wsr_ppo.run.cli import clean_errors
+from wsr_ppo.run.cli import clean_errors, one_torch_thread
 from wsr_ppo.run.jobs import check, compose_training, train_with
 from wsr_ppo.run.sweep import launch
 
@@ -393,7 +393,7 @@ def main(cfg: DictConfig) -> dict | None:
     if c["stage"] in ("all", "train"):
         train(c, runs_dir, hc)
     if c["stage"] in ("all", "validation", "evaluate"):
-        torch.set_num_threads(1)  # one thread: with 2 each beside another job, make robustness ran ~10x slower (2026-12-16); the committed results used 1
+        one_torch_thread()
     if c["stage"] == "validation":
         validate(c, runs_dir, out)
     if c["stage"] in ("all", "evaluate"):

@@ -171,12 +171,13 @@ def main() -> int:
             print(f"{meta}: missing; run `make mutation` (mutmut run) first", file=sys.stderr)
             return 2
         every = json.loads(meta.read_text())["exit_code_by_key"]
-        split = [_glob(module, f) for c in covered.values() for f in c.get(module, [])]
+        split = [_glob(module, f) for c in covered.values() for f in c.get(module, [])]  # every part's share of the module
+        mine = [_glob(module, f) for f in functions]
         unowned = sorted({k.split("__mutmut_")[0] for k in every if not any(fnmatch.fnmatch(k, g) for g in split)})
         if unowned:
             print(f"{module}: the mutants of {unowned} belong to no part of experiments/mutation_report.py PARTS", file=sys.stderr)
             return 2
-        codes = {k: c for k, c in every.items() if any(fnmatch.fnmatch(k, _glob(module, f)) for f in functions)}
+        codes = {k: c for k, c in every.items() if any(fnmatch.fnmatch(k, g) for g in mine)}
         if any(c is None for c in codes.values()):
             print(f"{meta}: {sum(c is None for c in codes.values())} mutants not checked yet; run `mutmut run` to the end", file=sys.stderr)
             return 2

@@ -34,7 +34,7 @@ from wsr_ppo import controllers
 from wsr_ppo.analysis import compare
 from wsr_ppo.analysis.evaluation import force_policy
 from wsr_ppo.analysis.stats import pooled_wilson_interval, wilson_interval
-from wsr_ppo.run.cli import clean_errors, require_int
+from wsr_ppo.run.cli import clean_errors, one_torch_thread, require_int
 from wsr_ppo.run.train import load_actor
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -171,9 +171,7 @@ def main(cfg: DictConfig) -> None:
     for g in (c["learned"] or {}).values():
         for name in g:
             load_actor(name)  # a missing policy fails here, before any work
-    import torch
-
-    torch.set_num_threads(1)  # one thread: with 2 each beside another job, make robustness ran ~10x slower (2026-12-16); the committed results used 1
+    one_torch_thread()
     rows = evaluate(c, params)
     out = Path(c["out_dir"])
     out.mkdir(parents=True, exist_ok=True)

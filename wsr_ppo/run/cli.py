@@ -100,3 +100,12 @@ def require_bool(c: dict, key: str) -> bool:
     if not isinstance(v, bool):
         raise ConfigError(f"{key}: must be true or false, got {v!r}")
     return v
+
+
+def one_torch_thread() -> None:
+    """Evaluation entry points (compare, robustness, the ladder's validation and evaluation) run the
+    policies with one intra-op thread: with two each, two such jobs side by side on the 2 cores ran
+    ~10x slower (measured 2026-12-16); the committed results were computed with one."""
+    import torch  # here, not at the top: entry points reject bad input before importing torch
+
+    torch.set_num_threads(1)
