@@ -28,6 +28,12 @@ validation:                 # what the choices are made on: distinct from traini
 heldout_round3:
   seed: 20261217
   episodes: 1000
+# The fourth round's held-out seed (2026-12-17), committed alone before any of that round's variants
+# (a policy that reads the plant's recent response) was trained or chosen; as above, no choice of the
+# earlier rounds or of this one has seen these draws.
+heldout_round4:
+  seed: 20261218
+  episodes: 1000
 robustness:                 # held out: 1000 distinct draws per scenario, the same for every policy and seed
   episodes: ${heldout.episodes}
   seed: ${heldout.seed}
