@@ -30,6 +30,8 @@ critic_hidden: [128, 64]    # Table 2
 # Beyond the paper, off here (conf/experiment/docking.yaml turns them on):
 features: null              # null | stop_point: append the nominal stop point x_s / x_max (envs/braking.py)
                             # to the observation inside both networks (wsr_ppo/algos/features.py)
+history: null               # null | W steps: append the plant's recent response, the mean acceleration and the
+                            # mean command over the last W steps, to the observation (wsr_ppo/rollout/history.py)
 anneal_lr: false            # true: both learning rates fall linearly to 0 over the run (CleanRL's anneal_lr)
 constraint: null            # null | a cost constraint on info["cost"] (PPO-Lagrangian, wsr_ppo/algos/lagrange.py;
                             # conf/algo/safe_docking.yaml documents every key)

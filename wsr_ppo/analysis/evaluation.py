@@ -12,6 +12,7 @@ import torch
 from envs.closed_loop import envelope_violation, episode_returns, in_episode, run
 from envs.params import EnvParams
 from envs.reward import velocity_limit
+from wsr_ppo.rollout.history import ResponseHistory
 
 
 #: how text says that an episode never docked (its time is nan in CSV and JSON files)
@@ -24,19 +25,44 @@ def fmt_time(t: float) -> str:
 
 
 def force_policy(actor, params: EnvParams, deterministic: bool = True, generator: torch.Generator | None = None):
-    """policy(x, v) -> command force [N] from the actor (observation scaling as in the env)."""
+    """policy(x, v) -> command force [N] from the actor (observation scaling as in the env). An
+    actor with plant-response inputs (``actor.history`` > 0) gives a stateful policy: its ``reset(n)``
+    (closed_loop.run calls it) starts a new batch, whose first call is each episode's first step."""
     r, fmax = params.reward, params.drive.force_max
 
-    def policy(x, v):
-        obs = torch.from_numpy(np.stack((x / r.x_max, v / r.v_max), axis=1).astype(np.float32))
+    def action(obs):
+        obs = torch.from_numpy(obs)
         if deterministic:  # the mean alone: Actor.act would also compute a log-prob (a second forward pass)
             with torch.no_grad():
                 a = actor.mu(obs)
         else:
             a, _ = actor.act(obs, deterministic=False, generator=generator)
-        return (np.clip(a[:, 0].numpy().astype(np.float64), -1.0, 1.0) + 1.0) * (0.5 * fmax)
+        return np.clip(a[:, 0].numpy().astype(np.float64), -1.0, 1.0)
 
-    return policy
+    def policy(x, v):
+        return (action(np.stack((x / r.x_max, v / r.v_max), axis=1).astype(np.float32)) + 1.0) * (0.5 * fmax)
+
+    if not getattr(actor, "history", 0):
+        return policy
+    return _HistoryPolicy(action, ResponseHistory(actor.history, params.episode.dt, r.v_max), r.x_max, r.v_max, fmax)
+
+
+class _HistoryPolicy:
+    """force_policy of an actor that reads the plant's recent response (wsr_ppo.rollout.history):
+    the same inputs as in its training rollouts, step by step."""
+
+    def __init__(self, action, history: ResponseHistory, x_max: float, v_max: float, fmax: float):
+        self.action, self.history, self.x_max, self.v_max, self.fmax = action, history, x_max, v_max, fmax
+        self.last = None  # the previous call's command a in [-1, 1]; None: the next call starts episodes
+
+    def reset(self, n: int) -> None:
+        self.last = None
+
+    def __call__(self, x, v):
+        obs = np.stack((x / self.x_max, v / self.v_max), axis=1).astype(np.float32)
+        first = self.last is None or self.last.shape[0] != obs.shape[0]
+        self.last = self.action(self.history.reset(obs) if first else self.history.step(self.last, obs))
+        return (self.last + 1.0) * (0.5 * self.fmax)
 
 
 def summarize(out: dict, params: EnvParams) -> dict[str, float]:

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
+from wsr_ppo.rollout.history import INPUTS, ResponseHistory
 from wsr_ppo.rollout.worker import ROW, ROWS
 
 
@@ -42,10 +43,11 @@ class Rollout:
 class Collector:
     """Runs the actor on a backend for one batch of complete episodes (one per environment)."""
 
-    def __init__(self, backend, max_steps: int, obs_dim: int = 2):
-        self.backend, self.T = backend, int(max_steps)
+    def __init__(self, backend, max_steps: int, history: ResponseHistory | None = None):
+        """``history``: the plant-response inputs appended to each observation (``algo.history``)."""
+        self.backend, self.T, self.history = backend, int(max_steps), history
         B = backend.block.shape[1]
-        self._obs = np.zeros((self.T + 1, B, obs_dim), dtype=np.float32)
+        self._obs = np.zeros((self.T + 1, B, 2 + (INPUTS if history else 0)), dtype=np.float32)
         self._act = np.zeros((self.T, B), dtype=np.float32)
         self._out = np.zeros((self.T, len(ROWS) - ROW["reward"], B))
 
@@ -53,7 +55,8 @@ class Collector:
         with torch.no_grad():
             blk, obs, act, out = self.backend.block, self._obs, self._act, self._out
             self.backend.reset(seed)
-            obs[0] = blk[ROW["obs_x"] : ROW["obs_v"] + 1].T
+            h, state = self.history, lambda: blk[ROW["obs_x"] : ROW["obs_v"] + 1].T  # noqa: E731
+            obs[0] = state() if h is None else h.reset(state())
             B = blk.shape[1]
             alive = np.ones(B, dtype=bool)
             valid = np.zeros((self.T, B), dtype=bool)
@@ -61,7 +64,7 @@ class Collector:
                 act[t] = actor.sample(torch.from_numpy(obs[t]), generator)[:, 0].numpy()
                 blk[ROW["action"]] = act[t]
                 self.backend.step()
-                obs[t + 1] = blk[ROW["obs_x"] : ROW["obs_v"] + 1].T
+                obs[t + 1] = state() if h is None else h.step(act[t], state())
                 out[t] = blk[ROW["reward"] :]
                 valid[t] = alive
                 alive &= (out[t, ROW["terminated"] - ROW["reward"]] == 0) & (out[t, ROW["truncated"] - ROW["reward"]] == 0)

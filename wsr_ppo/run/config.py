@@ -87,6 +87,7 @@ PPO_ALGO: Spec = {
     "actor_hidden": _layers,
     "critic_hidden": _layers,
     "features": ((str,), lambda v: v in FEATURES, f"one of {list(FEATURES)} or null", True),
+    "history": (_int, _nonneg, ">= 0 steps (0 or null: off)", True),
     "anneal_lr": ((bool,), None, "", False),
     "adv_norm_scope": ((str,), lambda v: v in ("batch", "minibatch"), "'batch' or 'minibatch'", False),
     "grad_clip": ((str,), lambda v: v in ("per_network", "joint"), "'per_network' or 'joint'", False),
@@ -97,7 +98,7 @@ PPO_ALGO: Spec = {
     "constraint": ((dict,), None, "", True),
 }
 #: PPO keys added after runs were saved, with the value those runs had
-PPO_LATER_KEYS = {"features": None, "anneal_lr": False, "adv_norm_scope": "batch", "grad_clip": "per_network", "vf_coef": 1.0,
+PPO_LATER_KEYS = {"features": None, "history": None, "anneal_lr": False, "adv_norm_scope": "batch", "grad_clip": "per_network", "vf_coef": 1.0,
                   "constraint": None, "adv_norm_std": "population", "value_clip": "max",
                   "ortho_init": True}
 _ema = (_num, lambda v: 0 <= v < 1, "in [0, 1)", False)
@@ -295,6 +296,8 @@ def _gym_iterations(top: dict, a: dict, r: dict, g: GymSettings) -> int:
         raise ConfigError(f"algo.kind: env.kind gym trains PPO (fixed-length rollouts); got {a['kind']!r}")
     if a.get("features"):
         raise ConfigError(f"algo.features: {a['features']} is a feature of the arresting gear; set null for env.kind gym")
+    if a.get("history"):
+        raise ConfigError(f"algo.history: {a['history']}: the plant-response inputs are the arresting gear's (its complete-episode rollouts); set null for env.kind gym")
     if a.get("constraint"):
         raise ConfigError("algo.constraint: the cost constraint is implemented for the arresting gear's complete-episode trainer; set null for env.kind gym")
     if top["validation"] is not None:

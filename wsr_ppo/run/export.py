@@ -10,6 +10,10 @@ controller needs nothing but the exported file:
 
 The output carries no autograd graph (``.numpy()`` works). ``policy.onnx`` is one self-contained
 file (weights inside): input "state" (n, 2), output "force" (n,).
+
+An actor that reads the plant's recent response (``algo.history``, wsr_ppo.rollout.history) takes
+four numbers per state: [x m, v m/s, the mean acceleration over the last W steps m/s^2, the mean
+command force over them N] (W, the window, is in the run's config), so its state is (4,) or (n, 4).
 """
 
 from __future__ import annotations
@@ -26,6 +30,7 @@ import torch
 from torch import nn
 
 from envs.params import EnvParams
+from wsr_ppo.rollout.history import ACCEL_SCALE
 from wsr_ppo.rollout.normalization import EPS
 
 
@@ -33,19 +38,25 @@ class DeployedPolicy(nn.Module):
     def __init__(self, actor, params: EnvParams):
         super().__init__()
         self.mu = copy.deepcopy(actor.mu).eval()
+        self.history = bool(getattr(actor, "history", 0))  # 4 inputs: + mean acceleration [m/s^2], mean command [N]
         self.register_buffer("obs_scale", torch.tensor([params.reward.x_max, params.reward.v_max], dtype=torch.float32))
+        self.accel_scale = float(ACCEL_SCALE)
         self.force_max = float(params.drive.force_max)
 
     # pragma below: TorchScript compiles forward, and mutmut's trampoline around a method is not
     # scriptable; test_export.py checks what forward computes against the actor, by hand
     def forward(self, state: torch.Tensor) -> torch.Tensor:  # pragma: no mutate block
-        """state: (2,) or (n, 2) [x m, v m/s] -> command force () or (n,) [N]."""
+        """state: (2,) or (n, 2) [x m, v m/s] (with history: (4,) or (n, 4), + [m/s^2, N]) -> command force () or (n,) [N]."""
         with torch.no_grad():
             s = state.to(torch.float32)
             single = s.dim() == 1
             if single:
                 s = s.unsqueeze(0)
-            a = self.mu(s / self.obs_scale).clamp(-1.0, 1.0)[:, 0]
+            if self.history:
+                o = torch.cat((s[:, :2] / self.obs_scale, s[:, 2:3] / self.accel_scale, s[:, 3:4] * (2.0 / self.force_max) - 1.0), dim=1)
+            else:
+                o = s / self.obs_scale
+            a = self.mu(o).clamp(-1.0, 1.0)[:, 0]
             force = (a + 1.0) * (0.5 * self.force_max)
             return force[0] if single else force
 
@@ -113,9 +124,10 @@ def onnx_available() -> bool:
 
 
 def export_onnx(actor, params: EnvParams, path: str | Path) -> Path:
-    """The same DeployedPolicy as ONNX (input "state" (n, 2), output "force" (n,)); needs the
+    """The same DeployedPolicy as ONNX (input "state" (n, 2), with history (n, 4); output "force" (n,)); needs the
     ``export`` extra (pip install -e '.[export]')."""
-    return _save_onnx(DeployedPolicy(actor, params).eval(), Path(path), torch.zeros(2, 2), "state", "force")
+    n_in = 4 if getattr(actor, "history", 0) else 2
+    return _save_onnx(DeployedPolicy(actor, params).eval(), Path(path), torch.zeros(2, n_in), "state", "force")
 
 
 def _save_onnx(module: nn.Module, path: Path, example: torch.Tensor, input_name: str, output_name: str) -> Path:

@@ -53,6 +53,7 @@ from wsr_ppo.algos.networks import Actor, Critic
 from wsr_ppo.algos.ppo import anneal_lr, make_batch, update
 from wsr_ppo.rollout.backends import make_backend
 from wsr_ppo.rollout.episodes import Collector
+from wsr_ppo.rollout.history import INPUTS as HISTORY_INPUTS, ResponseHistory
 from wsr_ppo.algos.sac import SAC, SquashedGaussianActor
 
 CHECKPOINT = checkpoint.IN_RUN
@@ -90,14 +91,22 @@ def build(s: Settings) -> tuple[Actor, Critic, torch.optim.Adam, torch.optim.Ada
 
 
 def _features(s: Settings) -> dict:
+    """The networks' inputs: the observation (with the plant-response inputs of ``algo.history``)
+    and the fixed features of ``algo.features``."""
     features, extra = feature_layer(s.algo.get("features"), s.env)
-    return {"features": features, "extra": extra}
+    return {"obs_dim": 2 + (HISTORY_INPUTS if s.algo.get("history") else 0), "features": features, "extra": extra}
 
 
 def ppo_actor(s: Settings) -> Actor:
-    """The PPO actor of a config (Table 2, with the fixed features of ``algo.features``)."""
+    """The PPO actor of a config (Table 2, with the inputs of ``algo.history`` and ``algo.features``)."""
     a = s.algo
-    return Actor(hidden=tuple(a["actor_hidden"]), log_std_init=a["log_std_init"], ortho_init=a["ortho_init"], **_features(s))
+    return Actor(hidden=tuple(a["actor_hidden"]), log_std_init=a["log_std_init"], ortho_init=a["ortho_init"], history=a.get("history") or 0, **_features(s))
+
+
+def response_history(s: Settings) -> ResponseHistory | None:
+    """The rollout's plant-response inputs of ``algo.history`` (None: off)."""
+    w = s.algo.get("history")
+    return ResponseHistory(w, s.env.episode.dt, s.env.reward.v_max) if w else None
 
 
 class PPOAgent:
@@ -119,7 +128,7 @@ class PPOAgent:
     def iteration(self, backend, seed: int, gen: torch.Generator, where: str, iteration: int = 0):
         """Phase 1: B complete episodes; phases 2-3: advantages, K epochs of PPO."""
         if self.collector is None:
-            self.collector = Collector(backend, self.s.env.episode.max_steps)
+            self.collector = Collector(backend, self.s.env.episode.max_steps, response_history(self.s))
         if self.s.algo["anneal_lr"]:
             anneal_lr(self.opt_actor, self.opt_critic, self.s.algo, iteration, self.s.num_iterations)
         t0 = time.perf_counter()

@@ -1,0 +1,60 @@
+"""The plant's recent response as two more policy inputs (``algo.history``), torch-free.
+
+A policy of the state (x, v) alone drives every plant through the same states. On the compound
++-10% draws the thrust-drag balance of the towing model differs by up to +-290 N (+-0.64 mm/s^2
+on the 450 t UUV): that decides how fast the UUV drifts into the dock once the cable is slack,
+and so how early the braking must end (docs/results/safe_docking/round4). The response shows it:
+with ``window`` W steps of dt [s], the inputs appended to the normalised observation are
+
+    (v_t - v_{t-W}) / (W dt) / ACCEL_SCALE    the mean acceleration over the last W steps
+    mean(a_{t-W}, ..., a_{t-1})               the mean command over them, a in [-1, 1] (clipped)
+
+Before W steps have passed the window holds the first velocity and a = -1 (no force: the drive
+starts unpressurised). ``ResponseHistory`` builds the inputs in the rollout
+(wsr_ppo.rollout.episodes) and in every evaluation (wsr_ppo.analysis.evaluation.force_policy),
+so training and evaluation read the same numbers.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: scale of the acceleration input [m/s^2]: the full force (1800 N) accelerates the nominal UUV by
+#: 4 mm/s^2, a +-10% thrust-drag mismatch by up to +-0.64 mm/s^2
+ACCEL_SCALE = 1.0e-3
+#: the number of inputs ``ResponseHistory`` appends
+INPUTS = 2
+
+
+class ResponseHistory:
+    """Per environment of a batch: the last W + 1 velocities and W commands, and the inputs
+    they give. ``window`` W [steps] >= 1, ``dt`` [s], ``v_max`` [m/s] (the observation's scale)."""
+
+    def __init__(self, window: int, dt: float, v_max: float):
+        if int(window) < 1:
+            raise ValueError(f"window must be >= 1 step, got {window}")
+        self.window, self.dt, self.v_max = int(window), float(dt), float(v_max)
+        self._v = self._a = None
+
+    def reset(self, obs: np.ndarray) -> np.ndarray:
+        """Start every environment from its first normalised observation (n, 2) -> (n, 2 + INPUTS)."""
+        n, W = obs.shape[0], self.window
+        self._v = np.repeat(obs[:, 1:2].astype(np.float64), W + 1, axis=1)  # ring: newest at _k
+        self._a = np.full((n, W), -1.0)  # ring: the next command goes to _j
+        self._k = self._j = 0
+        return self._inputs(obs)
+
+    def step(self, action: np.ndarray, obs: np.ndarray) -> np.ndarray:
+        """Record the command of the step just taken (n,) (clipped to [-1, 1] here) and the
+        normalised observation it led to (n, 2) -> (n, 2 + INPUTS)."""
+        W = self.window
+        self._a[:, self._j] = np.clip(action, -1.0, 1.0)
+        self._j = (self._j + 1) % W
+        self._k = (self._k + 1) % (W + 1)
+        self._v[:, self._k] = obs[:, 1]
+        return self._inputs(obs)
+
+    def _inputs(self, obs: np.ndarray) -> np.ndarray:
+        oldest = self._v[:, (self._k + 1) % (self.window + 1)]
+        accel = (self._v[:, self._k] - oldest) * (self.v_max / (self.window * self.dt * ACCEL_SCALE))
+        return np.column_stack((obs[:, :2], accel, self._a.mean(1))).astype(np.float32)
