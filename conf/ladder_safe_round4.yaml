@@ -1,0 +1,56 @@
+# experiments/ladder.py --config-name ladder_safe_round4: the safe-docking ladder's fourth round
+# (2026-12-17), judged on its own held-out seed (conf/ladder_safe.yaml: heldout_round4, committed
+# alone before anything here was trained), beside the rung it branches from and the classical
+# controllers on the same draws (make ladder-safe runs it after the first three rounds):
+#   python experiments/ladder.py --config-name ladder_safe_round4 stage=train
+#   python experiments/ladder.py --config-name ladder_safe_round4 stage=validation
+#   python experiments/ladder.py --config-name ladder_safe_round4 stage=evaluate
+# Why this round (from the third round, docs/results/safe_docking/round3/ladder.md): experiment=safe_docking
+# (rung initial_spread) docks 95.7% of the held-out compound draws but only 58.2% inside the envelope,
+# against a ceiling of 92.5%. On the validation compound draws (seed 0) every breach is at the dock
+# (x ~ 0, t = 73-92 s), 0.5-14 mm/s over the envelope's 6 mm/s there, and the plants that breach are
+# those whose thrust-drag balance pushes them into the dock (breach correlates +0.40 with the drag
+# coefficient, -0.33 with the thrust; |r| <= 0.15 for every other constant). A policy of (x, v) alone
+# cannot tell those plants from the others until it is too late to end the braking earlier. The probes
+# read the plant's recent response as well: the mean acceleration and the mean command over the last
+# W steps (algo.history, wsr_ppo/rollout/history.py), a window of 1 s and of 4 s.
+defaults:
+  - ladder_safe
+  - _self_
+
+out_dir: docs/results/safe_docking/round4
+robustness:                 # held out: the fourth round's own seed, 1000 distinct draws per scenario
+  episodes: ${heldout_round4.episodes}
+  seed: ${heldout_round4.seed}
+  scenarios: [initial_position, initial_velocity, compound, compound_tied]
+validation:                 # what this round's choices are made on: seed 4242 as in round 3, all four scenarios
+  seed: 4242
+  episodes: 200
+  scenarios: [initial_position, initial_velocity, compound, compound_tied]
+
+# The choice (written 2026-12-17, before any probe below was trained): a probe becomes a rung if its
+# seed-0 policy docks on the nominal plant inside the envelope (<= 0.5% of the steps above it,
+# <= 0.5 mm/s over) and, on the validation draws, docks more compound draws inside the envelope than
+# initial_spread seed 0 by more than 2 points while losing no more than 2 points on any other of the
+# four scenarios; of two such probes, the higher compound share (ties within 2 points: the lower
+# nominal recovery / bound). The rung then trains seeds 1-4 (its seed 0 is the probe's run, copied:
+# the same config and code). experiment=safe_docking becomes that rung only if, pooled over its 5 seeds
+# on the validation draws, it beats initial_spread on compound by more than 2 points, loses no more
+# than 2 points on any other scenario, and all 5 seeds dock on the nominal plant inside the envelope.
+# The held-out draws are evaluated once, after that.
+rungs:
+  - name: initial_spread
+    change: "experiment=safe_docking as committed (rung initial_spread of conf/ladder_safe_round3.yaml, the same runs)"
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope,
+                env.scenario.x0_range=0.3, env.scenario.v0_range=0.03]
+probes:
+  - name: probe_history_10
+    change: "initial_spread reading the plant's response too: mean acceleration and mean command over the last 10 steps (1 s; algo.history=10)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope,
+                env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=10]
+  - name: probe_history_40
+    change: "probe_history_10 with a 4 s window (algo.history=40): the drift averaged over longer, read later"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope,
+                env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=40]
