@@ -1,0 +1,148 @@
+"""algo.history: the plant-response inputs (wsr_ppo/rollout/history.py) against hand computation,
+the same numbers in the rollout and in every evaluation, and a switch that changes only the inputs."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+from hydra import compose, initialize_config_dir
+from omegaconf import OmegaConf
+
+from envs import load_preset
+from envs.closed_loop import run
+from test_trainer import ROOT
+from wsr_ppo.algos.networks import Actor
+from wsr_ppo.analysis.evaluation import force_policy
+from wsr_ppo.rollout.backends import make_backend
+from wsr_ppo.rollout.episodes import Collector
+from wsr_ppo.rollout.history import ACCEL_SCALE, ResponseHistory
+from wsr_ppo.run.config import ConfigError, settings
+
+P = load_preset("towing")
+
+
+def _obs(x, v):
+    return np.array([[x / 2.5, v / 0.05]], dtype=np.float32)
+
+
+def test_inputs_are_the_mean_acceleration_and_the_mean_clipped_command_by_hand():
+    h = ResponseHistory(2, 0.1, 0.05)  # W = 2 steps of 0.1 s
+    first = h.reset(_obs(2.5, 0.0))
+    np.testing.assert_array_equal(first, [[1.0, 0.0, 0.0, -1.0]])  # padded: the first velocity, a = -1 (no force)
+    # step 1: command 0.5, v -> -0.002 m/s; the window still holds v0 twice: (-0.002 - 0) / 0.2 s = -0.01 m/s^2
+    out = h.step(np.array([0.5]), _obs(2.4, -0.002))
+    np.testing.assert_allclose(out[0], [2.4 / 2.5, -0.04, -0.01 / ACCEL_SCALE, (0.5 - 1.0) / 2], rtol=1e-5)
+    # step 2: command 3 (clipped to 1), v -> -0.006: the window is (v0, v1, v2), (-0.006 - 0) / 0.2 = -0.03 m/s^2
+    out = h.step(np.array([3.0]), _obs(2.3, -0.006))
+    np.testing.assert_allclose(out[0, 2:], [-0.03 / ACCEL_SCALE, (0.5 + 1.0) / 2], rtol=1e-5)
+    # step 3: command -2 (clipped to -1), v -> -0.007: the oldest is now v1: (-0.007 + 0.002) / 0.2 = -0.025
+    out = h.step(np.array([-2.0]), _obs(2.2, -0.007))
+    np.testing.assert_allclose(out[0, 2:], [-0.025 / ACCEL_SCALE, (1.0 - 1.0) / 2], rtol=1e-5)
+    with pytest.raises(ValueError, match="window"):
+        ResponseHistory(0, 0.1, 0.05)
+
+
+def test_the_rollout_stores_the_inputs_of_its_own_observations_and_clipped_actions():
+    p = P.replace(**{"episode.max_steps": 30, "scenario.perturb": {"uuv.mass": 0.1}})
+    torch.manual_seed(0)
+    actor = Actor(obs_dim=4, history=3)
+    ro = Collector(make_backend(p, 3, 0), 30, ResponseHistory(3, p.episode.dt, p.reward.v_max)).collect(actor, 5, torch.Generator().manual_seed(0))
+    obs, act = ro.obs.numpy(), ro.actions.numpy()[:, :, 0]
+    assert obs.shape == (31, 3, 4)
+    h = ResponseHistory(3, p.episode.dt, p.reward.v_max)
+    want = [h.reset(obs[0, :, :2])] + [h.step(act[t], obs[t + 1, :, :2]) for t in range(30)]
+    np.testing.assert_array_equal(obs, np.stack(want))
+    assert (np.abs(act) > 1).any()  # some samples were clipped: the history held the env's command
+
+
+class _Recorder(torch.nn.Module):
+    """An actor that records its inputs and commands a fixed sequence of actions."""
+
+    def __init__(self, actions, history):
+        super().__init__()
+        self.actions, self.history, self.seen = list(actions), history, []
+
+    def mu(self, obs):
+        self.seen.append(obs.clone())
+        return torch.full((obs.shape[0], 1), float(self.actions[len(self.seen) - 1]))
+
+
+def test_force_policy_feeds_the_actor_the_inputs_of_the_trajectory_and_restarts_on_reset():
+    p = P.replace(**{"episode.max_steps": 12, "episode.terminate_on_success": False})
+    acts = [0.2, 1.5, -0.3, 0.0, 0.9, -1.2] * 2
+    actor = _Recorder(acts, 4)
+    pol = force_policy(actor, p)
+    out = run(p, pol, 2, state={"x": np.array([2.5, 2.0]), "v": np.array([0.0, -0.01])})
+    x, v = out["x"], out["v"]
+    h = ResponseHistory(4, p.episode.dt, p.reward.v_max)
+    o = lambda t: np.stack(((x[t - 1] if t else np.array([2.5, 2.0])) / 2.5, (v[t - 1] if t else np.array([0.0, -0.01])) / 0.05), 1).astype(np.float32)  # noqa: E731
+    want = [h.reset(o(0))] + [h.step(np.full(2, np.float32(acts[t]), dtype=np.float64), o(t + 1)) for t in range(11)]  # the actor acts in float32
+    np.testing.assert_array_equal(np.stack([s.numpy() for s in actor.seen]), np.stack(want))
+    np.testing.assert_allclose(out["force_cmd"][:, 0], (np.clip(acts, -1, 1) + 1) * 900.0)
+    actor.seen, actor.actions = [], acts + acts
+    run(p, pol, 2, steps=1, state={"x": np.array([2.5, 2.0]), "v": np.array([0.0, -0.01])})  # reset: a new episode's padding
+    np.testing.assert_array_equal(actor.seen[0].numpy(), want[0])
+
+
+def _compose(*overrides):
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        return OmegaConf.to_container(compose(config_name="config", overrides=list(overrides)), resolve=False)
+
+
+def test_the_switch_is_off_by_default_and_adds_two_inputs_to_every_network_only():
+    from wsr_ppo.run.train import PPOAgent, build, response_history
+
+    base = settings(_compose("experiment=safe_docking"))
+    hist = settings(_compose("experiment=safe_docking", "algo.history=10"))
+    assert base.algo["history"] is None and response_history(base) is None
+    a0, c0, *_ = build(base)
+    a1, c1, *_ = build(hist)
+    assert (a0.history, a1.history) == (0, 10)
+    assert (a0.mu[1].in_features, a1.mu[1].in_features, c1.v[1].in_features) == (3, 5, 5)  # + the stop point
+    assert sum(q.numel() for q in a1.parameters()) - sum(q.numel() for q in a0.parameters()) == 2 * 128
+    assert PPOAgent(hist).cost_critic.v[1].in_features == 5
+    assert response_history(hist).window == 10
+    assert not hasattr(force_policy(a0, base.env), "reset") and hasattr(force_policy(a1, hist.env), "reset")
+    d = {k: v for k, v in hist.cfg["algo"].items() if base.cfg["algo"].get(k) != v}
+    assert d == {"history": 10}
+    for bad in ("algo.history=-1", "algo.history=1.5"):
+        with pytest.raises(ConfigError, match=r"algo\.history"):
+            settings(_compose("experiment=safe_docking", bad))
+    with pytest.raises(ConfigError, match=r"algo\.history"):
+        settings(_compose("experiment=gym", "algo.history=4"))
+
+
+def _history_actor():
+    torch.manual_seed(0)
+    actor = Actor(obs_dim=4, history=10)
+    with torch.no_grad():
+        actor.mu[-1].weight.mul_(100.0)  # away from 0: the scaling shows
+    return actor
+
+
+#: [x m, v m/s, mean acceleration m/s^2, mean command N] and what the actor reads of them
+STATE = torch.tensor([[2.0, -0.03, -0.0004, 450.0], [0.5, -0.01, 0.0002, 0.0]])
+NORM = torch.stack((STATE[:, 0] / 2.5, STATE[:, 1] / 0.05, STATE[:, 2] / ACCEL_SCALE, STATE[:, 3] / 900.0 - 1.0), 1)
+
+
+@pytest.mark.filterwarnings("ignore:.*torch.jit:DeprecationWarning")
+def test_the_exported_policy_takes_the_physical_inputs(tmp_path):
+    from wsr_ppo.run.export import export_torchscript
+
+    actor = _history_actor()
+    ts = torch.jit.load(str(export_torchscript(actor, P, tmp_path / "policy.ts")))
+    want = ((actor.mu(NORM).clamp(-1, 1)[:, 0] + 1) * 900.0).detach()
+    torch.testing.assert_close(ts(STATE), want)
+    torch.testing.assert_close(ts(STATE[0]), want[0])
+
+
+@pytest.mark.slow
+def test_the_onnx_export_takes_the_same_four_inputs(tmp_path):
+    ort = pytest.importorskip("onnxruntime")
+    pytest.importorskip("onnxscript")
+    from wsr_ppo.run.export import export_onnx
+
+    actor = _history_actor()
+    (force,) = ort.InferenceSession(str(export_onnx(actor, P, tmp_path / "policy.onnx"))).run(None, {"state": STATE.numpy()})
+    np.testing.assert_allclose(force, ((actor.mu(NORM).clamp(-1, 1)[:, 0] + 1) * 900.0).detach().numpy(), atol=1e-3)
