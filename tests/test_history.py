@@ -146,3 +146,20 @@ def test_the_onnx_export_takes_the_same_four_inputs(tmp_path):
     actor = _history_actor()
     (force,) = ort.InferenceSession(str(export_onnx(actor, P, tmp_path / "policy.onnx"))).run(None, {"state": STATE.numpy()})
     np.testing.assert_allclose(force, ((actor.mu(NORM).clamp(-1, 1)[:, 0] + 1) * 900.0).detach().numpy(), atol=1e-3)
+
+
+def test_a_run_saved_before_the_key_existed_resumes_under_the_same_group_overrides(tmp_path):
+    """Its config.yaml lacks algo.history (and other later keys); composed again, the experiment
+    sets them at the values such runs had: no change, so if_exists=skip resumes it. A real change is refused."""
+    from wsr_ppo.run.resume import resolve
+
+    cfg = _compose("experiment=safe_docking", f"run_dir={tmp_path}", "if_exists=skip")
+    old = {**cfg, "algo": {k: v for k, v in cfg["algo"].items() if k not in ("history", "features", "ortho_init")}}
+    old["algo"]["features"] = "stop_point"  # the experiment's own value, saved
+    del old["update_processes"]
+    (tmp_path / "config.yaml").write_text(OmegaConf.to_yaml(old))
+    c, state = resolve(cfg, overrides=["experiment", "run_dir", "if_exists"])
+    assert state == {} and c["resume"] == str(tmp_path) and c["algo"]["history"] is None and c["algo"]["ortho_init"] is True
+    with pytest.raises(ConfigError, match=r"algo\.history: cannot be changed"):
+        resolve(_compose("experiment=safe_docking", f"run_dir={tmp_path}", "if_exists=skip", "algo.history=10"),
+                overrides=["experiment", "algo.history", "run_dir", "if_exists"])

@@ -217,11 +217,27 @@ def _check(section: str, values: Mapping, spec: Spec) -> dict:
     return out
 
 
+def with_later_keys(c: dict) -> dict:
+    """``c`` (a saved run's config, or any) with every key added since it may have been saved, at
+    the value such runs had (TOP_, PPO_, ROLLOUT_ and GYM_LATER_KEYS; in place, and returned)."""
+    for key, old in TOP_LATER_KEYS.items():
+        c.setdefault(key, old)
+    for name, later in (("algo", PPO_LATER_KEYS), ("rollout", ROLLOUT_LATER_KEYS), ("env", GYM_LATER_KEYS)):
+        sec = c.get(name)
+        if not isinstance(sec, dict):
+            continue
+        if name == "algo":
+            sec.setdefault("kind", "ppo")  # runs saved before SAC existed are all PPO
+        if name == "algo" and sec["kind"] != "ppo" or name == "env" and sec.get("kind") != "gym":
+            continue
+        for key, old in later.items():
+            sec.setdefault(key, old)
+    return c
+
+
 def settings(cfg: DictConfig | Mapping) -> Settings:
     """Validate a whole training config; raises ConfigError naming the first bad key."""
-    c = to_container(cfg)
-    for key, old in TOP_LATER_KEYS.items():  # runs saved before the key existed
-        c.setdefault(key, old)
+    c = with_later_keys(to_container(cfg))  # runs saved before a key existed
     top = {k: v for k, v in c.items() if k not in ("env", *SECTIONS)}
     top = _check("", top, TOP)
     if top["validation"] is not None:
@@ -239,17 +255,10 @@ def settings(cfg: DictConfig | Mapping) -> Settings:
         if not isinstance(c.get(name), Mapping):
             raise ConfigError(f"{name}: missing section")
         if name == "algo":
-            c[name].setdefault("kind", "ppo")  # runs saved before SAC existed are all PPO
             kind = c[name]["kind"]
             if kind not in ALGO_KINDS:
                 raise ConfigError(f"algo.kind: must be one of {sorted(ALGO_KINDS)}, got {kind!r}")
             spec = ALGO_KINDS[kind]
-            if kind == "ppo":
-                for key, old in PPO_LATER_KEYS.items():
-                    c[name].setdefault(key, old)
-        if name == "rollout":
-            for key, old in ROLLOUT_LATER_KEYS.items():
-                c[name].setdefault(key, old)
         sec[name] = _check(name, c[name], spec)
         if name == "algo" and sec[name].get("constraint") is not None:
             sec[name]["constraint"] = _check("algo.constraint", sec[name]["constraint"], CONSTRAINT)
@@ -258,7 +267,7 @@ def settings(cfg: DictConfig | Mapping) -> Settings:
     a, r = sec["algo"], sec["rollout"]
     pick = lambda cls: cls(**{f.name: a[f.name] for f in fields(cls)}) if a["kind"] == cls.KIND else None  # noqa: E731
     if c["env"].get("kind") == "gym":
-        e = _check("env", {**GYM_LATER_KEYS, **c["env"]}, GYM_ENV)
+        e = _check("env", c["env"], GYM_ENV)
         g = GymSettings(**{k: v for k, v in e.items() if k != "kind"})
         return Settings(cfg=c, top=top, env=None, gym=g, ppo=pick(PPOSettings), sac=pick(SACSettings), algo=a, rollout=r,
                         eval=sec["eval"], num_iterations=_gym_iterations(top, a, r, g))

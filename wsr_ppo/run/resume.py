@@ -14,7 +14,7 @@ from pathlib import Path
 from omegaconf import OmegaConf
 
 from wsr_ppo.run import checkpoint
-from wsr_ppo.run.config import ConfigError, get_dotted, to_container
+from wsr_ppo.run.config import ConfigError, get_dotted, to_container, with_later_keys
 
 CHECKPOINT = checkpoint.IN_RUN
 
@@ -82,7 +82,7 @@ def check_command_line(args: list[str], groups: set[str]) -> list[str]:
     resume = next((o.value() for o in parsed if o.key_or_group == "resume"), None)
     if not resume or not (Path(str(resume)) / "config.yaml").is_file():
         return args  # a missing run is named by resolve()
-    saved = OmegaConf.to_container(OmegaConf.load(Path(str(resume)) / "config.yaml"))
+    saved = with_later_keys(OmegaConf.to_container(OmegaConf.load(Path(str(resume)) / "config.yaml")))
     repeats = set()
     for arg, o in zip(plain, parsed):
         key = o.key_or_group
@@ -116,7 +116,7 @@ def resolve(cfg, overrides: list[str] | None = None) -> tuple[dict, dict | None]
     # a run killed before its first checkpoint restarts from the beginning in the same directory
     state = checkpoint.load(run_dir / CHECKPOINT) if (run_dir / CHECKPOINT).exists() else {}
     try:
-        c = OmegaConf.to_container(OmegaConf.load(saved))
+        c = with_later_keys(OmegaConf.to_container(OmegaConf.load(saved)))  # a key added since is no change
     except Exception as exc:  # noqa: BLE001
         raise ConfigError(f"resume: {saved} is not a readable config ({exc})") from exc
     for key in overrides or ():
