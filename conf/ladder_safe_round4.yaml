@@ -54,3 +54,22 @@ probes:
     seeds: [0]
     overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope,
                 env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=40]
+# The first two probes by the rule (validation.csv, seed 0, 2026-12-17): neither becomes a rung.
+# probe_history_10 breaks the envelope on the nominal plant (2.9% of the steps above it) and keeps it
+# on none of the validation draws; probe_history_40 keeps it on the nominal plant (1.063 x the bound)
+# but docks fewer validation draws inside the envelope than initial_spread seed 0 in three scenarios:
+# x0 84.5% (100%), compound 40.0% (64.5%), tied thrust 66.5% (93.0%). The second pair (written before
+# either was trained, judged by the same rule): a 10 s window, the drift averaged over longer still
+# (the 4 s window did better than the 1 s one); and the 4 s window with the networks starting blind to
+# the response (algo.history_zero_init: 0 first-layer weights on the two inputs), so that reading it
+# is learned only where it pays instead of starting as noise in front of every network.
+  - name: probe_history_100
+    change: "probe_history_10 with a 10 s window (algo.history=100)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope,
+                env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=100]
+  - name: probe_history_40_zero
+    change: "probe_history_40 with the networks' first layers starting at 0 weight on the response inputs (algo.history_zero_init=true)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope,
+                env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=40, algo.history_zero_init=true]

@@ -163,3 +163,17 @@ def test_a_run_saved_before_the_key_existed_resumes_under_the_same_group_overrid
     with pytest.raises(ConfigError, match=r"algo\.history: cannot be changed"):
         resolve(_compose("experiment=safe_docking", f"run_dir={tmp_path}", "if_exists=skip", "algo.history=10"),
                 overrides=["experiment", "algo.history", "run_dir", "if_exists"])
+
+
+def test_zero_init_starts_every_network_blind_to_the_response_and_changes_nothing_else():
+    from wsr_ppo.run.train import PPOAgent
+
+    on = PPOAgent(settings(_compose("experiment=safe_docking", "algo.history=40", "algo.history_zero_init=true")))
+    off = PPOAgent(settings(_compose("experiment=safe_docking", "algo.history=40")))
+    for name in ("actor", "critic", "cost_critic"):
+        a, b = getattr(on, name).state_dict(), getattr(off, name).state_dict()
+        first = next(k for k in a if k.endswith("weight"))  # the first Linear (the stop-point feature has no weights)
+        assert (a[first][:, 2:4] == 0).all() and (b[first][:, 2:4] != 0).all()
+        assert torch.equal(a[first][:, :2], b[first][:, :2]) and torch.equal(a[first][:, 4:], b[first][:, 4:])
+        assert all(torch.equal(a[k], b[k]) for k in a if k != first)
+    assert settings(_compose("experiment=safe_docking")).algo["history_zero_init"] is False

@@ -88,6 +88,7 @@ PPO_ALGO: Spec = {
     "critic_hidden": _layers,
     "features": ((str,), lambda v: v in FEATURES, f"one of {list(FEATURES)} or null", True),
     "history": (_int, _nonneg, ">= 0 steps (0 or null: off)", True),
+    "history_zero_init": ((bool,), None, "", False),
     "anneal_lr": ((bool,), None, "", False),
     "adv_norm_scope": ((str,), lambda v: v in ("batch", "minibatch"), "'batch' or 'minibatch'", False),
     "grad_clip": ((str,), lambda v: v in ("per_network", "joint"), "'per_network' or 'joint'", False),
@@ -98,7 +99,7 @@ PPO_ALGO: Spec = {
     "constraint": ((dict,), None, "", True),
 }
 #: PPO keys added after runs were saved, with the value those runs had
-PPO_LATER_KEYS = {"features": None, "history": None, "anneal_lr": False, "adv_norm_scope": "batch", "grad_clip": "per_network", "vf_coef": 1.0,
+PPO_LATER_KEYS = {"features": None, "history": None, "history_zero_init": False, "anneal_lr": False, "adv_norm_scope": "batch", "grad_clip": "per_network", "vf_coef": 1.0,
                   "constraint": None, "adv_norm_std": "population", "value_clip": "max",
                   "ortho_init": True}
 _ema = (_num, lambda v: 0 <= v < 1, "in [0, 1)", False)

@@ -83,7 +83,7 @@ def build(s: Settings) -> tuple[Actor, Critic, torch.optim.Adam, torch.optim.Ada
     a = s.algo
     torch.manual_seed(s.top["seed"])
     actor = ppo_actor(s)
-    critic = Critic(hidden=tuple(a["critic_hidden"]), ortho_init=a["ortho_init"], **_features(s))
+    critic = ppo_critic(s)
     # fused: one kernel per step for all parameters (~25% faster updates on CPU, same maths)
     opt_a = torch.optim.Adam(actor.parameters(), lr=a["actor_lr"], eps=a["adam_eps"], fused=True)
     opt_c = torch.optim.Adam(critic.parameters(), lr=a["critic_lr"], eps=a["adam_eps"], fused=True)
@@ -100,7 +100,23 @@ def _features(s: Settings) -> dict:
 def ppo_actor(s: Settings) -> Actor:
     """The PPO actor of a config (Table 2, with the inputs of ``algo.history`` and ``algo.features``)."""
     a = s.algo
-    return Actor(hidden=tuple(a["actor_hidden"]), log_std_init=a["log_std_init"], ortho_init=a["ortho_init"], history=a.get("history") or 0, **_features(s))
+    return _history_init(s, Actor(hidden=tuple(a["actor_hidden"]), log_std_init=a["log_std_init"], ortho_init=a["ortho_init"],
+                                  history=a.get("history") or 0, **_features(s)))
+
+
+def ppo_critic(s: Settings) -> Critic:
+    """A PPO critic of a config (Table 2; the value critic, and the cost critic under ``algo.constraint``)."""
+    return _history_init(s, Critic(hidden=tuple(s.algo["critic_hidden"]), ortho_init=s.algo["ortho_init"], **_features(s)))
+
+
+def _history_init(s: Settings, net):
+    """With ``algo.history_zero_init``: the first layer's weights on the plant-response inputs set
+    to 0, so the network starts by ignoring them (their gradients are not 0: it learns to read them)."""
+    if s.algo.get("history") and s.algo.get("history_zero_init"):
+        first = next(m for m in net.modules() if isinstance(m, torch.nn.Linear))
+        with torch.no_grad():
+            first.weight[:, 2 : 2 + HISTORY_INPUTS] = 0.0
+    return net
 
 
 def response_history(s: Settings) -> ResponseHistory | None:
@@ -121,7 +137,7 @@ class PPOAgent:
         self.critic_process = None  # set by the trainer: wsr_ppo.algos.critic_process.CriticProcess
         self.constraint = c = s.algo.get("constraint")
         if c:  # built after the actor and critic, so their initialisation is that of the unconstrained run
-            self.cost_critic = Critic(hidden=tuple(s.algo["critic_hidden"]), ortho_init=s.algo["ortho_init"], **_features(s))
+            self.cost_critic = ppo_critic(s)
             self.opt_cost = torch.optim.Adam(self.cost_critic.parameters(), lr=c["cost_critic_lr"], eps=s.algo["adam_eps"], fused=True)
             self.multiplier = make_multiplier(c)
 
