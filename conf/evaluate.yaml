@@ -6,7 +6,9 @@ defaults:
   - override hydra/job_logging: none
 
 checkpoint: ???             # a run directory (uses checkpoints/last.pt) or a checkpoint file
-env_overrides: null         # dotted env parameters changed from the run's own env (the scenario)
+scenario_draws: null        # a conf/scenario/ name: its draws replace the run's own scenario (null: the run's own)
+env_overrides: null         # dotted env parameters changed from the run's own env (after scenario)
+horizon_s: null             # [s]: episodes run on after docking for this long (null: the run's own episodes)
 episodes: 1                 # episodes (scenario draws); the trajectory files show the first
 seed: 0                     # seed of the scenario draws
 deterministic: true         # false: sample the Gaussian policy instead of clip(mu)

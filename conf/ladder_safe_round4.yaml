@@ -7,10 +7,12 @@
 #   python experiments/ladder.py --config-name ladder_safe_round4 stage=evaluate
 # Why this round (from the third round, docs/results/safe_docking/round3/ladder.md): experiment=safe_docking
 # (rung initial_spread) docks 95.7% of the held-out compound draws but only 58.2% inside the envelope,
-# against a ceiling of 92.5%. On the validation compound draws (seed 0) every breach is at the dock
-# (x ~ 0, t = 73-92 s), 0.5-14 mm/s over the envelope's 6 mm/s there, and the plants that breach are
-# those whose thrust-drag balance pushes them into the dock (breach correlates +0.40 with the drag
-# coefficient, -0.33 with the thrust; |r| <= 0.15 for every other constant). A policy of (x, v) alone
+# against a ceiling of 92.5%. On the 200 validation compound draws (seed 0, the committed policy:
+#   python experiments/evaluate.py checkpoint=safe_docking_seed0 scenario_draws=compound episodes=200 seed=4242 horizon_s=200
+# episodes.csv) it leaves the envelope on 69, each time within 2 mm of the dock (x = -0.5 to +1.8 mm,
+# t = 69-92 s), 0.5-19.8 mm/s over the envelope's 6 mm/s there; the plants that leave it are those whose
+# thrust-drag balance pushes them into the dock (leaving correlates +0.56 with the drag coefficient,
+# -0.52 with the thrust; |r| <= 0.17 for every other constant). A policy of (x, v) alone
 # cannot tell those plants from the others until it is too late to end the braking earlier. The probes
 # read the plant's recent response as well: the mean acceleration and the mean command over the last
 # W steps (algo.history, wsr_ppo/rollout/history.py), a window of 1 s and of 4 s.

@@ -26,6 +26,8 @@ def _cases(tmp: Path):
         ("evaluate", [f"checkpoint={tmp / 'nowhere'}"], r"checkpoint: .*nowhere"),
         ("evaluate", [f"checkpoint={tmp}", "episodes=0"], r"episodes: must be an integer >= 1"),
         ("evaluate", [f"checkpoint={tmp}", "deterministic=maybe"], r"deterministic: must be true or false"),
+        ("evaluate", [f"checkpoint={tmp}", "scenario_draws=nope"], r"scenario_draws: no conf/scenario/nope\.yaml"),
+        ("evaluate", [f"checkpoint={tmp}", "horizon_s=-1"], r"horizon_s: must be a number > 0 or null"),
         ("compare", ["episodes=0"], r"episodes: must be an integer >= 1"),
         ("compare", [f"+policies.x={tmp / 'nowhere'}"], r"checkpoint .*nowhere.* does not exist"),
         ("compare", ["env.uuv.mass=-1"], r"env\.uuv\.mass"),

@@ -268,3 +268,29 @@ def test_episode_metrics_of_one_and_two_steps():
 def test_a_summary_without_a_success_has_no_recovery_time_and_warns_nothing():
     none = summarize(run(P, lambda x, v: np.full(x.shape, 300.0), 2, steps=20), P)
     assert none["success_rate"] == 0.0 and math.isnan(none["recovery_time_s"])
+
+
+def test_episode_rows_name_where_each_episode_left_the_envelope_and_its_drawn_constants():
+    """Three starts, a constant 900 N: at 0.06 m/s from x = 0.1 m the UUV is above the envelope
+    (sqrt(2 a_p 0.1) = 0.0447 m/s) from the first step, so its largest excess is near its start."""
+    from wsr_ppo.analysis.compare import breach_correlations, episode_rows
+    from envs.reward import velocity_limit
+
+    p = P.replace(**{"episode.max_steps": 30, "episode.terminate_on_success": False, "scenario.perturb": {"uuv.mass": 0.1}})
+    state = {"x": np.array([2.5, 0.1, 1.0]), "v": np.array([0.0, -0.06, 0.0])}
+    out = run(p, lambda x, v: np.full(x.shape, 900.0), 3, seed=7, state=state)
+    rows = episode_rows(out, p, seed=7)
+    assert [r["kept_envelope"] for r in rows] == [True, False, True]
+    excess = np.abs(out["v"][:, 1]) - velocity_limit(out["x"][:, 1], p.reward)
+    t = int(np.argmax(excess))
+    assert rows[1]["worst_excess_x_m"] == out["x"][t, 1] and rows[1]["worst_excess_t_s"] == pytest.approx((t + 1) * 0.1)
+    assert rows[1]["envelope_excess_mps"] == pytest.approx(excess.max())
+    env = ArrestingGearVectorEnv(3, p, autoreset_mode="disabled")
+    env.reset(seed=7)
+    assert [r["uuv.mass"] for r in rows] == env.values["uuv.mass"].tolist() and "hydro.thrust" not in rows[0]  # drawn, and only those
+    # the correlation by hand: "left" = (0, 1, 0) against the masses
+    m = env.values["uuv.mass"]
+    left = np.array([0.0, 1.0, 0.0])
+    want = ((m - m.mean()) * (left - left.mean())).sum() / np.sqrt(((m - m.mean()) ** 2).sum() * ((left - left.mean()) ** 2).sum())
+    assert breach_correlations(rows)["uuv.mass"] == pytest.approx(want)
+    assert breach_correlations([{**r, "kept_envelope": True} for r in rows]) == {}  # none left it: nothing to correlate

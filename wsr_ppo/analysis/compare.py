@@ -19,7 +19,8 @@ import numpy as np
 from omegaconf import OmegaConf
 
 from envs.arresting_gear import ArrestingGearVectorEnv
-from envs.closed_loop import run
+from envs.closed_loop import in_episode, run
+from envs.reward import velocity_limit
 from envs.params import EnvParams, ScenarioParams
 from wsr_ppo.controllers import time_optimal
 from wsr_ppo.controllers.model import PlantModel
@@ -54,6 +55,13 @@ def scenario_params(params, name: str):
     for base in s.pop("defaults", []) or []:
         s = {**OmegaConf.to_container(OmegaConf.load(SCENARIOS / f"{base}.yaml")), **s}
     return params.replace(**{f"scenario.{k}": v for k, v in s.items()})
+
+def with_scenario(params, name: str):
+    """The env parameters with their own scenario replaced by conf/scenario/<name>.yaml alone (a
+    policy trained on a spread of starts or on feasible plants is judged on the scenario's draws)."""
+    fresh = ScenarioParams(0.0, 0.0)
+    return scenario_params(params.replace(**{f"scenario.{f.name}": getattr(fresh, f.name) for f in dataclasses.fields(fresh)}), name)
+
 
 def keeps_envelope(m: dict) -> np.ndarray:
     """(n,) bool: the episodes of ``episode_metrics`` that keep the velocity envelope."""
@@ -132,6 +140,41 @@ def compare(params: EnvParams, policies: dict, episodes: int = 1, seed: int = 0,
     return rows, runs, sol
 
 
+def episode_rows(out: dict, params, seed: int) -> list[dict]:
+    """One row per episode: its metrics (evaluation.METRICS), whether it kept the envelope, where and
+    when it exceeded the envelope most (x [m], t [s]), and its plant's drawn constants (seed: the draws')."""
+    m = episode_metrics(out, params)
+    excess = np.where(in_episode(out), np.abs(out["v"]) - velocity_limit(out["x"], params.reward), -np.inf)
+    worst = np.argmax(excess, 0)
+    n = excess.shape[1]
+    env = ArrestingGearVectorEnv(n, params, autoreset_mode="disabled")
+    env.reset(seed=seed)  # the same draws as the run's
+    drawn = {k: v for k, v in env.values.items() if np.ptp(v) > 0}
+    kept = keeps_envelope(m)
+    return [{"episode": i, "kept_envelope": bool(kept[i]), **{k: _num(m[k][i]) for k in METRICS},
+             "worst_excess_x_m": float(out["x"][worst[i], i]), "worst_excess_t_s": float((worst[i] + 1) * params.episode.dt),
+             "x0_m": float(env.x[i]), "v0_mps": float(env.v[i]), **{k: float(v[i]) for k, v in drawn.items()}} for i in range(n)]
+
+
+def _num(v):
+    return bool(v) if isinstance(v, np.bool_) else float(v)
+
+
+def breach_correlations(rows: list[dict]) -> dict[str, float]:
+    """Pearson correlation over the episodes of "left the envelope" (0/1) with each drawn constant
+    (and start) that varies; {} when every episode kept it, or left it."""
+    left = np.array([not r["kept_envelope"] for r in rows], dtype=float)
+    if len(rows) < 3 or left.min() == left.max():
+        return {}
+    keys = [k for k in rows[0] if k in ("x0_m", "v0_mps") or "." in k]
+    out = {}
+    for k in keys:
+        col = np.array([r[k] for r in rows])
+        if np.ptp(col) > 0:
+            out[k] = float(np.corrcoef(col, left)[0, 1])
+    return dict(sorted(out.items(), key=lambda kv: -abs(kv[1])))
+
+
 VALIDATION = ("success", "docked", "docked_in_envelope", "recovery_over_bound", "envelope_time_share", "docking_possible")
 
 
@@ -141,8 +184,7 @@ def validation(params: EnvParams, policy, spec: dict) -> dict:
     from the plant of ``params`` with its own scenario replaced. Rates over the draws of success,
     docked and docked inside the envelope; recovery / bound (mean over the docked draws), envelope
     time share (mean), the share of draws where docking inside the envelope is possible."""
-    fresh = ScenarioParams(0.0, 0.0)
-    p = scenario_params(params.replace(**{f"scenario.{f.name}": getattr(fresh, f.name) for f in dataclasses.fields(fresh)}), spec["scenario"])
+    p = with_scenario(params, spec["scenario"])
     row = compare(p, {"policy": policy}, spec["episodes"], spec["seed"], spec["horizon_s"], spec["rest_v_tol"], keep_runs=False)[0][0]
     return {k: row[k] for k in VALIDATION}
 
