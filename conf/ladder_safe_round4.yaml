@@ -75,3 +75,11 @@ probes:
     seeds: [0]
     overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope,
                 env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=40, algo.history_zero_init=true]
+# The second pair by the same rule (validation.csv, seed 0, 2026-12-17): neither becomes a rung, so the
+# round adds no rung and experiment=safe_docking stays initial_spread. probe_history_100 keeps the envelope
+# on the nominal plant but takes 1.265 x the bound and keeps it on 41.5% of the validation compound draws
+# (initial_spread seed 0: 64.5%); probe_history_40_zero does not dock on the nominal plant. Why the
+# response does not help (measured on probe_history_40 seed 0, the validation compound draws): its
+# acceleration input tracks the drift H(0)/m (r = +0.89) only once the cable is slack (t >= 50 s,
+# x < 0.7 m), when the cable can no longer brake; while the braking is decided (t = 20-30 s, x = 1.9-1.4 m)
+# r is -0.36 to -0.56, the drive's and the mass's +-10% mixed in with the drift.
