@@ -302,6 +302,8 @@ def main(results: Path, out: Path) -> None:
         safe_ladder_figure(results / "safe_docking", out, p)
     if (results / "safe_docking" / "round3" / "variants.csv").is_file():
         round_figure(results / "safe_docking" / "round3", out, "fig_safe_docking_round3.png")
+    if (results / "safe_docking" / "round4" / "variants.csv").is_file():  # no rung of its own: its probes are the round
+        round_figure(results / "safe_docking" / "round4", out, "fig_safe_docking_round4.png", probes=True)
     if (results / "robustness" / "robustness.csv").is_file():
         fair_robustness_figures(results / "robustness", out)
 
@@ -470,12 +472,13 @@ def robust_bars(ax, rob: list[dict], scen: str, legend: bool = True) -> tuple[fl
     return pos, free_pos
 
 
-def round_figure(safe: Path, out: Path, name: str) -> None:
-    """A later round of the safe-docking ladder (conf/ladder_safe_round3.yaml): its rungs and the
-    classical controllers on the round's own held-out draws, every scenario."""
+def round_figure(safe: Path, out: Path, name: str, probes: bool = False) -> None:
+    """A later round of the safe-docking ladder (conf/ladder_safe_round3.yaml, _round4.yaml): its rungs
+    (and, with ``probes``, its probes, seed 0) and the classical controllers on the round's own
+    held-out draws, every scenario."""
     rob, rows = read(safe / "robustness.csv"), read(safe / "variants.csv")
-    probes = {r["variant"] for r in rows if r["kind"] == "probe"}
-    rob = [r for r in rob if r["variant"] not in probes]
+    probe_names = list(dict.fromkeys(r["variant"] for r in rows if r["kind"] == "probe"))
+    rob = [r for r in rob if probes or r["variant"] not in probe_names]
     scens = list(dict.fromkeys(r["scenario"] for r in rob if r.get("draws", "heldout") == "heldout"))
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
@@ -492,8 +495,9 @@ def round_figure(safe: Path, out: Path, name: str) -> None:
                Line2D([], [], color="k", ls="--", label="docking possible inside the envelope"),
                Line2D([], [], color="0.5", ls="-.", label="possible under the actuator limits alone"),
                Line2D([], [], **PAPER_STYLE, label="the paper's WSR-E-PPO (its success rate)")]
-    fig.suptitle(f"Safe docking, {safe.name}: the rungs {', '.join(rungs)} (5 seeds each) and the classical controllers "
-                 f"on the round's own {n} held-out draws per scenario, 200 s", fontsize=11)
+    what = f"the rung{'s' if len(rungs) > 1 else ''} {', '.join(rungs)} (5 seeds each)" + (f", the probes {', '.join(probe_names)} (seed 0)" if probes else "")
+    fig.suptitle(f"Safe docking, {safe.name}: {what} and the classical controllers on the round's own {n} held-out draws per scenario, 200 s",
+                 fontsize=11 if not probes else 9.5)
     fig.legend(handles=handles, loc="lower center", ncol=5, fontsize=8.5, bbox_to_anchor=(0.5, 0.01), framealpha=0.95)
     fig.tight_layout(rect=(0, 0.07, 1, 1))
     fig.savefig(out / name, dpi=110)  # not save(): its tight_layout would drop the legend's margin

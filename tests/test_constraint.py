@@ -360,6 +360,18 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     first_round = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder.yaml"))["heldout"]["seed"]
     assert third["robustness"]["seed"] == "${heldout_round3.seed}" and ladder["heldout_round3"]["seed"] not in (first_round, ladder["validation"]["seed"])
     assert third["validation"]["seed"] == ladder["validation"]["seed"]
+    # the fourth round: initial_spread as committed (the same runs), probes that add only the response
+    # inputs, on a held-out seed of its own
+    fourth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round4.yaml"))
+    assert [r["name"] for r in fourth["rungs"]] == ["initial_spread"] and "export" not in fourth
+    assert _compose(*fourth["rungs"][0]["overrides"]) == _compose("experiment=safe_docking")
+    for probe in fourth["probes"]:
+        extra = [o for o in probe["overrides"] if o not in fourth["rungs"][0]["overrides"]]
+        assert probe["overrides"][: len(fourth["rungs"][0]["overrides"])] == fourth["rungs"][0]["overrides"]
+        assert extra and all(o.startswith("algo.history") for o in extra), probe["name"]
+    assert fourth["robustness"]["seed"] == "${heldout_round4.seed}"
+    assert ladder["heldout_round4"]["seed"] not in (first_round, ladder["heldout_round3"]["seed"], ladder["validation"]["seed"])
+    assert fourth["validation"]["seed"] == ladder["validation"]["seed"]
 
 
 def _ladder_module():
