@@ -43,6 +43,13 @@ def test_inputs_are_the_mean_acceleration_and_the_mean_clipped_command_by_hand()
         ResponseHistory(0, 0.1, 0.05)
 
 
+def test_a_window_of_one_step_reads_the_last_step_alone():
+    h = ResponseHistory(1, 0.1, 0.05)
+    np.testing.assert_array_equal(h.reset(_obs(2.5, 0.0)), [[1.0, 0.0, 0.0, -1.0]])
+    np.testing.assert_allclose(h.step(np.array([0.4]), _obs(2.5, -0.001))[0, 2:], [-0.01 / ACCEL_SCALE, 0.4], rtol=1e-5)  # -0.001 / 0.1 s
+    np.testing.assert_allclose(h.step(np.array([-0.2]), _obs(2.5, -0.003))[0, 2:], [-0.02 / ACCEL_SCALE, -0.2], rtol=1e-5)  # -0.002 / 0.1 s
+
+
 def test_the_rollout_stores_the_inputs_of_its_own_observations_and_clipped_actions():
     p = P.replace(**{"episode.max_steps": 30, "scenario.perturb": {"uuv.mass": 0.1}})
     torch.manual_seed(0)
@@ -73,16 +80,26 @@ def test_force_policy_feeds_the_actor_the_inputs_of_the_trajectory_and_restarts_
     acts = [0.2, 1.5, -0.3, 0.0, 0.9, -1.2] * 2
     actor = _Recorder(acts, 4)
     pol = force_policy(actor, p)
-    out = run(p, pol, 2, state={"x": np.array([2.5, 2.0]), "v": np.array([0.0, -0.01])})
+    x0, v0 = np.array([2.5, 2.0, 1.5]), np.array([0.0, -0.01, -0.02])
+    out = run(p, pol, 3, state={"x": x0, "v": v0})
     x, v = out["x"], out["v"]
     h = ResponseHistory(4, p.episode.dt, p.reward.v_max)
-    o = lambda t: np.stack(((x[t - 1] if t else np.array([2.5, 2.0])) / 2.5, (v[t - 1] if t else np.array([0.0, -0.01])) / 0.05), 1).astype(np.float32)  # noqa: E731
-    want = [h.reset(o(0))] + [h.step(np.full(2, np.float32(acts[t]), dtype=np.float64), o(t + 1)) for t in range(11)]  # the actor acts in float32
+    o = lambda t: np.stack(((x[t - 1] if t else x0) / 2.5, (v[t - 1] if t else v0) / 0.05), 1).astype(np.float32)  # noqa: E731
+    want = [h.reset(o(0))] + [h.step(np.full(3, np.float32(acts[t]), dtype=np.float64), o(t + 1)) for t in range(11)]  # the actor acts in float32
     np.testing.assert_array_equal(np.stack([s.numpy() for s in actor.seen]), np.stack(want))
     np.testing.assert_allclose(out["force_cmd"][:, 0], (np.clip(acts, -1, 1) + 1) * 900.0)
     actor.seen, actor.actions = [], acts + acts
-    run(p, pol, 2, steps=1, state={"x": np.array([2.5, 2.0]), "v": np.array([0.0, -0.01])})  # reset: a new episode's padding
+    run(p, pol, 3, steps=1, state={"x": x0, "v": v0})  # reset: a new episode's padding
     np.testing.assert_array_equal(actor.seen[0].numpy(), want[0])
+    actor.seen = []
+    fresh = force_policy(actor, p)  # called without a reset: its first call starts the episodes too
+    fresh(x0, v0)
+    fresh(x0, v0)
+    np.testing.assert_array_equal(actor.seen[0].numpy(), want[0])
+    assert actor.seen[1][:, 3].tolist() == pytest.approx([(np.float32(0.2) - 3.0) / 4] * 3)  # the first command joins the 4-step window
+    actor.seen = []
+    fresh(x0[:2], v0[:2])  # another batch size: a new batch, padded again
+    np.testing.assert_array_equal(actor.seen[0].numpy(), want[0][:2])
 
 
 def _compose(*overrides):
@@ -104,6 +121,9 @@ def test_the_switch_is_off_by_default_and_adds_two_inputs_to_every_network_only(
     assert PPOAgent(hist).cost_critic.v[1].in_features == 5
     assert response_history(hist).window == 10
     assert not hasattr(force_policy(a0, base.env), "reset") and hasattr(force_policy(a1, hist.env), "reset")
+    # the stop-point feature reads x and v of the longer observation: 5 inputs into the MLP, and it runs
+    out = run(hist.env, force_policy(a1, hist.env), 2, steps=3)
+    assert out["force_cmd"].shape == (3, 2) and np.isfinite(out["force_cmd"]).all()
     d = {k: v for k, v in hist.cfg["algo"].items() if base.cfg["algo"].get(k) != v}
     assert d == {"history": 10}
     for bad in ("algo.history=-1", "algo.history=1.5"):
@@ -135,6 +155,19 @@ def test_the_exported_policy_takes_the_physical_inputs(tmp_path):
     want = ((actor.mu(NORM).clamp(-1, 1)[:, 0] + 1) * 900.0).detach()
     torch.testing.assert_close(ts(STATE), want)
     torch.testing.assert_close(ts(STATE[0]), want[0])
+
+
+@pytest.mark.filterwarnings("ignore:.*torch.jit:DeprecationWarning")
+def test_an_actor_without_the_response_inputs_exports_as_before(tmp_path):
+    """An actor without a ``history`` attribute (SAC's) takes the two-number state."""
+    from wsr_ppo.algos.sac import SquashedGaussianActor
+    from wsr_ppo.run.export import export_torchscript
+
+    torch.manual_seed(0)
+    actor = SquashedGaussianActor()
+    ts = torch.jit.load(str(export_torchscript(actor, P, tmp_path / "policy.ts")))
+    want = ((actor.mu(STATE[:, :2] / torch.tensor([2.5, 0.05])).clamp(-1, 1)[:, 0] + 1) * 900.0).detach()
+    torch.testing.assert_close(ts(STATE[:, :2]), want)
 
 
 @pytest.mark.slow

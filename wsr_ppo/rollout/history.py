@@ -34,27 +34,27 @@ class ResponseHistory:
         if int(window) < 1:
             raise ValueError(f"window must be >= 1 step, got {window}")
         self.window, self.dt, self.v_max = int(window), float(dt), float(v_max)
-        self._v = self._a = None
 
     def reset(self, obs: np.ndarray) -> np.ndarray:
         """Start every environment from its first normalised observation (n, 2) -> (n, 2 + INPUTS)."""
         n, W = obs.shape[0], self.window
-        self._v = np.repeat(obs[:, 1:2].astype(np.float64), W + 1, axis=1)  # ring: newest at _k
-        self._a = np.full((n, W), -1.0)  # ring: the next command goes to _j
+        # rings, each uniform at the start (so where they start does not matter): W + 1 velocities,
+        # the newest at _k; W commands, the next one goes to _j
+        self._v = np.repeat(obs[:, 1, None].astype(np.float64), W + 1, axis=1)
+        self._a = np.full((n, W), -1.0)
         self._k = self._j = 0
         return self._inputs(obs)
 
     def step(self, action: np.ndarray, obs: np.ndarray) -> np.ndarray:
         """Record the command of the step just taken (n,) (clipped to [-1, 1] here) and the
         normalised observation it led to (n, 2) -> (n, 2 + INPUTS)."""
-        W = self.window
         self._a[:, self._j] = np.clip(action, -1.0, 1.0)
-        self._j = (self._j + 1) % W
-        self._k = (self._k + 1) % (W + 1)
+        self._j = (self._j + 1) % self._a.shape[1]
+        self._k = (self._k + 1) % self._v.shape[1]
         self._v[:, self._k] = obs[:, 1]
         return self._inputs(obs)
 
     def _inputs(self, obs: np.ndarray) -> np.ndarray:
-        oldest = self._v[:, (self._k + 1) % (self.window + 1)]
+        oldest = self._v[:, (self._k + 1) % self._v.shape[1]]
         accel = (self._v[:, self._k] - oldest) * (self.v_max / (self.window * self.dt * ACCEL_SCALE))
-        return np.column_stack((obs[:, :2], accel, self._a.mean(1))).astype(np.float32)
+        return np.column_stack((obs, accel, self._a.mean(1))).astype(np.float32)

@@ -1,6 +1,6 @@
 # Mutants that no test can kill because they do not change what the code computes (make mutation,
 # experiments/mutation_report.py). Key: '<module>.<function>: <the mutated line>'; value: why.
-"wsr_ppo.analysis.evaluation.force_policy: return (np.clip(a[:, 0].numpy().astype(None), -1.0, 1.0) + 1.0) * (0.5 * fmax)": "astype(None) is astype(float64), numpy's default dtype"
+"wsr_ppo.analysis.evaluation.force_policy: return np.clip(a[:, 0].numpy().astype(None), -1.0, 1.0)": "astype(None) is astype(float64), numpy's default dtype"
 "wsr_ppo.analysis.evaluation.summarize: \"recovery_time_s\": float(np.mean(t_rec[ok])) if ok.any() else float(\"NAN\"),": "float('NAN') is the same nan as float('nan')"
 "wsr_ppo.analysis.evaluation.evaluate: det = run(params, force_policy(actor, params, ), episodes, seed=seed)": "deterministic=True is force_policy's default"
 "wsr_ppo.analysis.evaluation.evaluate: sto = run(params, force_policy(actor, params, None, gen), episodes, seed=seed)": "None is falsy like False: the stochastic policy either way"
@@ -23,9 +23,8 @@
 : 'lambda_max None: clamp_(0, None) clamps at 0 only, the same as an upper bound of inf'
 ? 'wsr_ppo.algos.lagrange.Lagrange.update: self._lam.clamp_(0.0, self.lambda_max if self.lambda_max is not None else float("INF"))'
 : float('INF') is the same inf as float('inf')
-'wsr_ppo.rollout.episodes.Collector.__init__: self._obs = np.zeros((self.T + 2, B, obs_dim), dtype=np.float32)': 'the buffer gets one row more; only obs[: T + 1] is ever written or returned'
+'wsr_ppo.rollout.episodes.Collector.__init__: self._obs = np.zeros((self.T + 2, B, 2 + (INPUTS if history else 0)), dtype=np.float32)': 'the buffer gets one row more; only obs[: T + 1] is ever written or returned'
 'wsr_ppo.run.bookkeeping.batch_charts: "charts/recovery_time": float(rec.mean()) if (rec.size) or True else math.nan,': the mean of no recovery times is nan (with numpy's warning), the same nan
-'wsr_ppo.algos.features.StopPointFeature.forward: s = (-obs[..., 1:3] * self.v_max).clamp(0.0, 0.99 * self.r2)  # speed toward -x [m/s]': 'the observation [x / x_max, v / v_max] has two columns: 1:3 is 1:2'
 'wsr_ppo.algos.critic_process._fit: opt = opt_class(net.parameters(), )': "load_state_dict then restores every param-group setting (lr, eps, betas, fused) from the trainer's optimiser"
 'wsr_ppo.algos.critic_process._serve: return': 'the loop is the last statement of the function: return and break both end it'
 'wsr_ppo.algos.critic_process._serve: body = pickle.dumps(answer, protocol=None)': "pickle.loads reads any protocol: the default one (4 or 5) carries the same objects"
@@ -112,3 +111,8 @@
 "envs.arresting_gear.ArrestingGearVectorEnv._refresh_derived: self._delta = 1.0 if np.all(None) else delta  # scalar 1.0: no pow in the hot path": "np.all(None) is False: delta is then kept as the array of ones, and x ** 1.0 is x exactly (IEEE pow), only the fast path is lost"
 "wsr_ppo.analysis.evaluation.force_policy: a, _ = actor.act(obs, deterministic=None, generator=generator)": "None is falsy: both actors' act test `if deterministic`, so None samples exactly as False does"
 "wsr_ppo.analysis.evaluation.force_policy: a, _ = actor.act(obs, generator=generator)": "deterministic defaults to False in both actors' act (Actor, SquashedGaussianActor): the same call"
+"wsr_ppo.analysis.evaluation.force_policy: if not getattr(actor, \"history\", None):": "None is falsy like 0: an actor without the attribute (SAC's, a test's) gets the stateless policy either way"
+'wsr_ppo.run.export.DeployedPolicy.__init__: self.history = bool(getattr(actor, "history", None))  # 4 inputs: + mean acceleration [m/s^2], mean command [N]': 'bool(None) is bool(0): an actor without the attribute exports its two-number state either way'
+'wsr_ppo.rollout.history.ResponseHistory.reset: self._v = np.repeat(obs[:, 1, None].astype(None), W + 1, axis=1)': "astype(None) is astype(float64), numpy's default dtype"
+'wsr_ppo.rollout.history.ResponseHistory.reset: self._k = self._j = 1': 'both rings are uniform after reset (every velocity the first one, every command -1), so where they start is immaterial (the commands mean up to the order of its float sum)'
+'wsr_ppo.rollout.history.ResponseHistory.step: self._j = (self._j - 1) % self._a.shape[1]': 'the commands enter only as the mean over the whole ring: the order they are written in changes only the order of its float sum (the last bit)'
