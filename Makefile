@@ -47,12 +47,12 @@ simulate: $(STAMP) ## open-loop simulator demo (constant tensions, bang-hold-coa
 	$(PY) experiments/simulate.py
 
 # The full suite on TEST_JOBS processes (pytest-xdist); test-fast is the developer loop: the tests
-# not marked slow (the maths, the simulator, the update on fixed batches), under a minute.
+# not marked slow (the maths, the simulator, the update on fixed batches), under a minute on the earlier sessions' machine (464 tests in 2 min 0 s on a clean clone of 690d07f on 2026-12-17's slower one).
 TEST_JOBS ?= 2
 test: $(STAMP) ## create .venv if missing, install, run the test suite (what CI runs)
 	$(PY) -m pytest -n $(TEST_JOBS) --dist worksteal
 
-test-fast: $(STAMP) ## the fast tier: every test not marked slow (-m "not slow"), under a minute
+test-fast: $(STAMP) ## the fast tier: every test not marked slow (-m "not slow"), ~1-2 min
 	$(PY) -m pytest -n $(TEST_JOBS) -m "not slow"
 
 # Mutation testing (not in CI): mutmut plants small bugs in the core modules ([tool.mutmut] in
