@@ -47,7 +47,7 @@ simulate: $(STAMP) ## open-loop simulator demo (constant tensions, bang-hold-coa
 	$(PY) experiments/simulate.py
 
 # The full suite on TEST_JOBS processes (pytest-xdist); test-fast is the developer loop: the tests
-# not marked slow (the maths, the simulator, the update on fixed batches), under a minute on the earlier sessions' machine (464 tests in 2 min 0 s on a clean clone of 690d07f on 2026-12-17's slower one).
+# not marked slow (the maths, the simulator, the update on fixed batches), under a minute on the earlier sessions' machine (464 tests in 2 min 0 s on a clean clone of eda5488 on 2026-12-17's slower one).
 TEST_JOBS ?= 2
 test: $(STAMP) ## create .venv if missing, install, run the test suite (what CI runs)
 	$(PY) -m pytest -n $(TEST_JOBS) --dist worksteal
