@@ -39,7 +39,7 @@ def evaluate_checkpoint(checkpoint: str | Path, outdir: str | Path, env_override
     out = run(params, force_policy(actor, params, deterministic, gen), episodes, seed=seed)
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
-    summary = {"checkpoint": str(checkpoint), "scenario": scenario, "env_overrides": env_overrides or {}, "horizon_s": horizon_s,
+    summary = {"checkpoint": str(checkpoint), "scenario_draws": scenario, "env_overrides": env_overrides or {}, "horizon_s": horizon_s,
                "deterministic": deterministic, **summarize(out, params)}
     rows = compare.episode_rows(out, params, seed)
     with open(outdir / "episodes.csv", "w", newline="") as f:

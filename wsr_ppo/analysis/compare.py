@@ -56,6 +56,7 @@ def scenario_params(params, name: str):
         s = {**OmegaConf.to_container(OmegaConf.load(SCENARIOS / f"{base}.yaml")), **s}
     return params.replace(**{f"scenario.{k}": v for k, v in s.items()})
 
+
 def with_scenario(params, name: str):
     """The env parameters with their own scenario replaced by conf/scenario/<name>.yaml alone (a
     policy trained on a spread of starts or on feasible plants is judged on the scenario's draws)."""

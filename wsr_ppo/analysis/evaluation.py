@@ -39,27 +39,30 @@ def force_policy(actor, params: EnvParams, deterministic: bool = True, generator
             a, _ = actor.act(obs, deterministic=False, generator=generator)
         return np.clip(a[:, 0].numpy().astype(np.float64), -1.0, 1.0)
 
+    def observe(x, v):  # the env's observation (envs.arresting_gear: _obs)
+        return np.stack((x / r.x_max, v / r.v_max), axis=1).astype(np.float32)
+
     def policy(x, v):
-        return (action(np.stack((x / r.x_max, v / r.v_max), axis=1).astype(np.float32)) + 1.0) * (0.5 * fmax)
+        return (action(observe(x, v)) + 1.0) * (0.5 * fmax)
 
     if not getattr(actor, "history", 0):
         return policy
-    return _HistoryPolicy(action, ResponseHistory(actor.history, params.episode.dt, r.v_max), r.x_max, r.v_max, fmax)
+    return _HistoryPolicy(observe, action, ResponseHistory(actor.history, params.episode.dt, r.v_max), fmax)
 
 
 class _HistoryPolicy:
     """force_policy of an actor that reads the plant's recent response (wsr_ppo.rollout.history):
     the same inputs as in its training rollouts, step by step."""
 
-    def __init__(self, action, history: ResponseHistory, x_max: float, v_max: float, fmax: float):
-        self.action, self.history, self.x_max, self.v_max, self.fmax = action, history, x_max, v_max, fmax
+    def __init__(self, observe, action, history: ResponseHistory, fmax: float):
+        self.observe, self.action, self.history, self.fmax = observe, action, history, fmax
         self.last = None  # the previous call's command a in [-1, 1]; None: the next call starts episodes
 
     def reset(self, n: int) -> None:
         self.last = None
 
     def __call__(self, x, v):
-        obs = np.stack((x / self.x_max, v / self.v_max), axis=1).astype(np.float32)
+        obs = self.observe(x, v)
         first = self.last is None or self.last.shape[0] != obs.shape[0]
         self.last = self.action(self.history.reset(obs) if first else self.history.step(self.last, obs))
         return (self.last + 1.0) * (0.5 * self.fmax)
