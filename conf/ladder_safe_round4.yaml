@@ -42,7 +42,7 @@ validation:                 # what this round's choices are made on: seed 4242 a
 # The held-out draws are evaluated once, after that.
 rungs:
   - name: initial_spread
-    change: "experiment=safe_docking as committed (rung initial_spread of conf/ladder_safe_round3.yaml, the same runs)"
+    change: "experiment=safe_docking as committed (rung initial_spread of conf/ladder_safe_round3.yaml), retrained on this round's CPU: other weights than the committed policies"
     overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope,
                 env.scenario.x0_range=0.3, env.scenario.v0_range=0.03]
 probes:
