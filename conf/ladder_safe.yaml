@@ -34,6 +34,12 @@ heldout_round3:
 heldout_round4:
   seed: 20261218
   episodes: 1000
+# The fifth round's held-out seed (2026-12-17), committed alone before any of that round's variants
+# (a policy that reads the cable tension: a load cell) was trained or chosen; no choice of the
+# earlier rounds or of this one has seen these draws.
+heldout_round5:
+  seed: 20261219
+  episodes: 1000
 robustness:                 # held out: 1000 distinct draws per scenario, the same for every policy and seed
   episodes: ${heldout.episodes}
   seed: ${heldout.seed}
