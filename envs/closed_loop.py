@@ -3,7 +3,9 @@
 A policy maps the state arrays (x [m], v [m/s], each of shape (n,): what the sensors read, the
 true state unless a sensor switch of ``env.scenario`` is on) to command forces [N];
 controllers, trained actors (wsr_ppo.analysis.evaluation) and open-loop profiles all fit it. A policy
-with a ``reset(n)`` method (a stateful controller) is reset before the first step.
+with a ``reset(n)`` method (a stateful controller) is reset before the first step; one with
+``reads_pull`` true (a load cell on the cable) is called ``policy(x, v, pull)`` with the arresting
+force [N] of the step just taken (None at the first step).
 """
 
 from __future__ import annotations
@@ -32,9 +34,11 @@ def run(params: EnvParams, policy, n: int, steps: int | None = None, seed: int =
     end = np.full(n, -1)
     success = np.zeros(n, dtype=bool)
     log: dict[str, list] = {k: [] for k in SERIES}
+    reads_pull, pull = getattr(policy, "reads_pull", False), None
     for t in range(steps):
-        force = np.clip(policy(env.x_meas, env.v_meas), 0.0, fmax)
+        force = np.clip(policy(env.x_meas, env.v_meas, pull) if reads_pull else policy(env.x_meas, env.v_meas), 0.0, fmax)
         _, rew, term, trunc, info = env.step((2.0 * force / fmax - 1.0)[:, None])
+        pull = info["arresting_force"]
         info = dict(info, reward=rew)
         for k in SERIES:
             log[k].append(np.where(done, log[k][-1], info[k]) if t else info[k])

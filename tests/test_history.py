@@ -17,6 +17,7 @@ from wsr_ppo.analysis.evaluation import force_policy
 from wsr_ppo.rollout.backends import make_backend
 from wsr_ppo.rollout.episodes import Collector
 from wsr_ppo.rollout.history import ACCEL_SCALE, ResponseHistory
+from wsr_ppo.rollout.worker import ROW
 from wsr_ppo.run.config import ConfigError, settings
 
 P = load_preset("towing")
@@ -50,6 +51,48 @@ def test_a_window_of_one_step_reads_the_last_step_alone():
     np.testing.assert_allclose(h.step(np.array([-0.2]), _obs(2.5, -0.003))[0, 2:], [-0.02 / ACCEL_SCALE, -0.2], rtol=1e-5)  # -0.002 / 0.1 s
 
 
+def test_reading_the_cable_adds_the_drift_estimate_by_hand():
+    """algo.history_pull: accel + mean pull / m over the same window, in ACCEL_SCALE units."""
+    h = ResponseHistory(2, 0.1, 0.05, mass=450e3)
+    np.testing.assert_array_equal(h.reset(_obs(2.5, 0.0)), [[1.0, 0.0, 0.0, -1.0, 0.0]])  # the pull is padded with 0
+    # step 1: pull 900 N over the window (900, 0): 450 N / 450 t = 0.001 m/s^2; accel -0.01 -> drift -0.009
+    out = h.step(np.array([0.5]), _obs(2.4, -0.002), np.array([900.0]))
+    np.testing.assert_allclose(out[0], [2.4 / 2.5, -0.04, -0.01 / ACCEL_SCALE, -0.25, -0.009 / ACCEL_SCALE], rtol=1e-5)
+    # step 2: (900, 1800): 0.003 m/s^2; accel -0.03 -> -0.027
+    out = h.step(np.array([3.0]), _obs(2.3, -0.006), np.array([1800.0]))
+    np.testing.assert_allclose(out[0, 2:], [-0.03 / ACCEL_SCALE, 0.75, -0.027 / ACCEL_SCALE], rtol=1e-5)
+    # step 3: the oldest pull leaves with the oldest velocity: (1800, 0): 0.002; accel -0.025 -> -0.023
+    out = h.step(np.array([-2.0]), _obs(2.2, -0.007), np.array([0.0]))
+    np.testing.assert_allclose(out[0, 2:], [-0.025 / ACCEL_SCALE, 0.0, -0.023 / ACCEL_SCALE], rtol=1e-5)
+    assert (ResponseHistory(3, 0.1, 0.05).inputs, h.inputs) == (2, 3)
+    with pytest.raises(ValueError, match="pull"):
+        h.step(np.array([0.0]), _obs(2.2, -0.007))
+    with pytest.raises(ValueError, match="pull"):
+        ResponseHistory(2, 0.1, 0.05).step(np.array([0.0]), _obs(2.2, -0.007), np.array([0.0]))
+    with pytest.raises(ValueError, match="mass"):
+        ResponseHistory(2, 0.1, 0.05, mass=0.0)
+
+
+def test_the_drift_estimate_is_the_plants_own_drift_on_the_true_plant():
+    """Physics: dv/dt = (H(v) - F_arrest) / m, so on the nominal plant (the observer's mass is the
+    true one) the estimate is the window's mean H(v) / m, whatever the cable does."""
+    from wsr_ppo.controllers.model import PlantModel
+
+    p = P.replace(**{"episode.max_steps": 400, "episode.terminate_on_success": False})
+    forces = np.tile([1800.0, 1800.0, 900.0, 300.0], 100)  # a pull that changes under the window
+    k = iter(forces)
+    h = ResponseHistory(20, p.episode.dt, p.reward.v_max, mass=p.uuv.mass)
+    out = run(p, lambda x, v: np.full(np.shape(x), next(k)), 1, steps=400)
+    obs = lambda t: np.stack((out["x"][t] / 2.5, out["v"][t] / 0.05), 1)  # noqa: E731
+    h.reset(np.array([[1.0, 0.0]]))
+    est = [h.step(np.array([0.0]), obs(t), out["arresting_force"][t])[0, 4] for t in range(400)]
+    H = PlantModel.nominal(p).hydro(out["v"][:, 0]) / p.uuv.mass / ACCEL_SCALE
+    late = slice(100, 400)  # the window is full and the UUV moves (no stiction)
+    assert (np.abs(out["v"][late, 0]) > 0.005).all() and np.ptp(H[late]) > 0.05  # H(v) changes with the speed
+    want = np.convolve(H, np.ones(20) / 20)[: len(H)]  # the window's mean of H(v_t) / m (one step's lag: at most dt)
+    np.testing.assert_allclose(np.array(est)[late], want[late], atol=0.02 * np.abs(H[late]).max())
+
+
 def test_the_rollout_stores_the_inputs_of_its_own_observations_and_clipped_actions():
     p = P.replace(**{"episode.max_steps": 30, "scenario.perturb": {"uuv.mass": 0.1}})
     torch.manual_seed(0)
@@ -61,6 +104,25 @@ def test_the_rollout_stores_the_inputs_of_its_own_observations_and_clipped_actio
     want = [h.reset(obs[0, :, :2])] + [h.step(act[t], obs[t + 1, :, :2]) for t in range(30)]
     np.testing.assert_array_equal(obs, np.stack(want))
     assert (np.abs(act) > 1).any()  # some samples were clipped: the history held the env's command
+
+
+def test_the_rollout_reads_the_pull_of_each_step_it_took():
+    p = P.replace(**{"episode.max_steps": 30, "scenario.perturb": {"uuv.mass": 0.1}})
+    torch.manual_seed(0)
+    actor = Actor(obs_dim=5, history=3, history_pull=True)
+    ro = Collector(make_backend(p, 3, 0), 30, ResponseHistory(3, p.episode.dt, p.reward.v_max, p.uuv.mass)).collect(actor, 5, torch.Generator().manual_seed(0))
+    obs, act = ro.obs.numpy(), ro.actions.numpy()[:, :, 0]
+    env = make_backend(p, 3, 0)  # the same draws, stepped with the same actions: the pulls the rollout read
+    env.reset(5)
+    pulls = []
+    for t in range(30):
+        env.block[ROW["action"]] = act[t]
+        env.step()
+        pulls.append(env.block[ROW["arresting_force"]].copy())
+    assert (np.ptp(np.array(pulls), axis=0) > 0).all()
+    h = ResponseHistory(3, p.episode.dt, p.reward.v_max, p.uuv.mass)
+    want = [h.reset(obs[0, :, :2])] + [h.step(act[t], obs[t + 1, :, :2], pulls[t]) for t in range(30)]
+    np.testing.assert_array_equal(obs, np.stack(want))
 
 
 class _Recorder(torch.nn.Module):
@@ -102,6 +164,23 @@ def test_force_policy_feeds_the_actor_the_inputs_of_the_trajectory_and_restarts_
     np.testing.assert_array_equal(actor.seen[0].numpy(), want[0][:2])
 
 
+def test_force_policy_passes_the_pull_of_the_step_just_taken():
+    p = P.replace(**{"episode.max_steps": 12, "episode.terminate_on_success": False})
+    acts = [0.2, 1.5, -0.3, 0.0, 0.9, -1.2] * 2
+    actor = _Recorder(acts, 4)
+    actor.history_pull = True
+    pol = force_policy(actor, p)
+    assert pol.reads_pull and not force_policy(_Recorder(acts, 4), p).reads_pull
+    x0, v0 = np.array([2.5, 2.0, 1.5]), np.array([0.0, -0.01, -0.02])
+    out = run(p, pol, 3, state={"x": x0, "v": v0})
+    x, v, f = out["x"], out["v"], out["arresting_force"]
+    assert (f[:4] > 0).all()
+    h = ResponseHistory(4, p.episode.dt, p.reward.v_max, p.uuv.mass)
+    o = lambda t: np.stack(((x[t - 1] if t else x0) / 2.5, (v[t - 1] if t else v0) / 0.05), 1).astype(np.float32)  # noqa: E731
+    want = [h.reset(o(0))] + [h.step(np.full(3, np.float32(acts[t]), dtype=np.float64), o(t + 1), f[t]) for t in range(11)]
+    np.testing.assert_array_equal(np.stack([s.numpy() for s in actor.seen]), np.stack(want))
+
+
 def _compose(*overrides):
     with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
         return OmegaConf.to_container(compose(config_name="config", overrides=list(overrides)), resolve=False)
@@ -131,6 +210,31 @@ def test_the_switch_is_off_by_default_and_adds_two_inputs_to_every_network_only(
             settings(_compose("experiment=safe_docking", bad))
     with pytest.raises(ConfigError, match=r"algo\.history"):
         settings(_compose("experiment=gym", "algo.history=4"))
+
+
+def test_the_pull_switch_is_off_by_default_adds_one_input_and_needs_a_window():
+    from wsr_ppo.run.train import PPOAgent, build, response_history
+
+    hist = settings(_compose("experiment=safe_docking", "algo.history=10"))
+    pull = settings(_compose("experiment=safe_docking", "algo.history=10", "algo.history_pull=true"))
+    assert hist.algo["history_pull"] is False and response_history(hist).mass is None
+    assert response_history(pull).mass == pull.env.uuv.mass == 450e3 and response_history(pull).inputs == 3
+    a0, *_ = build(hist)
+    a1, c1, *_ = build(pull)
+    assert (a0.history_pull, a1.history_pull) == (False, True)
+    assert (a1.mu[1].in_features, c1.v[1].in_features, PPOAgent(pull).cost_critic.v[1].in_features) == (6, 6, 6)
+    assert sum(q.numel() for q in a1.parameters()) - sum(q.numel() for q in a0.parameters()) == 128
+    assert force_policy(a1, pull.env).reads_pull
+    out = run(pull.env, force_policy(a1, pull.env), 2, steps=3)
+    assert np.isfinite(out["force_cmd"]).all()
+    assert {k: v for k, v in pull.cfg["algo"].items() if hist.cfg["algo"].get(k) != v} == {"history_pull": True}
+    with pytest.raises(ConfigError, match=r"algo\.history_pull: .*algo\.history >= 1"):
+        settings(_compose("experiment=safe_docking", "algo.history_pull=true"))
+    with pytest.raises(ConfigError, match=r"algo\.history_pull"):
+        settings(_compose("experiment=safe_docking", "algo.history=10", "algo.history_pull=1"))
+    on = PPOAgent(settings(_compose("experiment=safe_docking", "algo.history=10", "algo.history_pull=true", "algo.history_zero_init=true")))
+    first = next(k for k in on.actor.state_dict() if k.endswith("weight"))
+    assert (on.actor.state_dict()[first][:, 2:5] == 0).all() and (on.actor.state_dict()[first][:, 5:] != 0).all()
 
 
 def _history_actor():
@@ -179,6 +283,41 @@ def test_the_onnx_export_takes_the_same_four_inputs(tmp_path):
     actor = _history_actor()
     (force,) = ort.InferenceSession(str(export_onnx(actor, P, tmp_path / "policy.onnx"))).run(None, {"state": STATE.numpy()})
     np.testing.assert_allclose(force, ((actor.mu(NORM).clamp(-1, 1)[:, 0] + 1) * 900.0).detach().numpy(), atol=1e-3)
+
+
+#: + the drift estimate [m/s^2]
+STATE5 = torch.cat((STATE, torch.tensor([[0.0003], [-0.0001]])), 1)
+NORM5 = torch.cat((NORM, STATE5[:, 4:5] / ACCEL_SCALE), 1)
+
+
+def _pull_actor():
+    torch.manual_seed(0)
+    actor = Actor(obs_dim=5, history=10, history_pull=True)
+    with torch.no_grad():
+        actor.mu[-1].weight.mul_(100.0)
+    return actor
+
+
+@pytest.mark.filterwarnings("ignore:.*torch.jit:DeprecationWarning")
+def test_the_exported_policy_reading_the_pull_takes_five_physical_inputs(tmp_path):
+    from wsr_ppo.run.export import export_torchscript
+
+    actor = _pull_actor()
+    ts = torch.jit.load(str(export_torchscript(actor, P, tmp_path / "policy.ts")))
+    want = ((actor.mu(NORM5).clamp(-1, 1)[:, 0] + 1) * 900.0).detach()
+    torch.testing.assert_close(ts(STATE5), want)
+    torch.testing.assert_close(ts(STATE5[1]), want[1])
+
+
+@pytest.mark.slow
+def test_the_onnx_export_reading_the_pull_takes_five_inputs(tmp_path):
+    ort = pytest.importorskip("onnxruntime")
+    pytest.importorskip("onnxscript")
+    from wsr_ppo.run.export import export_onnx
+
+    actor = _pull_actor()
+    (force,) = ort.InferenceSession(str(export_onnx(actor, P, tmp_path / "policy.onnx"))).run(None, {"state": STATE5.numpy()})
+    np.testing.assert_allclose(force, ((actor.mu(NORM5).clamp(-1, 1)[:, 0] + 1) * 900.0).detach().numpy(), atol=1e-3)
 
 
 def test_a_run_saved_before_the_key_existed_resumes_under_the_same_group_overrides(tmp_path):

@@ -47,7 +47,8 @@ def force_policy(actor, params: EnvParams, deterministic: bool = True, generator
 
     if not getattr(actor, "history", 0):
         return policy
-    return _HistoryPolicy(observe, action, ResponseHistory(actor.history, params.episode.dt, r.v_max), fmax)
+    mass = params.uuv.mass if getattr(actor, "history_pull", False) else None  # the nominal UUV's, as in training
+    return _HistoryPolicy(observe, action, ResponseHistory(actor.history, params.episode.dt, r.v_max, mass), fmax)
 
 
 class _HistoryPolicy:
@@ -57,14 +58,16 @@ class _HistoryPolicy:
     def __init__(self, observe, action, history: ResponseHistory, fmax: float):
         self.observe, self.action, self.history, self.fmax = observe, action, history, fmax
         self.last = None  # the previous call's command a in [-1, 1]; None: the next call starts episodes
+        self.reads_pull = history.mass is not None  # closed_loop.run then passes the cable's pull
 
     def reset(self, n: int) -> None:
         self.last = None
 
-    def __call__(self, x, v):
+    def __call__(self, x, v, pull=None):
+        """Command force [N] at (x [m], v [m/s]); ``pull``: the arresting force [N] of the step just taken."""
         obs = self.observe(x, v)
         first = self.last is None or self.last.shape[0] != obs.shape[0]
-        self.last = self.action(self.history.reset(obs) if first else self.history.step(self.last, obs))
+        self.last = self.action(self.history.reset(obs) if first else self.history.step(self.last, obs, pull if self.reads_pull else None))
         return (self.last + 1.0) * (0.5 * self.fmax)
 
 

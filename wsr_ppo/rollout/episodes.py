@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from wsr_ppo.rollout.history import INPUTS, ResponseHistory
+from wsr_ppo.rollout.history import ResponseHistory
 from wsr_ppo.rollout.worker import ROW, ROWS
 
 
@@ -47,7 +47,7 @@ class Collector:
         """``history``: the plant-response inputs appended to each observation (``algo.history``)."""
         self.backend, self.T, self.history = backend, int(max_steps), history
         B = backend.block.shape[1]
-        self._obs = np.zeros((self.T + 1, B, 2 + (INPUTS if history else 0)), dtype=np.float32)
+        self._obs = np.zeros((self.T + 1, B, 2 + (history.inputs if history else 0)), dtype=np.float32)
         self._act = np.zeros((self.T, B), dtype=np.float32)
         self._out = np.zeros((self.T, len(ROWS) - ROW["reward"], B))
 
@@ -64,7 +64,10 @@ class Collector:
                 act[t] = actor.sample(torch.from_numpy(obs[t]), generator)[:, 0].numpy()
                 blk[ROW["action"]] = act[t]
                 self.backend.step()
-                obs[t + 1] = state() if h is None else h.step(act[t], state())
+                if h is not None:  # the cable's pull of the step (a load cell) where the history reads it
+                    obs[t + 1] = h.step(act[t], state(), blk[ROW["arresting_force"]] if h.mass else None)
+                else:
+                    obs[t + 1] = state()
                 out[t] = blk[ROW["reward"] :]
                 valid[t] = alive
                 alive &= (out[t, ROW["terminated"] - ROW["reward"]] == 0) & (out[t, ROW["truncated"] - ROW["reward"]] == 0)

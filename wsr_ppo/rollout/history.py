@@ -9,8 +9,16 @@ with ``window`` W steps of dt [s], the inputs appended to the normalised observa
     (v_t - v_{t-W}) / (W dt) / ACCEL_SCALE    the mean acceleration over the last W steps
     mean(a_{t-W}, ..., a_{t-1})               the mean command over them, a in [-1, 1] (clipped)
 
-Before W steps have passed the window holds the first velocity and a = -1 (no force: the drive
-starts unpressurised). ``ResponseHistory`` builds the inputs in the rollout
+With a load cell on the cable (``algo.history_tension``, ``mass`` given) a third input is appended:
+
+    (v_t - v_{t-W}) / (W dt) + mean(F_arrest) / m_nominal, over the same window, / ACCEL_SCALE
+
+the drift H/m the UUV would have without the cable (a disturbance observer: dv/dt = (H - F_arrest) / m,
+F_arrest = 2 g(x) T the cable's measured pull toward the dock [N], envs.geometry). The command alone
+cannot give it while the cable pulls: the drive's and the mass's +-10% are mixed in.
+
+Before W steps have passed the window holds the first velocity, a = -1 (no force: the drive
+starts unpressurised) and a pull of 0. ``ResponseHistory`` builds the inputs in the rollout
 (wsr_ppo.rollout.episodes) and in every evaluation (wsr_ppo.analysis.evaluation.force_policy),
 so training and evaluation read the same numbers.
 """
@@ -22,33 +30,43 @@ import numpy as np
 #: scale of the acceleration input [m/s^2]: the full force (1800 N) accelerates the nominal UUV by
 #: 4 mm/s^2, a +-10% thrust-drag mismatch by up to +-0.64 mm/s^2
 ACCEL_SCALE = 1.0e-3
-#: the number of inputs ``ResponseHistory`` appends
+#: the number of inputs ``ResponseHistory`` appends (one more reading the cable: ``ResponseHistory.inputs``)
 INPUTS = 2
 
 
 class ResponseHistory:
-    """Per environment of a batch: the last W + 1 velocities and W commands, and the inputs
-    they give. ``window`` W [steps] >= 1, ``dt`` [s], ``v_max`` [m/s] (the observation's scale)."""
+    """Per environment of a batch: the last W + 1 velocities and W commands (and pulls), and the
+    inputs they give. ``window`` W [steps] >= 1, ``dt`` [s], ``v_max`` [m/s] (the observation's
+    scale); ``mass`` [kg] (the nominal UUV's): read the cable's pull too, a third input."""
 
-    def __init__(self, window: int, dt: float, v_max: float):
+    def __init__(self, window: int, dt: float, v_max: float, mass: float | None = None):
         if int(window) < 1:
             raise ValueError(f"window must be >= 1 step, got {window}")
+        if mass is not None and not mass > 0:
+            raise ValueError(f"mass must be > 0 kg, got {mass}")
         self.window, self.dt, self.v_max = int(window), float(dt), float(v_max)
+        self.mass = None if mass is None else float(mass)
+        self.inputs = INPUTS + (self.mass is not None)
 
     def reset(self, obs: np.ndarray) -> np.ndarray:
-        """Start every environment from its first normalised observation (n, 2) -> (n, 2 + INPUTS)."""
+        """Start every environment from its first normalised observation (n, 2) -> (n, 2 + inputs)."""
         n, W = obs.shape[0], self.window
         # rings, each uniform at the start (so where they start does not matter): W + 1 velocities,
-        # the newest at _k; W commands, the next one goes to _j
+        # the newest at _k; W commands and pulls, the next one goes to _j
         self._v = np.repeat(obs[:, 1, None].astype(np.float64), W + 1, axis=1)
         self._a = np.full((n, W), -1.0)
+        self._f = np.zeros((n, W))
         self._k = self._j = 0
         return self._inputs(obs)
 
-    def step(self, action: np.ndarray, obs: np.ndarray) -> np.ndarray:
-        """Record the command of the step just taken (n,) (clipped to [-1, 1] here) and the
-        normalised observation it led to (n, 2) -> (n, 2 + INPUTS)."""
+    def step(self, action: np.ndarray, obs: np.ndarray, pull: np.ndarray | None = None) -> np.ndarray:
+        """Record the command of the step just taken (n,) (clipped to [-1, 1] here), the normalised
+        observation it led to (n, 2) and, reading the cable, its pull F_arrest [N] (n,) -> (n, 2 + inputs)."""
+        if (pull is None) != (self.mass is None):
+            raise ValueError("pull: given exactly when the history reads the cable (mass set)")
         self._a[:, self._j] = np.clip(action, -1.0, 1.0)
+        if pull is not None:
+            self._f[:, self._j] = pull
         self._j = (self._j + 1) % self._a.shape[1]
         self._k = (self._k + 1) % self._v.shape[1]
         self._v[:, self._k] = obs[:, 1]
@@ -57,4 +75,7 @@ class ResponseHistory:
     def _inputs(self, obs: np.ndarray) -> np.ndarray:
         oldest = self._v[:, (self._k + 1) % self._v.shape[1]]
         accel = (self._v[:, self._k] - oldest) * (self.v_max / (self.window * self.dt * ACCEL_SCALE))
-        return np.column_stack((obs, accel, self._a.mean(1))).astype(np.float32)
+        cols = (obs, accel, self._a.mean(1))
+        if self.mass is not None:
+            cols += (accel + self._f.mean(1) / (self.mass * ACCEL_SCALE),)
+        return np.column_stack(cols).astype(np.float32)

@@ -32,7 +32,7 @@ from envs.arresting_gear import ArrestingGearVectorEnv
 from envs.params import EnvParams, from_dict
 
 #: rows of the shared block, in order
-ROWS = ("action", "obs_x", "obs_v", "reward", "terminated", "truncated", "success", "r_base", "r_pbrs", "r_final", "cost")
+ROWS = ("action", "obs_x", "obs_v", "reward", "terminated", "truncated", "success", "r_base", "r_pbrs", "r_final", "cost", "arresting_force")
 ROW = {name: i for i, name in enumerate(ROWS)}
 
 
@@ -56,7 +56,7 @@ class EnvSlice:
         obs, rew, term, trunc, info = self.env.step(b[ROW["action"]][:, None])
         b[ROW["obs_x"]], b[ROW["obs_v"]] = obs[:, 0], obs[:, 1]
         b[ROW["reward"]], b[ROW["terminated"]], b[ROW["truncated"]] = rew, term, trunc
-        for key in ("success", "r_base", "r_pbrs", "r_final", "cost"):
+        for key in ("success", "r_base", "r_pbrs", "r_final", "cost", "arresting_force"):
             b[ROW[key]] = info[key]
 
 

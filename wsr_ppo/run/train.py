@@ -53,7 +53,7 @@ from wsr_ppo.algos.networks import Actor, Critic
 from wsr_ppo.algos.ppo import anneal_lr, make_batch, update
 from wsr_ppo.rollout.backends import make_backend
 from wsr_ppo.rollout.episodes import Collector
-from wsr_ppo.rollout.history import INPUTS as HISTORY_INPUTS, ResponseHistory
+from wsr_ppo.rollout.history import ResponseHistory
 from wsr_ppo.algos.sac import SAC, SquashedGaussianActor
 
 CHECKPOINT = checkpoint.IN_RUN
@@ -94,14 +94,15 @@ def _features(s: Settings) -> dict:
     """The networks' inputs: the observation (with the plant-response inputs of ``algo.history``)
     and the fixed features of ``algo.features``."""
     features, extra = feature_layer(s.algo.get("features"), s.env)
-    return {"obs_dim": 2 + (HISTORY_INPUTS if s.algo.get("history") else 0), "features": features, "extra": extra}
+    h = response_history(s)
+    return {"obs_dim": 2 + (h.inputs if h else 0), "features": features, "extra": extra}
 
 
 def ppo_actor(s: Settings) -> Actor:
     """The PPO actor of a config (Table 2, with the inputs of ``algo.history`` and ``algo.features``)."""
     a = s.algo
     return _history_init(s, Actor(hidden=tuple(a["actor_hidden"]), log_std_init=a["log_std_init"], ortho_init=a["ortho_init"],
-                                  history=a.get("history") or 0, **_features(s)))
+                                  history=a.get("history") or 0, history_pull=bool(a.get("history") and a.get("history_pull")), **_features(s)))
 
 
 def ppo_critic(s: Settings) -> Critic:
@@ -112,17 +113,20 @@ def ppo_critic(s: Settings) -> Critic:
 def _history_init(s: Settings, net):
     """With ``algo.history_zero_init``: the first layer's weights on the plant-response inputs set
     to 0, so the network starts by ignoring them (their gradients are not 0: it learns to read them)."""
-    if s.algo.get("history") and s.algo.get("history_zero_init"):
+    h = response_history(s)
+    if h and s.algo.get("history_zero_init"):
         first = next(m for m in net.modules() if isinstance(m, torch.nn.Linear))
         with torch.no_grad():
-            first.weight[:, 2 : 2 + HISTORY_INPUTS] = 0.0
+            first.weight[:, 2 : 2 + h.inputs] = 0.0
     return net
 
 
 def response_history(s: Settings) -> ResponseHistory | None:
-    """The rollout's plant-response inputs of ``algo.history`` (None: off)."""
+    """The rollout's plant-response inputs of ``algo.history`` (None: off), reading the cable's pull
+    with ``algo.history_pull`` (the drift estimate uses the nominal UUV mass)."""
     w = s.algo.get("history")
-    return ResponseHistory(w, s.env.episode.dt, s.env.reward.v_max) if w else None
+    mass = s.env.uuv.mass if s.algo.get("history_pull") else None
+    return ResponseHistory(w, s.env.episode.dt, s.env.reward.v_max, mass) if w else None
 
 
 class PPOAgent:
