@@ -73,6 +73,17 @@ def test_reading_the_cable_adds_the_drift_estimate_by_hand():
         ResponseHistory(2, 0.1, 0.05, mass=0.0)
 
 
+def test_without_the_response_inputs_the_drift_estimate_is_the_only_one():
+    both, alone = ResponseHistory(2, 0.1, 0.05, mass=450e3), ResponseHistory(2, 0.1, 0.05, mass=450e3, response=False)
+    assert alone.inputs == 1
+    np.testing.assert_array_equal(alone.reset(_obs(2.5, 0.0)), both.reset(_obs(2.5, 0.0))[:, [0, 1, 4]])
+    for a, x, v, f in ((0.5, 2.4, -0.002, 900.0), (3.0, 2.3, -0.006, 1800.0), (-2.0, 2.2, -0.007, 0.0)):
+        np.testing.assert_array_equal(alone.step(np.array([a]), _obs(x, v), np.array([f])),
+                                      both.step(np.array([a]), _obs(x, v), np.array([f]))[:, [0, 1, 4]])
+    with pytest.raises(ValueError, match="response"):
+        ResponseHistory(2, 0.1, 0.05, response=False)
+
+
 def test_the_drift_estimate_is_the_plants_own_drift_on_the_true_plant():
     """Physics: dv/dt = (H(v) - F_arrest) / m, so on the nominal plant (the observer's mass is the
     true one) the estimate is the window's mean H(v) / m, whatever the cable does."""
@@ -232,6 +243,14 @@ def test_the_pull_switch_is_off_by_default_adds_one_input_and_needs_a_window():
         settings(_compose("experiment=safe_docking", "algo.history_pull=true"))
     with pytest.raises(ConfigError, match=r"algo\.history_pull"):
         settings(_compose("experiment=safe_docking", "algo.history=10", "algo.history_pull=1"))
+    alone = settings(_compose("experiment=safe_docking", "algo.history=10", "algo.history_pull=true", "algo.history_response=false"))
+    assert hist.algo["history_response"] is True and response_history(alone).inputs == 1
+    a2, c2, *_ = build(alone)
+    assert (a2.history_response, a2.mu[1].in_features, c2.v[1].in_features) == (False, 4, 4)
+    assert {k: v for k, v in alone.cfg["algo"].items() if pull.cfg["algo"].get(k) != v} == {"history_response": False}
+    assert run(alone.env, force_policy(a2, alone.env), 2, steps=3)["force_cmd"].shape == (3, 2)
+    with pytest.raises(ConfigError, match=r"algo\.history_response: false leaves algo\.history no input"):
+        settings(_compose("experiment=safe_docking", "algo.history=10", "algo.history_response=false"))
     on = PPOAgent(settings(_compose("experiment=safe_docking", "algo.history=10", "algo.history_pull=true", "algo.history_zero_init=true")))
     first = next(k for k in on.actor.state_dict() if k.endswith("weight"))
     assert (on.actor.state_dict()[first][:, 2:5] == 0).all() and (on.actor.state_dict()[first][:, 5:] != 0).all()
@@ -290,34 +309,37 @@ STATE5 = torch.cat((STATE, torch.tensor([[0.0003], [-0.0001]])), 1)
 NORM5 = torch.cat((NORM, STATE5[:, 4:5] / ACCEL_SCALE), 1)
 
 
-def _pull_actor():
-    torch.manual_seed(0)
-    actor = Actor(obs_dim=5, history=10, history_pull=True)
-    with torch.no_grad():
-        actor.mu[-1].weight.mul_(100.0)
-    return actor
-
-
 @pytest.mark.filterwarnings("ignore:.*torch.jit:DeprecationWarning")
-def test_the_exported_policy_reading_the_pull_takes_five_physical_inputs(tmp_path):
+@pytest.mark.parametrize("response", [True, False])
+def test_the_exported_policy_reading_the_pull_takes_its_physical_inputs(tmp_path, response):
+    """Five inputs [x, v, accel, command, drift]; without the response inputs three [x, v, drift]."""
     from wsr_ppo.run.export import export_torchscript
 
-    actor = _pull_actor()
+    cols = [0, 1, 2, 3, 4] if response else [0, 1, 4]
+    torch.manual_seed(0)
+    actor = Actor(obs_dim=len(cols), history=10, history_pull=True, history_response=response)
+    with torch.no_grad():
+        actor.mu[-1].weight.mul_(100.0)
     ts = torch.jit.load(str(export_torchscript(actor, P, tmp_path / "policy.ts")))
-    want = ((actor.mu(NORM5).clamp(-1, 1)[:, 0] + 1) * 900.0).detach()
-    torch.testing.assert_close(ts(STATE5), want)
-    torch.testing.assert_close(ts(STATE5[1]), want[1])
+    want = ((actor.mu(NORM5[:, cols]).clamp(-1, 1)[:, 0] + 1) * 900.0).detach()
+    torch.testing.assert_close(ts(STATE5[:, cols]), want)
+    torch.testing.assert_close(ts(STATE5[1, cols]), want[1])
 
 
 @pytest.mark.slow
-def test_the_onnx_export_reading_the_pull_takes_five_inputs(tmp_path):
+@pytest.mark.parametrize("response", [True, False])
+def test_the_onnx_export_reading_the_pull_takes_the_same_inputs(tmp_path, response):
     ort = pytest.importorskip("onnxruntime")
     pytest.importorskip("onnxscript")
     from wsr_ppo.run.export import export_onnx
 
-    actor = _pull_actor()
-    (force,) = ort.InferenceSession(str(export_onnx(actor, P, tmp_path / "policy.onnx"))).run(None, {"state": STATE5.numpy()})
-    np.testing.assert_allclose(force, ((actor.mu(NORM5).clamp(-1, 1)[:, 0] + 1) * 900.0).detach().numpy(), atol=1e-3)
+    cols = [0, 1, 2, 3, 4] if response else [0, 1, 4]
+    torch.manual_seed(0)
+    actor = Actor(obs_dim=len(cols), history=10, history_pull=True, history_response=response)
+    with torch.no_grad():
+        actor.mu[-1].weight.mul_(100.0)
+    (force,) = ort.InferenceSession(str(export_onnx(actor, P, tmp_path / "policy.onnx"))).run(None, {"state": STATE5[:, cols].numpy()})
+    np.testing.assert_allclose(force, ((actor.mu(NORM5[:, cols]).clamp(-1, 1)[:, 0] + 1) * 900.0).detach().numpy(), atol=1e-3)
 
 
 def test_a_run_saved_before_the_key_existed_resumes_under_the_same_group_overrides(tmp_path):

@@ -36,6 +36,7 @@ history_zero_init: false    # true: the first layers start with 0 weights on tho
 history_pull: false         # true (with history): + a third input from a load cell on the cable, the drift H/m the UUV would
                             # have without it: mean acceleration + mean arresting force / nominal mass over the window
                             # (a disturbance observer; wsr_ppo/rollout/history.py). Beyond the paper, whose state is (x, v).
+history_response: true      # false (with history_pull): without the mean acceleration and command, the drift estimate alone
 anneal_lr: false            # true: both learning rates fall linearly to 0 over the run (CleanRL's anneal_lr)
 constraint: null            # null | a cost constraint on info["cost"] (PPO-Lagrangian, wsr_ppo/algos/lagrange.py;
                             # conf/algo/safe_docking.yaml documents every key)

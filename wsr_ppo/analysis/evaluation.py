@@ -48,7 +48,8 @@ def force_policy(actor, params: EnvParams, deterministic: bool = True, generator
     if not getattr(actor, "history", 0):
         return policy
     mass = params.uuv.mass if getattr(actor, "history_pull", False) else None  # the nominal UUV's, as in training
-    return _HistoryPolicy(observe, action, ResponseHistory(actor.history, params.episode.dt, r.v_max, mass), fmax)
+    response = getattr(actor, "history_response", True)
+    return _HistoryPolicy(observe, action, ResponseHistory(actor.history, params.episode.dt, r.v_max, mass, response), fmax)
 
 
 class _HistoryPolicy:

@@ -15,7 +15,9 @@ With a load cell on the cable (``algo.history_tension``, ``mass`` given) a third
 
 the drift H/m the UUV would have without the cable (a disturbance observer: dv/dt = (H - F_arrest) / m,
 F_arrest = 2 g(x) T the cable's measured pull toward the dock [N], envs.geometry). The command alone
-cannot give it while the cable pulls: the drive's and the mass's +-10% are mixed in.
+cannot give it while the cable pulls: the drive's and the mass's +-10% are mixed in. Without the
+response inputs (``algo.history_response: false``) the drift estimate is the only one: unlike the mean
+command, it does not feed the policy's own (exploring) actions back to it.
 
 Before W steps have passed the window holds the first velocity, a = -1 (no force: the drive
 starts unpressurised) and a pull of 0. ``ResponseHistory`` builds the inputs in the rollout
@@ -37,16 +39,19 @@ INPUTS = 2
 class ResponseHistory:
     """Per environment of a batch: the last W + 1 velocities and W commands (and pulls), and the
     inputs they give. ``window`` W [steps] >= 1, ``dt`` [s], ``v_max`` [m/s] (the observation's
-    scale); ``mass`` [kg] (the nominal UUV's): read the cable's pull too, a third input."""
+    scale); ``mass`` [kg] (the nominal UUV's): read the cable's pull too, a third input.
+    ``response`` False: without the first two (the drift estimate alone; needs ``mass``)."""
 
-    def __init__(self, window: int, dt: float, v_max: float, mass: float | None = None):
+    def __init__(self, window: int, dt: float, v_max: float, mass: float | None = None, response: bool = True):
         if int(window) < 1:
             raise ValueError(f"window must be >= 1 step, got {window}")
         if mass is not None and not mass > 0:
             raise ValueError(f"mass must be > 0 kg, got {mass}")
+        if not response and mass is None:
+            raise ValueError("response: without the response inputs the history needs the pull (mass) or it has no input")
         self.window, self.dt, self.v_max = int(window), float(dt), float(v_max)
-        self.mass = None if mass is None else float(mass)
-        self.inputs = INPUTS + (self.mass is not None)
+        self.mass, self.response = None if mass is None else float(mass), bool(response)
+        self.inputs = INPUTS * self.response + (self.mass is not None)
 
     def reset(self, obs: np.ndarray) -> np.ndarray:
         """Start every environment from its first normalised observation (n, 2) -> (n, 2 + inputs)."""
@@ -75,7 +80,7 @@ class ResponseHistory:
     def _inputs(self, obs: np.ndarray) -> np.ndarray:
         oldest = self._v[:, (self._k + 1) % self._v.shape[1]]
         accel = (self._v[:, self._k] - oldest) * (self.v_max / (self.window * self.dt * ACCEL_SCALE))
-        cols = (obs, accel, self._a.mean(1))
+        cols = (obs, accel, self._a.mean(1)) if self.response else (obs,)
         if self.mass is not None:
             cols += (accel + self._f.mean(1) / (self.mass * ACCEL_SCALE),)
         return np.column_stack(cols).astype(np.float32)

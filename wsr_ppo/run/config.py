@@ -90,6 +90,7 @@ PPO_ALGO: Spec = {
     "history": (_int, _nonneg, ">= 0 steps (0 or null: off)", True),
     "history_zero_init": ((bool,), None, "", False),
     "history_pull": ((bool,), None, "", False),
+    "history_response": ((bool,), None, "", False),
     "anneal_lr": ((bool,), None, "", False),
     "adv_norm_scope": ((str,), lambda v: v in ("batch", "minibatch"), "'batch' or 'minibatch'", False),
     "grad_clip": ((str,), lambda v: v in ("per_network", "joint"), "'per_network' or 'joint'", False),
@@ -100,7 +101,7 @@ PPO_ALGO: Spec = {
     "constraint": ((dict,), None, "", True),
 }
 #: PPO keys added after runs were saved, with the value those runs had
-PPO_LATER_KEYS = {"features": None, "history": None, "history_zero_init": False, "history_pull": False, "anneal_lr": False, "adv_norm_scope": "batch", "grad_clip": "per_network", "vf_coef": 1.0,
+PPO_LATER_KEYS = {"features": None, "history": None, "history_zero_init": False, "history_pull": False, "history_response": True, "anneal_lr": False, "adv_norm_scope": "batch", "grad_clip": "per_network", "vf_coef": 1.0,
                   "constraint": None, "adv_norm_std": "population", "value_clip": "max",
                   "ortho_init": True}
 _ema = (_num, lambda v: 0 <= v < 1, "in [0, 1)", False)
@@ -270,6 +271,8 @@ def settings(cfg: DictConfig | Mapping) -> Settings:
     pick = lambda cls: cls(**{f.name: a[f.name] for f in fields(cls)}) if a["kind"] == cls.KIND else None  # noqa: E731
     if a.get("history_pull") and not a.get("history"):
         raise ConfigError("algo.history_pull: reads the cable's pull over the window of algo.history; set algo.history >= 1 step (or history_pull false)")
+    if a.get("history") and a.get("history_response") is False and not a.get("history_pull"):
+        raise ConfigError("algo.history_response: false leaves algo.history no input unless algo.history_pull is true")
     if c["env"].get("kind") == "gym":
         e = _check("env", c["env"], GYM_ENV)
         g = GymSettings(**{k: v for k, v in e.items() if k != "kind"})

@@ -16,6 +16,7 @@ four numbers per state: [x m, v m/s, the mean acceleration over the last W steps
 command force over them N] (W, the window, is in the run's config), so its state is (4,) or (n, 4).
 One that reads the cable's pull too (``algo.history_pull``) takes a fifth: the drift estimate m/s^2,
 the mean acceleration + the mean arresting force / the nominal mass over the window; state (5,) or (n, 5).
+Without the response inputs (``algo.history_response: false``) it takes [x, v, drift estimate], (3,) or (n, 3).
 """
 
 from __future__ import annotations
@@ -42,6 +43,7 @@ class DeployedPolicy(nn.Module):
         self.mu = copy.deepcopy(actor.mu).eval()
         self.history = bool(getattr(actor, "history", 0))  # 4 inputs: + mean acceleration [m/s^2], mean command [N]
         self.pull = self.history and bool(getattr(actor, "history_pull", False))  # 5: + drift estimate [m/s^2]
+        self.response = self.history and bool(getattr(actor, "history_response", True))  # False: x, v, drift estimate
         self.register_buffer("obs_scale", torch.tensor([params.reward.x_max, params.reward.v_max], dtype=torch.float32))
         self.accel_scale = float(ACCEL_SCALE)
         self.force_max = float(params.drive.force_max)
@@ -50,16 +52,18 @@ class DeployedPolicy(nn.Module):
     # scriptable; test_export.py checks what forward computes against the actor, by hand
     def forward(self, state: torch.Tensor) -> torch.Tensor:  # pragma: no mutate block
         """state: (2,) or (n, 2) [x m, v m/s] (with history: (4,) or (n, 4), + [m/s^2, N]; reading the pull
-        (5,) or (n, 5), + [m/s^2]) -> command force () or (n,) [N]."""
+        (5,) or (n, 5), + [m/s^2]; the pull alone (3,) or (n, 3) [x, v, m/s^2]) -> command force () or (n,) [N]."""
         with torch.no_grad():
             s = state.to(torch.float32)
             single = s.dim() == 1
             if single:
                 s = s.unsqueeze(0)
             if self.history:
-                o = torch.cat((s[:, :2] / self.obs_scale, s[:, 2:3] / self.accel_scale, s[:, 3:4] * (2.0 / self.force_max) - 1.0), dim=1)
+                o = s[:, :2] / self.obs_scale
+                if self.response:
+                    o = torch.cat((o, s[:, 2:3] / self.accel_scale, s[:, 3:4] * (2.0 / self.force_max) - 1.0), dim=1)
                 if self.pull:
-                    o = torch.cat((o, s[:, 4:5] / self.accel_scale), dim=1)
+                    o = torch.cat((o, s[:, -1:] / self.accel_scale), dim=1)
             else:
                 o = s / self.obs_scale
             a = self.mu(o).clamp(-1.0, 1.0)[:, 0]
@@ -132,7 +136,8 @@ def onnx_available() -> bool:
 def export_onnx(actor, params: EnvParams, path: str | Path) -> Path:
     """The same DeployedPolicy as ONNX (input "state" (n, 2), with history (n, 4), reading the pull (n, 5); output
     "force" (n,)); needs the ``export`` extra (pip install -e '.[export]')."""
-    n_in = (5 if getattr(actor, "history_pull", False) else 4) if getattr(actor, "history", 0) else 2
+    history = bool(getattr(actor, "history", 0))
+    n_in = 2 + 2 * (history and getattr(actor, "history_response", True)) + (history and getattr(actor, "history_pull", False))
     return _save_onnx(DeployedPolicy(actor, params).eval(), Path(path), torch.zeros(2, n_in), "state", "force")
 
 

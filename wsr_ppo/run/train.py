@@ -102,7 +102,8 @@ def ppo_actor(s: Settings) -> Actor:
     """The PPO actor of a config (Table 2, with the inputs of ``algo.history`` and ``algo.features``)."""
     a = s.algo
     return _history_init(s, Actor(hidden=tuple(a["actor_hidden"]), log_std_init=a["log_std_init"], ortho_init=a["ortho_init"],
-                                  history=a.get("history") or 0, history_pull=bool(a.get("history") and a.get("history_pull")), **_features(s)))
+                                  history=a.get("history") or 0, history_pull=bool(a.get("history") and a.get("history_pull")),
+                                  history_response=a.get("history_response", True), **_features(s)))
 
 
 def ppo_critic(s: Settings) -> Critic:
@@ -123,10 +124,11 @@ def _history_init(s: Settings, net):
 
 def response_history(s: Settings) -> ResponseHistory | None:
     """The rollout's plant-response inputs of ``algo.history`` (None: off), reading the cable's pull
-    with ``algo.history_pull`` (the drift estimate uses the nominal UUV mass)."""
+    with ``algo.history_pull`` (the drift estimate uses the nominal UUV mass), without the mean
+    acceleration and command under ``algo.history_response: false``."""
     w = s.algo.get("history")
     mass = s.env.uuv.mass if s.algo.get("history_pull") else None
-    return ResponseHistory(w, s.env.episode.dt, s.env.reward.v_max, mass) if w else None
+    return ResponseHistory(w, s.env.episode.dt, s.env.reward.v_max, mass, s.algo.get("history_response", True)) if w else None
 
 
 class PPOAgent:
