@@ -58,3 +58,23 @@ probes:
     seeds: [0]
     overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope,
                 env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=40, algo.history_pull=true]
+# The first pair by the rule (validation.csv, seed 0, 2026-12-17): neither becomes a rung.
+# probe_pull_10 breaks the envelope on the nominal plant (5.6% of the steps above it, 1.19 mm/s over) and
+# keeps it on 0-1% of the validation draws; probe_pull_40 does not dock on the nominal plant (it ends
+# 0.048 m out, still moving: no rest within 1 mm/s) and keeps it on 28.5% of the compound draws
+# (initial_spread seed 0: 64.5%). Both trained to 92-96% success on their stochastic rollouts; the
+# deterministic policy fails, as round 4's history_40_zero did. The second pair (written before either was
+# trained, judged by the same rule): the drift estimate alone (algo.history_response=false), without the
+# mean acceleration and command. The command input feeds the policy's own exploring actions (std 0.3-0.4
+# of a command range of 2) back to it, so what it reads in training is not what the deterministic policy
+# reads; the drift estimate is the plant's (up to the mass's +-10% of the pull).
+  - name: probe_drift_10
+    change: "initial_spread reading the load cell's drift estimate alone over the last 10 steps (1 s; algo.history=10, algo.history_pull=true, algo.history_response=false)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope,
+                env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=10, algo.history_pull=true, algo.history_response=false]
+  - name: probe_drift_40
+    change: "probe_drift_10 with a 4 s window (algo.history=40)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope,
+                env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=40, algo.history_pull=true, algo.history_response=false]
