@@ -78,3 +78,9 @@ probes:
     seeds: [0]
     overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope,
                 env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=40, algo.history_pull=true, algo.history_response=false]
+# The second pair by the same rule (validation.csv, seed 0, 2026-12-17): neither becomes a rung, so the
+# round adds no rung and experiment=safe_docking stays initial_spread. Both dock on the nominal plant
+# inside the envelope (>= 1.2 mm/s below it) and keep it on 100% of the x0 and v0 draws and on 99.5% of the
+# tied-thrust draws (initial_spread seed 0: 93.0%), but on the compound draws on 62.0% (1 s) and 60.0% (4 s)
+# against 64.5%, at 1.128 and 1.151 x the bound nominally (1.053). Their policy std was still 0.76-0.82
+# at the end (initial_spread: 0.27), their training success 82-83% (96%).
