@@ -304,6 +304,8 @@ def main(results: Path, out: Path) -> None:
         round_figure(results / "safe_docking" / "round3", out, "fig_safe_docking_round3.png")
     if (results / "safe_docking" / "round4" / "variants.csv").is_file():  # no rung of its own: its probes are the round
         round_figure(results / "safe_docking" / "round4", out, "fig_safe_docking_round4.png", probes=True)
+    if (results / "safe_docking" / "round5" / "variants.csv").is_file():  # no rung of its own either
+        round_figure(results / "safe_docking" / "round5", out, "fig_safe_docking_round5.png", probes=True)
     if (results / "robustness" / "robustness.csv").is_file():
         fair_robustness_figures(results / "robustness", out)
 
@@ -473,7 +475,7 @@ def robust_bars(ax, rob: list[dict], scen: str, legend: bool = True) -> tuple[fl
 
 
 def round_figure(safe: Path, out: Path, name: str, probes: bool = False) -> None:
-    """A later round of the safe-docking ladder (conf/ladder_safe_round3.yaml, _round4.yaml): its rungs
+    """A later round of the safe-docking ladder (conf/ladder_safe_round3.yaml, _round4.yaml, _round5.yaml): its rungs
     (and, with ``probes``, its probes, seed 0) and the classical controllers on the round's own
     held-out draws, every scenario."""
     rob, rows = read(safe / "robustness.csv"), read(safe / "variants.csv")
