@@ -432,20 +432,22 @@ def test_bad_constraint_values_are_refused_naming_the_key(override, key):
 # ---------------------------------------------------------------------------- learning
 @pytest.mark.slow
 def test_on_a_cheap_budget_the_constrained_variant_keeps_the_envelope_where_the_docking_variant_breaks_it(tmp_path):
-    """600 episodes of 40 s on the nominal plant, then the deterministic policy for 40 s. Measured
-    (seed 0): experiment=docking rides above the envelope for 27.5% of the steps, up to 5.8 mm/s over;
-    experiment=safe_docking (the same budget, from its spread of starts) for none of them, >= 2.4 mm/s
-    below it, and ends 1.02 m out (0.99 m trained from one start, before 2026-12-17). A constraint that
-    does not act (algo.constraint.lambda_lr=1e-12: lambda stays ~0) rode above it for 54.5% of the
-    steps, 8.5 mm/s over (measured from one start), and fails the test."""
+    """600 episodes of 40 s on the nominal plant, 16 minibatches per epoch (half the variants' 32:
+    0.57x the time), then the deterministic policy for 40 s. Measured (seed 0, 2026-12-17):
+    experiment=docking rides above the envelope for 28.3% of the steps, up to 7.2 mm/s over;
+    experiment=safe_docking (the same budget, from its spread of starts) for none of them, >= 2.9 mm/s
+    below it, and ends 1.05 m out. A constraint that does not act (algo.constraint.lambda_lr=1e-12:
+    lambda stays ~0) rides above it for 54.5% of the steps, 28.5 mm/s over, and fails the test.
+    (With the variants' 32 minibatches: 27.5% and 5.7 mm/s, 0% and >= 2.8 mm/s below, in 335 s
+    against 192 s alone on one core.)"""
     from omegaconf import OmegaConf
 
     from envs.closed_loop import run
     from wsr_ppo.analysis.evaluation import episode_metrics, force_policy
     from wsr_ppo.run.train import load_actor, train
 
-    cheap = ("total_episodes=600", "algo.batch_episodes=10", "env.episode.max_steps=400", "scenario=nominal", "eval.episodes=1",
-             "checkpoint_every=1000", "progress=false", "seed=0")
+    cheap = ("total_episodes=600", "algo.batch_episodes=10", "algo.num_minibatches=16", "env.episode.max_steps=400", "scenario=nominal",
+             "eval.episodes=1", "checkpoint_every=1000", "progress=false", "seed=0")
     plant = load_preset("towing", **{"episode.max_steps": 400, "episode.terminate_on_success": False})
     out = {}
     for exp in ("docking", "safe_docking"):

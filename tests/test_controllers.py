@@ -64,6 +64,18 @@ def test_controller_config_errors_name_the_key(towing):
         controllers.make({"kind": "constant", "level": 3.0}, towing, "controllers.c")
 
 
+def test_the_envelope_trackers_of_one_plant_share_one_read_only_braking_curve(towing):
+    """Every tuning of the tracker in a comparison reads the same nominal curve (one solve); another
+    start is another curve, and the shared one cannot be written."""
+    from wsr_ppo.controllers.envelope import EnvelopeTracking
+
+    a, b = EnvelopeTracking(towing, margin=0.95), EnvelopeTracking(towing, margin=0.6, k=10.0)
+    assert a._u is b._u and not a._u.flags.writeable
+    other = EnvelopeTracking(towing.replace(**{"episode.x0": 2.0}))
+    assert other._u is not a._u and other._x.max() < a._x.max()
+    assert a.reference(np.array([1.0]))[0] == pytest.approx(0.95 / 0.6 * b.reference(np.array([1.0]))[0])
+
+
 def test_pid_anti_windup_holds_the_integrator_under_saturation():
     pid, free = PID(1.0, 10.0, 0.0, 0.1, 0.0, 1.0), PID(1.0, 10.0, 0.0, 0.1, -np.inf, np.inf)
     pid.reset(1)

@@ -23,6 +23,25 @@ from wsr_ppo.controllers import time_optimal
 from wsr_ppo.controllers.model import PlantModel
 
 
+#: the nominal braking curve per set of parameters (repr: every field): each tuning of the tracker
+#: (nominal, robust, robust_feasible) in one comparison shares one solve (~3 s)
+_CURVES: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+
+
+def _braking_curve(params: EnvParams, model: PlantModel):
+    """(x [m] ascending, u_ref [m/s], du_ref/dx [1/s]) of the nominal in-envelope braking curve, read-only."""
+    key = repr(params)
+    if key not in _CURVES:
+        sol = time_optimal.solve(model, params.episode.x0, params.episode.v0, params, envelope=True)
+        ok = ~np.isnan(sol.braking[:, 0])
+        x, ub = sol.x[ok, 0][::-1].copy(), sol.braking[ok, 0][::-1].copy()  # ascending x
+        curve = (x, ub, np.gradient(ub, x))
+        for a in curve:
+            a.setflags(write=False)
+        _CURVES[key] = curve
+    return _CURVES[key]
+
+
 class EnvelopeTracking:
     PARAMS = {"margin": (lambda m: 0 < m <= 1, "in (0, 1]"), "k": (lambda k: k >= 0, ">= 0 [1/s]")}
 
@@ -30,10 +49,7 @@ class EnvelopeTracking:
         self.margin, self.k = np.asarray(margin, dtype=float), np.asarray(k, dtype=float)
         self.fmax = params.drive.force_max
         self.model = PlantModel.nominal(params, 1)
-        sol = time_optimal.solve(self.model, params.episode.x0, params.episode.v0, params, envelope=True)
-        ok = ~np.isnan(sol.braking[:, 0])
-        x, ub = sol.x[ok, 0][::-1], sol.braking[ok, 0][::-1]  # ascending x
-        self._x, self._u, self._du = x, ub, np.gradient(ub, x)
+        self._x, self._u, self._du = _braking_curve(params, self.model)
 
     def reset(self, n: int) -> None:
         pass
