@@ -372,6 +372,16 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     assert fourth["robustness"]["seed"] == "${heldout_round4.seed}"
     assert ladder["heldout_round4"]["seed"] not in (first_round, ladder["heldout_round3"]["seed"], ladder["validation"]["seed"])
     assert fourth["validation"]["seed"] == ladder["validation"]["seed"]
+    # the fifth round: the same rung and runs, probes that add only the history's load-cell inputs, on a
+    # held-out seed of its own
+    fifth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round5.yaml"))
+    assert fifth["rungs"][0]["overrides"] == fourth["rungs"][0]["overrides"] and "export" not in fifth
+    for probe in fifth["probes"]:
+        extra = [o for o in probe["overrides"] if o not in fifth["rungs"][0]["overrides"]]
+        assert probe["overrides"][: len(fifth["rungs"][0]["overrides"])] == fifth["rungs"][0]["overrides"]
+        assert "algo.history_pull=true" in extra and all(o.startswith("algo.history") for o in extra), probe["name"]
+    assert fifth["robustness"]["seed"] == "${heldout_round5.seed}" and fifth["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round5"]["seed"] not in (first_round, ladder["heldout_round3"]["seed"], ladder["heldout_round4"]["seed"], ladder["validation"]["seed"])
 
 
 def _ladder_module():
