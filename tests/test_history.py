@@ -65,12 +65,18 @@ def test_reading_the_cable_adds_the_drift_estimate_by_hand():
     out = h.step(np.array([-2.0]), _obs(2.2, -0.007), np.array([0.0]))
     np.testing.assert_allclose(out[0, 2:], [-0.025 / ACCEL_SCALE, 0.0, -0.023 / ACCEL_SCALE], rtol=1e-5)
     assert (ResponseHistory(3, 0.1, 0.05).inputs, h.inputs) == (2, 3)
-    with pytest.raises(ValueError, match="pull"):
+    with pytest.raises(ValueError, match="^pull"):
         h.step(np.array([0.0]), _obs(2.2, -0.007))
-    with pytest.raises(ValueError, match="pull"):
+    with pytest.raises(ValueError, match="^pull"):
         ResponseHistory(2, 0.1, 0.05).step(np.array([0.0]), _obs(2.2, -0.007), np.array([0.0]))
-    with pytest.raises(ValueError, match="mass"):
+    with pytest.raises(ValueError, match="^mass"):
         ResponseHistory(2, 0.1, 0.05, mass=0.0)
+    assert ResponseHistory(2, 0.1, 0.05, mass=0.5).mass == 0.5  # any mass > 0 kg
+    # each environment of a batch reads its own pull: 900 N and 0 N over a 1-step window, the same response
+    two = ResponseHistory(1, 0.1, 0.05, mass=450e3)
+    two.reset(np.repeat(_obs(2.5, 0.0), 2, axis=0))
+    out = two.step(np.array([0.0, 0.0]), np.repeat(_obs(2.5, -0.001), 2, axis=0), np.array([900.0, 0.0]))
+    np.testing.assert_allclose(out[:, 4], [(-0.01 + 0.002) / ACCEL_SCALE, -0.01 / ACCEL_SCALE], rtol=1e-5)
 
 
 def test_without_the_response_inputs_the_drift_estimate_is_the_only_one():
@@ -80,7 +86,7 @@ def test_without_the_response_inputs_the_drift_estimate_is_the_only_one():
     for a, x, v, f in ((0.5, 2.4, -0.002, 900.0), (3.0, 2.3, -0.006, 1800.0), (-2.0, 2.2, -0.007, 0.0)):
         np.testing.assert_array_equal(alone.step(np.array([a]), _obs(x, v), np.array([f])),
                                       both.step(np.array([a]), _obs(x, v), np.array([f]))[:, [0, 1, 4]])
-    with pytest.raises(ValueError, match="response"):
+    with pytest.raises(ValueError, match="^response"):
         ResponseHistory(2, 0.1, 0.05, response=False)
 
 
@@ -324,6 +330,17 @@ def test_the_exported_policy_reading_the_pull_takes_its_physical_inputs(tmp_path
     want = ((actor.mu(NORM5[:, cols]).clamp(-1, 1)[:, 0] + 1) * 900.0).detach()
     torch.testing.assert_close(ts(STATE5[:, cols]), want)
     torch.testing.assert_close(ts(STATE5[1, cols]), want[1])
+
+
+@pytest.mark.filterwarnings("ignore:.*torch.jit:DeprecationWarning")
+def test_a_history_actor_without_the_load_cell_attributes_exports_four_inputs(tmp_path):
+    """An actor saved before history_pull / history_response existed reads the response, not the pull."""
+    from wsr_ppo.run.export import export_torchscript
+
+    actor = _history_actor()
+    del actor.history_pull, actor.history_response
+    ts = torch.jit.load(str(export_torchscript(actor, P, tmp_path / "policy.ts")))
+    torch.testing.assert_close(ts(STATE), ((actor.mu(NORM).clamp(-1, 1)[:, 0] + 1) * 900.0).detach())
 
 
 @pytest.mark.slow
