@@ -9,7 +9,7 @@ with ``window`` W steps of dt [s], the inputs appended to the normalised observa
     (v_t - v_{t-W}) / (W dt) / ACCEL_SCALE    the mean acceleration over the last W steps
     mean(a_{t-W}, ..., a_{t-1})               the mean command over them, a in [-1, 1] (clipped)
 
-With a load cell on the cable (``algo.history_tension``, ``mass`` given) a third input is appended:
+With a load cell on the cable (``algo.history_pull``, ``mass`` given) a third input is appended:
 
     (v_t - v_{t-W}) / (W dt) + mean(F_arrest) / m_nominal, over the same window, / ACCEL_SCALE
 

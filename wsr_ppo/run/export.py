@@ -136,9 +136,9 @@ def onnx_available() -> bool:
 def export_onnx(actor, params: EnvParams, path: str | Path) -> Path:
     """The same DeployedPolicy as ONNX (input "state" (n, 2), with history (n, 4), reading the pull (n, 5); output
     "force" (n,)); needs the ``export`` extra (pip install -e '.[export]')."""
-    history = bool(getattr(actor, "history", 0))
-    n_in = 2 + 2 * (history and getattr(actor, "history_response", True)) + (history and getattr(actor, "history_pull", False))
-    return _save_onnx(DeployedPolicy(actor, params).eval(), Path(path), torch.zeros(2, n_in), "state", "force")
+    module = DeployedPolicy(actor, params).eval()
+    n_in = 2 + 2 * module.response + module.pull  # the inputs forward reads
+    return _save_onnx(module, Path(path), torch.zeros(2, n_in), "state", "force")
 
 
 def _save_onnx(module: nn.Module, path: Path, example: torch.Tensor, input_name: str, output_name: str) -> Path:
