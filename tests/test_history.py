@@ -90,6 +90,29 @@ def test_without_the_response_inputs_the_drift_estimate_is_the_only_one():
         ResponseHistory(2, 0.1, 0.05, response=False)
 
 
+def test_the_pull_scale_divides_the_drift_estimate_only():
+    """algo.history_pull_scale: the drift estimate in units of pull_scale [m/s^2], every other input as before."""
+    base = ResponseHistory(2, 0.1, 0.05, mass=450e3)
+    scaled = ResponseHistory(2, 0.1, 0.05, mass=450e3, pull_scale=2.5e-4)
+    np.testing.assert_array_equal(scaled.reset(_obs(2.5, 0.0)), base.reset(_obs(2.5, 0.0)))
+    for a, x, v, f in ((0.5, 2.4, -0.002, 900.0), (3.0, 2.3, -0.006, 1800.0)):
+        b, s = base.step(np.array([a]), _obs(x, v), np.array([f])), scaled.step(np.array([a]), _obs(x, v), np.array([f]))
+        np.testing.assert_array_equal(s[:, :4], b[:, :4])
+        np.testing.assert_allclose(s[:, 4], 4.0 * b[:, 4], rtol=1e-6)
+    # by hand, the first step above: accel -0.01 m/s^2 + 450 N / 450 t = -0.009 m/s^2, in units of 0.25 mm/s^2
+    fresh = ResponseHistory(2, 0.1, 0.05, mass=450e3, pull_scale=2.5e-4, response=False)
+    fresh.reset(_obs(2.5, 0.0))
+    np.testing.assert_allclose(fresh.step(np.array([0.5]), _obs(2.4, -0.002), np.array([900.0]))[0], [0.96, -0.04, -0.009 / 2.5e-4], rtol=1e-5)
+    default = ResponseHistory(2, 0.1, 0.05, mass=450e3, pull_scale=ACCEL_SCALE)
+    default.reset(_obs(2.5, 0.0))
+    base.reset(_obs(2.5, 0.0))
+    np.testing.assert_array_equal(default.step(np.array([0.5]), _obs(2.4, -0.002), np.array([900.0])),
+                                  base.step(np.array([0.5]), _obs(2.4, -0.002), np.array([900.0])))  # bitwise
+    for bad in (0.0, -1e-3):
+        with pytest.raises(ValueError, match="^pull_scale must be > 0"):
+            ResponseHistory(2, 0.1, 0.05, mass=450e3, pull_scale=bad)
+
+
 def test_the_drift_estimate_is_the_plants_own_drift_on_the_true_plant():
     """Physics: dv/dt = (H(v) - F_arrest) / m, so on the nominal plant (the observer's mass is the
     true one) the estimate is the window's mean H(v) / m, whatever the cable does."""
@@ -262,6 +285,39 @@ def test_the_pull_switch_is_off_by_default_adds_one_input_and_needs_a_window():
     assert (on.actor.state_dict()[first][:, 2:5] == 0).all() and (on.actor.state_dict()[first][:, 5:] != 0).all()
 
 
+def test_the_pull_scale_switch_reaches_the_rollout_the_evaluation_and_nothing_else():
+    from wsr_ppo.run.train import PPOAgent, response_history
+
+    alone = settings(_compose("experiment=safe_docking", "algo.history=40", "algo.history_pull=true", "algo.history_response=false"))
+    scaled = settings(_compose("experiment=safe_docking", "algo.history=40", "algo.history_pull=true", "algo.history_response=false",
+                               "algo.history_pull_scale=2.5e-4"))
+    assert alone.algo["history_pull_scale"] == 1.0e-3 and response_history(alone)._pull_gain == 1.0
+    assert {k: v for k, v in scaled.cfg["algo"].items() if alone.cfg["algo"].get(k) != v} == {"history_pull_scale": 2.5e-4}
+    assert response_history(scaled)._pull_gain == pytest.approx(4.0)
+    agent = PPOAgent(scaled)
+    assert agent.actor.history_pull_scale == 2.5e-4 and agent.actor.mu[1].in_features == 4
+    # the evaluation builds the actor's own scale: the inputs it feeds are the rollout's
+    p = scaled.env.replace(**{"episode.max_steps": 12, "episode.terminate_on_success": False})
+    rec = _Recorder([0.3] * 20, 40)
+    rec.history_pull, rec.history_response, rec.history_pull_scale = True, False, 2.5e-4
+    run(p, force_policy(rec, p), 1, steps=12)
+    unscaled = _Recorder([0.3] * 20, 40)
+    unscaled.history_pull, unscaled.history_response = True, False
+    run(p, force_policy(unscaled, p), 1, steps=12)
+    got, base = torch.cat(rec.seen), torch.cat(unscaled.seen)
+    torch.testing.assert_close(got[:, :2], base[:, :2])
+    torch.testing.assert_close(got[:, 2], 4.0 * base[:, 2])
+    assert base[1:, 2].abs().min() > 0
+    for bad, what in (("algo.history_pull_scale=0", r"algo\.history_pull_scale: must be > 0"),
+                      ("algo.history_pull_scale=-1e-3", r"algo\.history_pull_scale: must be > 0")):
+        with pytest.raises(ConfigError, match=what):
+            settings(_compose("experiment=safe_docking", "algo.history=40", "algo.history_pull=true", bad))
+    with pytest.raises(ConfigError, match=r"^algo\.history_pull_scale: scales the drift estimate of algo\.history_pull"):
+        settings(_compose("experiment=safe_docking", "algo.history=40", "algo.history_pull_scale=2.5e-4"))
+    with pytest.raises(ConfigError, match=r"^algo\.history_pull_scale: scales"):
+        settings(_compose("experiment=safe_docking", "algo.history_pull=false", "algo.history_pull_scale=2.5e-4"))
+
+
 def _history_actor():
     torch.manual_seed(0)
     actor = Actor(obs_dim=4, history=10)
@@ -330,6 +386,19 @@ def test_the_exported_policy_reading_the_pull_takes_its_physical_inputs(tmp_path
     want = ((actor.mu(NORM5[:, cols]).clamp(-1, 1)[:, 0] + 1) * 900.0).detach()
     torch.testing.assert_close(ts(STATE5[:, cols]), want)
     torch.testing.assert_close(ts(STATE5[1, cols]), want[1])
+
+
+@pytest.mark.filterwarnings("ignore:.*torch.jit:DeprecationWarning")
+def test_the_exported_policy_divides_the_drift_estimate_by_the_runs_pull_scale(tmp_path):
+    from wsr_ppo.run.export import export_torchscript
+
+    torch.manual_seed(0)
+    actor = Actor(obs_dim=3, history=40, history_pull=True, history_response=False, history_pull_scale=2.5e-4)
+    with torch.no_grad():
+        actor.mu[-1].weight.mul_(100.0)
+    ts = torch.jit.load(str(export_torchscript(actor, P, tmp_path / "policy.ts")))
+    norm = torch.cat((NORM5[:, :2], STATE5[:, 4:5] / 2.5e-4), 1)
+    torch.testing.assert_close(ts(STATE5[:, [0, 1, 4]]), ((actor.mu(norm).clamp(-1, 1)[:, 0] + 1) * 900.0).detach())
 
 
 @pytest.mark.filterwarnings("ignore:.*torch.jit:DeprecationWarning")

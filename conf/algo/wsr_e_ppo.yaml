@@ -37,6 +37,8 @@ history_pull: false         # true (with history): + a third input from a load c
                             # have without it: mean acceleration + mean arresting force / nominal mass over the window
                             # (a disturbance observer; wsr_ppo/rollout/history.py). Beyond the paper, whose state is (x, v).
 history_response: true      # false (with history_pull): without the mean acceleration and command, the drift estimate alone
+history_pull_scale: 1.0e-3  # m/s^2: the drift estimate's unit as an input (with history_pull). 1 mm/s^2 as the mean
+                            # acceleration's; the compound draws' drift H(0)/m spreads by 0.25 mm/s^2 (std), a quarter of it
 anneal_lr: false            # true: both learning rates fall linearly to 0 over the run (CleanRL's anneal_lr)
 constraint: null            # null | a cost constraint on info["cost"] (PPO-Lagrangian, wsr_ppo/algos/lagrange.py;
                             # conf/algo/safe_docking.yaml documents every key)

@@ -46,13 +46,16 @@ class Actor(nn.Module):
     """``features``: an optional fixed module in front of the MLP that adds ``extra`` inputs.
     ``history``: the window [steps] of the plant-response inputs the observation carries
     (wsr_ppo.rollout.history; 0: none), ``history_pull`` (whether they read the cable's pull) and
-    ``history_response`` (whether they include the mean acceleration and command), kept so that an
-    evaluation builds the same inputs."""
+    ``history_response`` (whether they include the mean acceleration and command) and
+    ``history_pull_scale`` (the drift estimate's unit [m/s^2]), kept so that an evaluation builds the
+    same inputs."""
 
     def __init__(self, obs_dim: int = 2, act_dim: int = 1, hidden=(128, 128), log_std_init: float = 0.0, features: nn.Module | None = None, extra: int = 0,
-                 ortho_init: bool = True, history: int = 0, history_pull: bool = False, history_response: bool = True):
+                 ortho_init: bool = True, history: int = 0, history_pull: bool = False, history_response: bool = True,
+                 history_pull_scale: float = 1.0e-3):
         super().__init__()
         self.history, self.history_pull, self.history_response = int(history), bool(history_pull), bool(history_response)
+        self.history_pull_scale = float(history_pull_scale)
         self.mu = _with_features(features, mlp([obs_dim + extra, *hidden, act_dim], out_gain=0.01, ortho=ortho_init))
         self.log_std = nn.Parameter(torch.full((act_dim,), float(log_std_init)))
 

@@ -12,7 +12,7 @@ import torch
 from envs.closed_loop import envelope_violation, episode_returns, in_episode, run
 from envs.params import EnvParams
 from envs.reward import velocity_limit
-from wsr_ppo.rollout.history import ResponseHistory
+from wsr_ppo.rollout.history import ACCEL_SCALE, ResponseHistory
 
 
 #: how text says that an episode never docked (its time is nan in CSV and JSON files)
@@ -48,8 +48,8 @@ def force_policy(actor, params: EnvParams, deterministic: bool = True, generator
     if not getattr(actor, "history", 0):
         return policy
     mass = params.uuv.mass if getattr(actor, "history_pull", False) else None  # the nominal UUV's, as in training
-    response = getattr(actor, "history_response", True)
-    return _HistoryPolicy(observe, action, ResponseHistory(actor.history, params.episode.dt, r.v_max, mass, response), fmax)
+    response, scale = getattr(actor, "history_response", True), getattr(actor, "history_pull_scale", ACCEL_SCALE)
+    return _HistoryPolicy(observe, action, ResponseHistory(actor.history, params.episode.dt, r.v_max, mass, response, scale), fmax)
 
 
 class _HistoryPolicy:

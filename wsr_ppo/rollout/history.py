@@ -11,10 +11,11 @@ with ``window`` W steps of dt [s], the inputs appended to the normalised observa
 
 With a load cell on the cable (``algo.history_pull``, ``mass`` given) a third input is appended:
 
-    (v_t - v_{t-W}) / (W dt) + mean(F_arrest) / m_nominal, over the same window, / ACCEL_SCALE
+    (v_t - v_{t-W}) / (W dt) + mean(F_arrest) / m_nominal, over the same window, / pull_scale
 
 the drift H/m the UUV would have without the cable (a disturbance observer: dv/dt = (H - F_arrest) / m,
-F_arrest = 2 g(x) T the cable's measured pull toward the dock [N], envs.geometry). The command alone
+F_arrest = 2 g(x) T the cable's measured pull toward the dock [N], envs.geometry), in units of
+``pull_scale`` [m/s^2] (``algo.history_pull_scale``; ACCEL_SCALE by default). The command alone
 cannot give it while the cable pulls: the drive's and the mass's +-10% are mixed in. Without the
 response inputs (``algo.history_response: false``) the drift estimate is the only one: unlike the mean
 command, it does not feed the policy's own (exploring) actions back to it.
@@ -39,19 +40,24 @@ INPUTS = 2
 class ResponseHistory:
     """Per environment of a batch: the last W + 1 velocities and W commands (and pulls), and the
     inputs they give. ``window`` W [steps] >= 1, ``dt`` [s], ``v_max`` [m/s] (the observation's
-    scale); ``mass`` [kg] (the nominal UUV's): read the cable's pull too, a third input.
-    ``response`` False: without the first two (the drift estimate alone; needs ``mass``)."""
+    scale); ``mass`` [kg] (the nominal UUV's): read the cable's pull too, a third input, the drift
+    estimate in units of ``pull_scale`` [m/s^2]. ``response`` False: without the first two (the drift
+    estimate alone; needs ``mass``)."""
 
-    def __init__(self, window: int, dt: float, v_max: float, mass: float | None = None, response: bool = True):
+    def __init__(self, window: int, dt: float, v_max: float, mass: float | None = None, response: bool = True,
+                 pull_scale: float = ACCEL_SCALE):
         if int(window) < 1:
             raise ValueError(f"window must be >= 1 step, got {window}")
         if mass is not None and not mass > 0:
             raise ValueError(f"mass must be > 0 kg, got {mass}")
         if not response and mass is None:
             raise ValueError("response: without the response inputs the history needs the pull (mass) or it has no input")
+        if not pull_scale > 0:
+            raise ValueError(f"pull_scale must be > 0 m/s^2, got {pull_scale}")
         self.window, self.dt, self.v_max = int(window), float(dt), float(v_max)
         self.mass, self.response = None if mass is None else float(mass), bool(response)
         self.inputs = INPUTS * self.response + (self.mass is not None)
+        self._pull_gain = ACCEL_SCALE / float(pull_scale)  # 1.0 (bitwise the unscaled input) by default
 
     def reset(self, obs: np.ndarray) -> np.ndarray:
         """Start every environment from its first normalised observation (n, 2) -> (n, 2 + inputs)."""
@@ -82,5 +88,5 @@ class ResponseHistory:
         accel = (self._v[:, self._k] - oldest) * (self.v_max / (self.window * self.dt * ACCEL_SCALE))
         cols = (obs, accel, self._a.mean(1)) if self.response else (obs,)
         if self.mass is not None:
-            cols += (accel + self._f.mean(1) / (self.mass * ACCEL_SCALE),)
+            cols += ((accel + self._f.mean(1) / (self.mass * ACCEL_SCALE)) * self._pull_gain,)
         return np.column_stack(cols).astype(np.float32)

@@ -91,6 +91,7 @@ PPO_ALGO: Spec = {
     "history_zero_init": ((bool,), None, "", False),
     "history_pull": ((bool,), None, "", False),
     "history_response": ((bool,), None, "", False),
+    "history_pull_scale": (_num, _pos, "> 0 [m/s^2]", False),
     "anneal_lr": ((bool,), None, "", False),
     "adv_norm_scope": ((str,), lambda v: v in ("batch", "minibatch"), "'batch' or 'minibatch'", False),
     "grad_clip": ((str,), lambda v: v in ("per_network", "joint"), "'per_network' or 'joint'", False),
@@ -101,7 +102,7 @@ PPO_ALGO: Spec = {
     "constraint": ((dict,), None, "", True),
 }
 #: PPO keys added after runs were saved, with the value those runs had
-PPO_LATER_KEYS = {"features": None, "history": None, "history_zero_init": False, "history_pull": False, "history_response": True, "anneal_lr": False, "adv_norm_scope": "batch", "grad_clip": "per_network", "vf_coef": 1.0,
+PPO_LATER_KEYS = {"features": None, "history": None, "history_zero_init": False, "history_pull": False, "history_response": True, "history_pull_scale": 1.0e-3, "anneal_lr": False, "adv_norm_scope": "batch", "grad_clip": "per_network", "vf_coef": 1.0,
                   "constraint": None, "adv_norm_std": "population", "value_clip": "max",
                   "ortho_init": True}
 _ema = (_num, lambda v: 0 <= v < 1, "in [0, 1)", False)
@@ -271,6 +272,8 @@ def settings(cfg: DictConfig | Mapping) -> Settings:
     pick = lambda cls: cls(**{f.name: a[f.name] for f in fields(cls)}) if a["kind"] == cls.KIND else None  # noqa: E731
     if a.get("history_pull") and not a.get("history"):
         raise ConfigError("algo.history_pull: reads the cable's pull over the window of algo.history; set algo.history >= 1 step (or history_pull false)")
+    if a.get("history_pull_scale", 1.0e-3) != 1.0e-3 and not (a.get("history") and a.get("history_pull")):
+        raise ConfigError("algo.history_pull_scale: scales the drift estimate of algo.history_pull; set history_pull true (and algo.history) or leave it at 1.0e-3")
     if a.get("history") and a.get("history_response") is False and not a.get("history_pull"):
         raise ConfigError("algo.history_response: false leaves algo.history no input unless algo.history_pull is true")
     if c["env"].get("kind") == "gym":

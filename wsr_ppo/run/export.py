@@ -15,7 +15,8 @@ An actor that reads the plant's recent response (``algo.history``, wsr_ppo.rollo
 four numbers per state: [x m, v m/s, the mean acceleration over the last W steps m/s^2, the mean
 command force over them N] (W, the window, is in the run's config), so its state is (4,) or (n, 4).
 One that reads the cable's pull too (``algo.history_pull``) takes a fifth: the drift estimate m/s^2,
-the mean acceleration + the mean arresting force / the nominal mass over the window; state (5,) or (n, 5).
+the mean acceleration + the mean arresting force / the nominal mass over the window; state (5,) or (n, 5)
+(the policy divides it by the run's ``algo.history_pull_scale``, as in training).
 Without the response inputs (``algo.history_response: false``) it takes [x, v, drift estimate], (3,) or (n, 3).
 """
 
@@ -46,6 +47,7 @@ class DeployedPolicy(nn.Module):
         self.response = self.history and bool(getattr(actor, "history_response", True))  # False: x, v, drift estimate
         self.register_buffer("obs_scale", torch.tensor([params.reward.x_max, params.reward.v_max], dtype=torch.float32))
         self.accel_scale = float(ACCEL_SCALE)
+        self.pull_scale = float(getattr(actor, "history_pull_scale", ACCEL_SCALE))  # the drift estimate's unit [m/s^2]
         self.force_max = float(params.drive.force_max)
 
     # pragma below: TorchScript compiles forward, and mutmut's trampoline around a method is not
@@ -63,7 +65,7 @@ class DeployedPolicy(nn.Module):
                 if self.response:
                     o = torch.cat((o, s[:, 2:3] / self.accel_scale, s[:, 3:4] * (2.0 / self.force_max) - 1.0), dim=1)
                 if self.pull:
-                    o = torch.cat((o, s[:, -1:] / self.accel_scale), dim=1)
+                    o = torch.cat((o, s[:, -1:] / self.pull_scale), dim=1)
             else:
                 o = s / self.obs_scale
             a = self.mu(o).clamp(-1.0, 1.0)[:, 0]

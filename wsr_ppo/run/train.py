@@ -53,7 +53,7 @@ from wsr_ppo.algos.networks import Actor, Critic
 from wsr_ppo.algos.ppo import anneal_lr, make_batch, update
 from wsr_ppo.rollout.backends import make_backend
 from wsr_ppo.rollout.episodes import Collector
-from wsr_ppo.rollout.history import ResponseHistory
+from wsr_ppo.rollout.history import ACCEL_SCALE, ResponseHistory
 from wsr_ppo.algos.sac import SAC, SquashedGaussianActor
 
 CHECKPOINT = checkpoint.IN_RUN
@@ -103,7 +103,8 @@ def ppo_actor(s: Settings) -> Actor:
     a = s.algo
     return _history_init(s, Actor(hidden=tuple(a["actor_hidden"]), log_std_init=a["log_std_init"], ortho_init=a["ortho_init"],
                                   history=a.get("history") or 0, history_pull=bool(a.get("history") and a.get("history_pull")),
-                                  history_response=a.get("history_response", True), **_features(s)))
+                                  history_response=a.get("history_response", True), history_pull_scale=a.get("history_pull_scale", ACCEL_SCALE),
+                                  **_features(s)))
 
 
 def ppo_critic(s: Settings) -> Critic:
@@ -125,10 +126,12 @@ def _history_init(s: Settings, net):
 def response_history(s: Settings) -> ResponseHistory | None:
     """The rollout's plant-response inputs of ``algo.history`` (None: off), reading the cable's pull
     with ``algo.history_pull`` (the drift estimate uses the nominal UUV mass), without the mean
-    acceleration and command under ``algo.history_response: false``."""
+    acceleration and command under ``algo.history_response: false``; the drift estimate in units of
+    ``algo.history_pull_scale`` [m/s^2]."""
     w = s.algo.get("history")
     mass = s.env.uuv.mass if s.algo.get("history_pull") else None
-    return ResponseHistory(w, s.env.episode.dt, s.env.reward.v_max, mass, s.algo.get("history_response", True)) if w else None
+    return ResponseHistory(w, s.env.episode.dt, s.env.reward.v_max, mass, s.algo.get("history_response", True),
+                           s.algo.get("history_pull_scale", ACCEL_SCALE)) if w else None
 
 
 class PPOAgent:
