@@ -1,0 +1,64 @@
+# experiments/ladder.py --config-name ladder_safe_round6: the safe-docking ladder's sixth round
+# (2026-12-17), judged on its own held-out seed (conf/ladder_safe.yaml: heldout_round6, committed
+# alone before anything here was trained), beside the rung it branches from and the classical
+# controllers on the same draws (make ladder-safe runs it after the first five rounds):
+#   python experiments/ladder.py --config-name ladder_safe_round6 stage=train
+#   python experiments/ladder.py --config-name ladder_safe_round6 stage=validation
+#   python experiments/ladder.py --config-name ladder_safe_round6 stage=evaluate
+# Why this round (from the fifth, docs/results/safe_docking/round5/ladder.md): the load cell's drift
+# estimate alone (algo.history_pull, history_response false) held the tied-thrust plants (99.5% of the
+# validation draws inside the envelope, against 93.0%) but not the compound ones (60-62% against 64.5%),
+# with the policy's std still 0.76-0.82 at the end. Two causes, measured in round 5's files:
+# - the input is small: the compound plants' drift H(0)/m spreads by 0.25 mm/s^2 (std), a quarter of the
+#   input's 1 mm/s^2 unit, beside x / x_max and v / v_max of order 1; Adam moves a first-layer weight by
+#   ~lr per step whatever the input's size, so a small input's effect is learned ~4x slower. The probes
+#   here read it in units of 0.25 mm/s^2 (algo.history_pull_scale=2.5e-4): order 1, as the others;
+# - the constraint is not met in training: the last iterations' mean episode cost is 14-27 (initial_spread)
+#   and 19-20 (the drift probes) against the limit of 1, lambda still rising (1.4-1.8) when the run ends
+#   (round5/learning_curves.csv): Adam's second moment, filled by the untrained policy's ~500, damps its
+#   later steps. The second probe starts lambda at 1.5 (algo.constraint.lambda_init), where the runs end.
+# The rung: experiment=safe_docking as committed (policies/safe_docking_seed0-4, round 3's
+# initial_spread), evaluated from the committed policies, not retrained (`policies:`).
+defaults:
+  - ladder_safe
+  - _self_
+
+out_dir: docs/results/safe_docking/round6
+robustness:                 # held out: the sixth round's own seed, 1000 distinct draws per scenario
+  episodes: ${heldout_round6.episodes}
+  seed: ${heldout_round6.seed}
+  scenarios: [initial_position, initial_velocity, compound, compound_tied]
+validation:                 # what this round's choices are made on: seed 4242 as in rounds 3-5
+  seed: 4242
+  episodes: 200
+  scenarios: [initial_position, initial_velocity, compound, compound_tied]
+
+# The choice (written 2026-12-17, before any probe below was trained; round 5's rule, against the
+# committed policy): a probe becomes a rung if its seed-0 policy docks on the nominal plant inside the
+# envelope (<= 0.5% of the steps above it, <= 0.5 mm/s over) and, on the validation draws, docks more
+# compound draws inside the envelope than safe_docking_seed0 by more than 2 points while losing no more
+# than 2 points on any other of the four scenarios; of two such probes, the higher compound share (ties
+# within 2 points: the lower nominal recovery / bound). The rung then trains seeds 1-4 (its seed 0 is the
+# probe's run, copied: the same config and code). experiment=safe_docking becomes that rung only if,
+# pooled over its 5 seeds on the validation draws, it beats the committed policies on compound by more
+# than 2 points, loses no more than 2 points on any other scenario, and all 5 seeds dock on the nominal
+# plant inside the envelope; and a classical controller given the same load cell is then measured before
+# the learned one is called better than the classical ones. The held-out draws are evaluated once, after that.
+rungs:
+  - name: safe_docking
+    change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung initial_spread of conf/ladder_safe_round3.yaml), not retrained"
+    policies: safe_docking_seed{seed}
+    overrides: [experiment=safe_docking]
+probes:
+  - name: probe_drift_scaled_40
+    change: "initial_spread reading the load cell's drift estimate alone over the last 40 steps (4 s), in units of 0.25 mm/s^2 (algo.history=40, algo.history_pull=true, algo.history_response=false, algo.history_pull_scale=2.5e-4)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope,
+                env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=40, algo.history_pull=true, algo.history_response=false,
+                algo.history_pull_scale=2.5e-4]
+  - name: probe_drift_scaled_40_lambda
+    change: "probe_drift_scaled_40 with the Lagrange multiplier starting at 1.5 (algo.constraint.lambda_init=1.5), where round 5's runs ended"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope,
+                env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=40, algo.history_pull=true, algo.history_response=false,
+                algo.history_pull_scale=2.5e-4, algo.constraint.lambda_init=1.5]
