@@ -30,6 +30,8 @@ critic_hidden: [128, 64]    # Table 2
 # Beyond the paper, off here (conf/experiment/docking.yaml turns them on):
 features: null              # null | stop_point: append the nominal stop point x_s / x_max (envs/braking.py)
                             # to the observation inside both networks (wsr_ppo/algos/features.py)
+                            # | stop_point_drift: the stop point of the plant the load cell measures instead, its net
+                            # force at rest read from the drift estimate (needs history_pull)
 history: null               # null | W steps: append the plant's recent response, the mean acceleration and the
                             # mean command over the last W steps, to the observation (wsr_ppo/rollout/history.py)
 history_zero_init: false    # true: the first layers start with 0 weights on those inputs (the networks start by ignoring them)

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 #: the fixed feature layers ``algo.features`` may name (wsr_ppo.algos.features builds them)
-FEATURES = ("stop_point",)
+FEATURES = ("stop_point", "stop_point_drift")
 #: the Lagrange-multiplier methods ``algo.constraint.method`` may name (wsr_ppo.algos.lagrange)
 LAGRANGE_METHODS = ("lagrangian", "pid_lagrangian")
 

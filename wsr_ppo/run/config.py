@@ -274,6 +274,8 @@ def settings(cfg: DictConfig | Mapping) -> Settings:
         raise ConfigError("algo.history_pull: reads the cable's pull over the window of algo.history; set algo.history >= 1 step (or history_pull false)")
     if a.get("history_pull_scale", 1.0e-3) != 1.0e-3 and not (a.get("history") and a.get("history_pull")):
         raise ConfigError("algo.history_pull_scale: scales the drift estimate of algo.history_pull; set history_pull true (and algo.history) or leave it at 1.0e-3")
+    if a.get("features") == "stop_point_drift" and not (a.get("history") and a.get("history_pull")):
+        raise ConfigError("algo.features: stop_point_drift reads the load cell's drift estimate; set algo.history >= 1 step and algo.history_pull true")
     if a.get("history") and a.get("history_response") is False and not a.get("history_pull"):
         raise ConfigError("algo.history_response: false leaves algo.history no input unless algo.history_pull is true")
     if c["env"].get("kind") == "gym":

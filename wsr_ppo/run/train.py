@@ -93,7 +93,7 @@ def build(s: Settings) -> tuple[Actor, Critic, torch.optim.Adam, torch.optim.Ada
 def _features(s: Settings) -> dict:
     """The networks' inputs: the observation (with the plant-response inputs of ``algo.history``)
     and the fixed features of ``algo.features``."""
-    features, extra = feature_layer(s.algo.get("features"), s.env)
+    features, extra = feature_layer(s.algo.get("features"), s.env, s.algo.get("history_pull_scale", ACCEL_SCALE))
     h = response_history(s)
     return {"obs_dim": 2 + (h.inputs if h else 0), "features": features, "extra": extra}
 
