@@ -62,3 +62,30 @@ probes:
     overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope,
                 env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=40, algo.history_pull=true, algo.history_response=false,
                 algo.history_pull_scale=2.5e-4, algo.constraint.lambda_init=1.5]
+# The first pair by the rule (validation.csv, seed 0, 2026-12-17): neither becomes a rung. Against
+# safe_docking_seed0 (nominal 1.053 x the bound; compound 65.5%, tied 96.0%, x0 and v0 100%: round 3's
+# numbers for the same policy, reproduced here), probe_drift_scaled_40 docks nominally inside the envelope
+# (3.5 mm/s below it at worst) at 1.105 x the bound and keeps it on 100% of the x0, v0 and tied-thrust
+# draws, but on 66.0% of the compound draws (+0.5 points, the rule asks for more than 2). Its policy std
+# ended at 0.64 (round 5's unscaled drift_40: 0.82). probe_drift_scaled_40_lambda does not dock on the
+# nominal plant (too slow: 21.5% compound, 13.5% tied, 0% x0 and v0). The second pair (written before
+# either was trained, judged by the same rule): the drift estimate read the way the policy already
+# reads the plant, through its stop point. algo.features=stop_point_drift replaces the nominal stop
+# point x_s (the feature that made the docking variant dock, conf/ladder.yaml) by the stop point of the
+# plant the load cell measures: the coast's net force at rest A = m drift - B s + c s^2 instead of the
+# nominal b = 100 N (wsr_ppo/algos/features.py; the drag's shape stays nominal, the mass too). A
+# plant with less outward push coasts further: bias 50 N instead of 100 moves x_s 23 cm from 0.05 m/s
+# (tests/test_stop_point_drift.py). The same 4 s window, and a 1 s one (the estimate is noisier under
+# tension, where the mass's +-10% enters, but later data count sooner).
+  - name: probe_stop_drift_40
+    change: "probe_drift_scaled_40 with the stop point of the measured plant instead of the nominal one (algo.features=stop_point_drift)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope,
+                env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=40, algo.history_pull=true, algo.history_response=false,
+                algo.history_pull_scale=2.5e-4, algo.features=stop_point_drift]
+  - name: probe_stop_drift_10
+    change: "probe_stop_drift_40 with a 1 s window (algo.history=10)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope,
+                env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=10, algo.history_pull=true, algo.history_response=false,
+                algo.history_pull_scale=2.5e-4, algo.features=stop_point_drift]

@@ -13,7 +13,9 @@ multirun of this script (``-m stage=train job=<name>_seed<K>,...``, each job tra
 process) through the launcher named on the command line (hydra/launcher=slurm, submitit_local,
 ray_cpu; default joblib, two at a time). The rungs are cumulative (a rung's overrides are those of
 every rung above it plus its own, or with ``base: <rung>`` those of that rung plus its own: a branch
-of the ladder); probes list their overrides in full.
+of the ladder); probes list their overrides in full. A rung with ``policies: <name>_seed{seed}`` is
+the committed policies of that name (policies/, as ``load_actor`` reads them), evaluated, never
+retrained: its training metrics (return, success, wall-clock) are those the policy file does not hold.
 
 Evaluation, per run: the deterministic policy on the nominal scenario through the comparison
 harness (docked for good, recovery / time-optimal bound, overshoot, force quality), the
@@ -68,16 +70,23 @@ SERIES = ("x", "v", "force_cmd")
 
 
 def variants(c: dict) -> list[dict]:
-    """Every variant as {name, kind (rung|probe), change, overrides (full list), seeds}."""
+    """Every variant as {name, kind (rung|probe), change, overrides (full list), seeds, policies
+    (a rung's committed policies, '<name>_seed{seed}'; None: trained here)}."""
     out, acc, of = [], [], {}
     for r in c["rungs"]:  # each rung adds to the one above it, or to the rung named by its `base`
         if r.get("base") is not None and r["base"] not in of:
             raise ConfigError(f"rungs: {r['name']}.base: no rung {r['base']!r} above it")
         acc = (of[r["base"]] if r.get("base") is not None else acc) + list(r["overrides"])
         of[r["name"]] = acc
-        out.append({"name": r["name"], "kind": "rung", "change": r["change"], "overrides": acc, "seeds": list(c["seeds"])})
+        pol = r.get("policies")
+        if pol is not None and (not isinstance(pol, str) or "{seed}" not in pol):
+            raise ConfigError(f"rungs: {r['name']}.policies: a committed policy name with {{seed}} in it (e.g. 'safe_docking_seed{{seed}}'), got {pol!r}")
+        out.append({"name": r["name"], "kind": "rung", "change": r["change"], "overrides": acc, "seeds": list(c["seeds"]), "policies": pol})
     for p in c.get("probes") or []:
-        out.append({"name": p["name"], "kind": "probe", "change": p["change"], "overrides": list(p["overrides"]), "seeds": list(p["seeds"])})
+        if p.get("policies") is not None:
+            raise ConfigError(f"probes: {p['name']}.policies: only a rung may be read from committed policies")
+        out.append({"name": p["name"], "kind": "probe", "change": p["change"], "overrides": list(p["overrides"]), "seeds": list(p["seeds"]),
+                    "policies": None})
     names = [v["name"] for v in out]
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
@@ -89,7 +98,7 @@ def jobs(c: dict, runs_dir: Path) -> dict[str, list[str]]:
     """Every training of the ladder, ``<variant>_seed<k>``: its experiments/train.py overrides, in
     launch order (the top rung (experiment=docking) first, the paper's configuration last, then
     the probes: what matters most is there soonest)."""
-    vs = variants(c)
+    vs = [v for v in variants(c) if v["policies"] is None]  # committed policies are not trained
     order = [v for v in vs if v["kind"] == "rung"][::-1] + [v for v in vs if v["kind"] == "probe"]
     names = {f"{v['name']}_seed{s}": (v, s) for v in order for s in v["seeds"]}
     return {n: v["overrides"] + [f"seed={s}", f"run_dir={(runs_dir / n).resolve()}", "if_exists=skip", "progress=false"]
@@ -137,6 +146,13 @@ def run_metrics(run_dir: Path) -> dict:
     return {"policy_std": _last(it, "charts/policy_std"), "final_return": _last(it, "charts/episodic_return", 10),
             "train_success": _last(it, "charts/success_rate", 10), "train_time_s": summary["train_time_s"],
             "episodes": summary["episodes"], "scenario_trained": _scenario_name(s.env)}
+
+
+def policy_metrics(name: str) -> dict:
+    """What a committed policy's file says (its final actor and config): no training logs."""
+    actor, s = load_actor(name)
+    return {"policy_std": float(actor.log_std.detach().exp().mean()), "final_return": math.nan, "train_success": math.nan,
+            "train_time_s": math.nan, "episodes": s.top["total_episodes"], "scenario_trained": _scenario_name(s.env)}
 
 
 def _draws(names: list[str], params, c: dict, R: dict, what: str, classical: dict | None = None) -> tuple[list[dict], dict]:
@@ -257,7 +273,7 @@ def ladder_md(rows: list[dict], rob: list[dict], c: dict) -> str:
         if any(x["measure"] == "docked_in_envelope" for x in rob):
             cells += [_pooled(rob, group, s, "docked_in_envelope") for s in scen if s.startswith("compound")]
         cells += [f"{max(r['peak_force_N'] for r in rr):.0f} / {max(r['force_tv_N'] for r in rr):.0f} / {max(r['force_max_step_N'] for r in rr):.0f}",
-                  f"{np.mean([r['policy_std'] for r in rr]):.2f}", f"{np.mean([r['train_time_s'] for r in rr]):.0f}"]
+                  f"{np.mean([r['policy_std'] for r in rr]):.2f}", _fmt_seconds(np.mean([r['train_time_s'] for r in rr]))]
         lines.append("| " + " | ".join(cells) + " |")
     classical = [x for x in rob if x["variant"] not in {r["variant"] for r in rows} and x.get("draws", "heldout") == "heldout"]
     if classical:  # the classical controllers on the same held-out draws, and the ceilings
@@ -273,6 +289,10 @@ def ladder_md(rows: list[dict], rob: list[dict], c: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _fmt_seconds(t: float) -> str:
+    return "-" if math.isnan(t) else f"{t:.0f}"  # -: committed policies, whose files hold no wall-clock
+
+
 def _write(path: Path, rows: list[dict]) -> None:
     fields = list(dict.fromkeys(k for r in rows for k in r))
     with open(path, "w", newline="") as f:
@@ -286,6 +306,13 @@ def _finished_runs(c: dict, runs_dir: Path, skip_missing: bool):
     for v in variants(c):
         for seed in v["seeds"]:
             d = runs_dir / f"{v['name']}_seed{seed}"
+            if v["policies"] is not None:  # committed: policies/<name>.pt
+                pol = v["policies"].format(seed=seed)
+                names.append(d.name)
+                actors[d.name] = load_actor(pol)[0]
+                info[d.name] = {"variant": v["name"], "kind": v["kind"], "seed": seed, "change": v["change"],
+                                "overrides": " ".join(v["overrides"]), "policy": f"policies/{pol}.pt", **policy_metrics(pol)}
+                continue
             if not (d / "summary.json").is_file():
                 if skip_missing:
                     print(f"not yet trained: {d}", flush=True)
@@ -328,6 +355,8 @@ def evaluate(c: dict, runs_dir: Path, out: Path) -> None:
         r["variant"] = info[r["policy"]]["variant"] if r["policy"] in info else r["policy"]
     curves = []
     for n in names:
+        if info[n].get("policy"):
+            continue  # a committed policy: no training log
         with open(runs_dir / n / "iterations.csv", newline="") as f:
             curves += [{"variant": info[n]["variant"], "seed": info[n]["seed"], "episodes": int(r["episodes"]),
                         "return": float(r["charts/episodic_return"]), "success_rate": float(r["charts/success_rate"]),
@@ -366,6 +395,8 @@ def export(c: dict, runs_dir: Path) -> None:
     for v in variants(c):
         if v["name"] not in (c.get("export") or {}):
             continue
+        if v["policies"] is not None:
+            raise ConfigError(f"export: {v['name']} is read from committed policies ({v['policies']}); there is no run to export")
         for seed in v["seeds"]:
             d = runs_dir / f"{v['name']}_seed{seed}"
             name = f"{c['export'][v['name']]}_seed{seed}"

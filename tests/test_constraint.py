@@ -382,6 +382,17 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
         assert "algo.history_pull=true" in extra and all(o.startswith("algo.history") for o in extra), probe["name"]
     assert fifth["robustness"]["seed"] == "${heldout_round5.seed}" and fifth["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round5"]["seed"] not in (first_round, ladder["heldout_round3"]["seed"], ladder["heldout_round4"]["seed"], ladder["validation"]["seed"])
+    # the sixth round: the committed policies as its rung, probes that add only the load cell's inputs (and
+    # one the multiplier's start) to initial_spread, on a held-out seed of its own
+    sixth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round6.yaml"))
+    assert [(r["name"], r["policies"]) for r in sixth["rungs"]] == [("safe_docking", "safe_docking_seed{seed}")] and "export" not in sixth
+    for probe in sixth["probes"]:
+        extra = [o for o in probe["overrides"] if o not in fifth["rungs"][0]["overrides"]]
+        assert probe["overrides"][: len(fifth["rungs"][0]["overrides"])] == fifth["rungs"][0]["overrides"]
+        assert "algo.history_pull=true" in extra and all(o.startswith(("algo.history", "algo.constraint.lambda_init", "algo.features=stop_point_drift")) for o in extra), probe["name"]
+    assert sixth["robustness"]["seed"] == "${heldout_round6.seed}" and sixth["validation"]["seed"] == ladder["validation"]["seed"]
+    earlier = (first_round, *(ladder[f"heldout_round{k}"]["seed"] for k in (3, 4, 5)), ladder["validation"]["seed"])
+    assert ladder["heldout_round6"]["seed"] not in earlier
 
 
 def _ladder_module():
@@ -407,6 +418,33 @@ def test_a_rung_with_a_base_branches_from_that_rung_and_an_unknown_base_is_refus
     bad = {**c, "rungs": [*c["rungs"], {"name": "x", "base": "nowhere", "change": "-", "overrides": []}]}
     with pytest.raises(ConfigError, match=r"^rungs: x\.base: no rung 'nowhere' above it"):
         ladder.variants(bad)
+
+
+def test_a_rung_read_from_committed_policies_is_evaluated_never_trained(tmp_path):
+    """rungs[].policies: the committed policies/<name>.pt of each seed, loaded as they are."""
+    from omegaconf import OmegaConf
+
+    from envs import ConfigError
+    from wsr_ppo.run.train import load_actor
+
+    ladder = _ladder_module()
+    c = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round6.yaml"))
+    c["seeds"], c["probes"] = [0, 1], c["probes"][:1]
+    assert list(ladder.jobs(c, tmp_path)) == [f"{c['probes'][0]['name']}_seed0"]  # the probe only
+    names, actors, info = ladder._finished_runs(c, tmp_path, skip_missing=True)  # the probe is not trained here
+    assert names == ["safe_docking_seed0", "safe_docking_seed1"]
+    for seed, n in enumerate(names):
+        want = load_actor(f"safe_docking_seed{seed}")[0]
+        assert all(torch.equal(p, q) for p, q in zip(actors[n].state_dict().values(), want.state_dict().values()))
+        assert info[n]["policy"] == f"policies/safe_docking_seed{seed}.pt" and info[n]["episodes"] == 4200
+        assert info[n]["policy_std"] == pytest.approx(float(want.log_std.detach().exp())) and math.isnan(info[n]["train_time_s"])
+    assert ladder._fmt_seconds(math.nan) == "-" and ladder._fmt_seconds(262.4) == "262"
+    for bad, msg in (({**c, "rungs": [{**c["rungs"][0], "policies": "safe_docking_seed0"}]}, r"^rungs: safe_docking\.policies: a committed policy name with \{seed\}"),
+                     ({**c, "probes": [{**c["probes"][0], "policies": "x_seed{seed}"}]}, r"^probes: .*\.policies: only a rung")):
+        with pytest.raises(ConfigError, match=msg):
+            ladder.variants(bad)
+    with pytest.raises(ConfigError, match=r"^export: safe_docking is read from committed policies"):
+        ladder.export({**c, "export": {"safe_docking": "x"}}, tmp_path)
 
 
 def test_the_constraint_switches_are_off_everywhere_but_safe_docking():
