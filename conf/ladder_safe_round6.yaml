@@ -89,3 +89,9 @@ probes:
     overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope,
                 env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=10, algo.history_pull=true, algo.history_response=false,
                 algo.history_pull_scale=2.5e-4, algo.features=stop_point_drift]
+# The second pair by the same rule (validation.csv, seed 0, 2026-12-17): neither becomes a rung, so the
+# round adds no rung and experiment=safe_docking stays as committed. Both dock on the nominal plant inside
+# the envelope (>= 1.1 mm/s below it) and keep it on 100% of the x0 and v0 draws; probe_stop_drift_40 on
+# 49.0% of the compound draws (100% tied) at 1.214 x the bound, probe_stop_drift_10 on 60.5% (91.0% tied)
+# at 1.083, against safe_docking_seed0's 65.5% (96.0%) at 1.052. The measured plant's stop point does not
+# carry the policy past the (x, v) frontier in 4200 episodes either.
