@@ -76,6 +76,15 @@ controllers:
     margin: 0.5544405490152979  # -
     k: 10.757488330032697       # 1/s
 
+  # With a load cell on the cable (2026-12-17, round 6 of the safe-docking ladder): the envelope tracker
+  # following the braking curve of the plant the cable's measured pull reveals (wsr_ppo/controllers/
+  # envelope_load_cell.py). It reads more than the others, as the learned policies of algo.history_pull do.
+  envelope_tracking_load_cell:  # docs/results/tuning/envelope_load_cell.csv (the envelope grid, window 40 steps)
+    kind: envelope_load_cell
+    margin: 1.0             # as the nominal tracker's: on the nominal plant it is that tracker
+    k: 2.0                  # 1/s
+    window: 40              # steps (4 s), the window of the learned probes
+
 policies: {}                # name: a run directory or checkpoint of experiments/train.py
 
 # out_dir= is where the results go: Hydra then makes no folder of its own (no .hydra/ among results)

@@ -26,6 +26,10 @@ grids:
   envelope:
     margin: [0.8, 0.85, 0.9, 0.93, 0.95, 0.97, 0.99, 1.0]
     k: [0.0, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0]
+  envelope_load_cell:       # the envelope tracker's grid; the load cell's window fixed at 4 s (40 steps), the
+    margin: [0.8, 0.85, 0.9, 0.93, 0.95, 0.97, 0.99, 1.0]   # one the learned probes read (conf/ladder_safe_round6.yaml)
+    k: [0.0, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0]
+    window: [40]
 
 # Robust tuning (issue 24): the same chance as the learned controller. experiment=docking and
 # experiment=safe_docking train on the compound +-10% draws (conf/scenario/compound.yaml), so the
@@ -110,6 +114,15 @@ robust:
         margin: [0.3, 1.0]
         k: [0.0, 40.0]
       fixed: {}
+    # The tracker with a load cell (2026-12-17, round 6 of the safe-docking ladder): the same search as
+    # envelope_tracking_feasible's (space, draws, trials), the window as in its nominal tuning
+    envelope_tracking_load_cell_feasible:
+      controller: envelope_tracking_load_cell
+      feasible: envelope
+      space:
+        margin: [0.3, 1.0]
+        k: [0.0, 40.0]
+      fixed: {window: 40}
 
 # out_dir= is where the results go: Hydra then makes no folder of its own (no .hydra/ among results)
 hydra:

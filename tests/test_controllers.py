@@ -41,11 +41,11 @@ def test_controllers_run_full_episodes_within_the_force_limits(name, scenario):
     p = _free_run(load_preset("towing", **(COMPOUND if scenario == "compound" else {})))
     ctrl, raw = controllers.make(COMPARE["controllers"][name], p, name), []
 
-    def recorded(x, v):  # the controller's own output, before closed_loop's clip
-        raw.append(np.array(ctrl(x, v), dtype=float))
+    def recorded(x, v, *pull):  # the controller's own output, before closed_loop's clip
+        raw.append(np.array(ctrl(x, v, *pull), dtype=float))
         return raw[-1]
 
-    recorded.reset = ctrl.reset
+    recorded.reset, recorded.reads_pull = ctrl.reset, getattr(ctrl, "reads_pull", False)  # a load cell: the pull too
     out = run(p, recorded, 8, seed=5)
     for key in ("x", "v", "force_cmd", "drive_force", "exit_tension", "load_pressure"):
         assert np.isfinite(out[key]).all(), key

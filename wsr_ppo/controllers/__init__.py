@@ -8,6 +8,7 @@ Parameters may be arrays broadcastable to (n,), so a whole tuning grid runs as o
   constant.ConstantTension   a fixed command force (the passive winch)
   kedt_pid.KEDTPID           kinetic-energy-decay velocity reference tracked by a PID (ref. [19])
   envelope.EnvelopeTracking  the strong reference: the time-optimal braking curve, model feedforward
+  envelope_load_cell.EnvelopeLoadCell   the same with a load cell: the braking curve of the measured plant
   time_optimal               the lower bound on recovery time (not a controller)
 """
 
@@ -16,9 +17,10 @@ from __future__ import annotations
 from envs.params import ConfigError, EnvParams
 from wsr_ppo.controllers.constant import ConstantTension
 from wsr_ppo.controllers.envelope import EnvelopeTracking
+from wsr_ppo.controllers.envelope_load_cell import EnvelopeLoadCell
 from wsr_ppo.controllers.kedt_pid import KEDTPID
 
-KINDS = {"constant": ConstantTension, "kedt_pid": KEDTPID, "envelope": EnvelopeTracking}
+KINDS = {"constant": ConstantTension, "kedt_pid": KEDTPID, "envelope": EnvelopeTracking, "envelope_load_cell": EnvelopeLoadCell}
 
 
 def make(spec: dict, params: EnvParams, name: str = "controller"):
@@ -41,4 +43,4 @@ def make(spec: dict, params: EnvParams, name: str = "controller"):
     return cls(params, **{k: float(v) for k, v in spec.items()})
 
 
-__all__ = ["ConstantTension", "EnvelopeTracking", "KEDTPID", "KINDS", "make"]
+__all__ = ["ConstantTension", "EnvelopeLoadCell", "EnvelopeTracking", "KEDTPID", "KINDS", "make"]

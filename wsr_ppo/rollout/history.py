@@ -83,6 +83,10 @@ class ResponseHistory:
         self._v[:, self._k] = obs[:, 1]
         return self._inputs(obs)
 
+    def mean_velocity(self) -> np.ndarray:
+        """(n,) the mean of the window's W + 1 velocities [m/s]: where its mean acceleration and pull were read."""
+        return self._v.mean(1) * self.v_max
+
     def _inputs(self, obs: np.ndarray) -> np.ndarray:
         oldest = self._v[:, (self._k + 1) % self._v.shape[1]]
         accel = (self._v[:, self._k] - oldest) * (self.v_max / (self.window * self.dt * ACCEL_SCALE))
