@@ -84,6 +84,12 @@ controllers:
     margin: 1.0             # as the nominal tracker's: on the nominal plant it is that tracker
     k: 2.0                  # 1/s
     window: 40              # steps (4 s), the window of the learned probes
+  # Tuned as envelope_tracking_robust_feasible was (conf/tune.yaml: the same space, draws and trials)
+  envelope_tracking_load_cell_robust_feasible: # robust_envelope_tracking_load_cell_feasible.csv trial 165: 100% docked, 100% inside, 1.153 x bound
+    kind: envelope_load_cell  #   (its nominal tuning on the same draws: 98%, 20%, 0.998)
+    margin: 0.8278771591029189  # -
+    k: 0.6019947224721641        # 1/s
+    window: 40                  # steps (fixed)
 
 policies: {}                # name: a run directory or checkpoint of experiments/train.py
 
