@@ -35,18 +35,24 @@ def test_coast_distance_closed_form_equals_the_integral_of_the_water_brake():
     assert float(model.distance(np.array(0.05))) == pytest.approx(1.3605, abs=1e-4)
 
 
+def coast_to_rest(p, x0: float, v0: np.ndarray, steps: int) -> np.ndarray:
+    """Where the simulator's UUVs (plant ``p``, from x0 [m] at speeds v0 [m/s]) come to rest under a
+    zero command (the cable goes slack): the position of each at its first step with v >= 0."""
+    env = ArrestingGearVectorEnv(v0.size, p, autoreset_mode="disabled")
+    env.reset(options={"state": {"x": np.full(v0.size, x0), "v": v0}})
+    rest = np.full(v0.size, np.nan)
+    for _ in range(steps):
+        env.step(np.full((v0.size, 1), -1.0))
+        stopped = np.isnan(rest) & (env.v >= 0.0)
+        rest[stopped] = env.x[stopped]
+    return rest
+
+
 def test_stop_point_is_where_the_simulator_comes_to_rest_with_a_slack_cable():
     p = P.replace(**{"episode.terminate_on_success": False, "episode.max_steps": 100000, "episode.safe_x_min": -5.0})
     v0 = np.array([-0.05, -0.03, -0.01])
-    env = ArrestingGearVectorEnv(3, p, autoreset_mode="disabled")
-    env.reset(options={"state": {"x": np.full(3, 3.0), "v": v0}})
     predicted = CoastModel.nominal(p).stop_point(np.full(3, 3.0), v0)
-    rest = np.full(3, np.nan)
-    for _ in range(2000):
-        env.step(np.full((3, 1), -1.0))  # zero command: the cable goes slack
-        stopped = np.isnan(rest) & (env.v >= 0.0)
-        rest[stopped] = env.x[stopped]
-    np.testing.assert_allclose(rest, predicted, atol=5e-4)  # within one step's travel at the end
+    np.testing.assert_allclose(coast_to_rest(p, 3.0, v0, 2000), predicted, atol=5e-4)  # within one step's travel at the end
 
 
 def test_an_unknown_feature_is_refused_by_name():

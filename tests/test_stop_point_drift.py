@@ -8,9 +8,10 @@ import numpy as np
 import pytest
 import torch
 
-from envs import ArrestingGearVectorEnv, load_preset
+from envs import load_preset
 from envs.braking import CoastModel
 from envs.hydrodynamics import net_hydro_force
+from test_docking import coast_to_rest
 from test_history import _compose
 from wsr_ppo.algos.features import StopPointDriftFeature, StopPointFeature
 from wsr_ppo.run.config import ConfigError, settings
@@ -46,15 +47,9 @@ def test_the_feature_is_the_closed_form_stop_point_of_the_plant_whose_drift_it_r
 def test_it_is_where_the_simulator_comes_to_rest_with_a_slack_cable_on_a_plant_with_less_push():
     plant = P.replace(**{"hydro.bias": 50.0, "episode.max_steps": 4000, "episode.terminate_on_success": False})
     v0 = np.array([-0.05, -0.03, -0.01])
-    env = ArrestingGearVectorEnv(3, plant, autoreset_mode="disabled")
-    env.reset(options={"state": {"x": np.full(3, 3.0), "v": v0}})
     predicted = StopPointDriftFeature(P, SCALE).double()(_obs(P, np.full(3, 3.0), v0, _H(plant, v0)))[:, 3].numpy() * 2.5
     nominal = CoastModel.nominal(P).stop_point(np.full(3, 3.0), v0)
-    rest = np.full(3, np.nan)
-    for _ in range(4000):
-        env.step(np.full((3, 1), -1.0))  # zero command: the cable goes slack
-        stopped = np.isnan(rest) & (env.v >= 0.0)
-        rest[stopped] = env.x[stopped]
+    rest = coast_to_rest(plant, 3.0, v0, 4000)
     np.testing.assert_allclose(rest, predicted, atol=5e-4)  # within one step's travel at the end
     assert (nominal - rest > [0.2, 0.15, 0.05]).all()  # the nominal stop point is 5-23 cm short of it
 
