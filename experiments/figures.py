@@ -492,7 +492,7 @@ def round_figure(safe: Path, out: Path, name: str, probes: bool = False) -> None
         pos, free = robust_bars(ax, rob, scen, legend=False)
         if scen in PAPER["robustness"]:  # the paper's WSR-E-PPO, its success rate (Fig 16), above the top bar
             ax.plot([100 * PAPER["robustness"][scen]], [ax.get_ylim()[1] - 0.45], **PAPER_STYLE)
-        ax.set_title(f"{scen}\npossible {100 * pos:.1f}% inside the envelope, {100 * free:.1f}% under the actuator limits", fontsize=9)
+        ax.set_title(f"{scen}\npossible {100 * pos:.1f}% inside the envelope,\n{100 * free:.1f}% under the actuator limits alone", fontsize=9)
     n = int(next(r for r in rob if r.get("draws", "heldout") == "heldout")["episodes"])
     rungs = list(dict.fromkeys(r["variant"] for r in rows if r["kind"] == "rung"))
     handles = [Patch(color="C0", label="docked"), Patch(color="C2", label="docked inside the velocity envelope"),
