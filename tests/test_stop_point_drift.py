@@ -4,6 +4,8 @@ limit it is held at, and a switch that changes only that feature."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import torch
@@ -85,6 +87,9 @@ def test_the_switch_needs_the_load_cell_and_changes_only_that_feature():
             settings(_compose(*bad))
 
 
+# under mutmut (its copy of the tree, mutants/) forward is wrapped in a trampoline TorchScript cannot
+# compile; the feature's maths are tested in eager mode above, against every mutant
+@pytest.mark.skipif(Path(__file__).resolve().parent.parent.name == "mutants", reason="TorchScript cannot compile mutmut's trampolines")
 @pytest.mark.filterwarnings("ignore:.*torch.jit:DeprecationWarning")
 def test_the_exported_policy_computes_the_feature_from_the_physical_drift(tmp_path):
     from wsr_ppo.algos.networks import Actor
