@@ -70,6 +70,23 @@ def test_a_plant_without_outward_push_is_held_at_the_coast_of_no_push():
     assert (limit < CoastModel.nominal(P).stop_point(np.array([2.0, 1.0]), v)).all()
 
 
+def test_it_holds_the_speed_where_the_numpy_model_does_takes_one_observation_and_needs_the_towing_model():
+    plant = P.replace(**{"hydro.bias": 50.0})
+    model = CoastModel.nominal(plant)
+    feat = StopPointDriftFeature(P, SCALE).double()
+    x, v = np.array([1.0, 1.0, 1.0]), np.array([-2.0 * model.r2, -0.99 * model.r2, -0.5 * model.r2])  # beyond the formula's range, at its edge
+    c, s = P.drag_coeff, -v  # the coast's polynomial A + B s - c s^2 (the towing law's, for s < u_w) at every speed
+    out = feat(_obs(P, x, v, 50.0 + 2 * c * P.hydro.rel_water_speed * s - c * s * s))
+    assert out.shape == (3, 4) and torch.isfinite(out).all() and float(out[0, 3]) == pytest.approx(float(out[1, 3]), rel=1e-9)  # held at 0.99 r2
+    np.testing.assert_allclose(out[:, 3].numpy() * 2.5, model.stop_point(x, v), rtol=1e-9)
+    one = _obs(P, np.array([0.4]), np.array([-0.01]), _H(plant, np.array([-0.01])))
+    single = feat(one[0])  # one observation, as policy.ts takes it
+    assert single.shape == (4,)
+    torch.testing.assert_close(single, feat(one)[0])
+    with pytest.raises(ValueError, match=r"^env\.hydro\.mode: the stop point of the measured drift needs the towing model$"):
+        StopPointDriftFeature(load_preset("literal"), SCALE)
+
+
 def test_the_switch_needs_the_load_cell_and_changes_only_that_feature():
     from wsr_ppo.run.train import PPOAgent
 
