@@ -113,6 +113,15 @@ def test_the_pull_scale_divides_the_drift_estimate_only():
             ResponseHistory(2, 0.1, 0.05, mass=450e3, pull_scale=bad)
 
 
+def test_the_window_mean_velocity_is_each_environments_own_by_hand():
+    """mean_velocity: the mean of each environment's W + 1 velocities [m/s] (the load-cell tracker's v_bar)."""
+    h = ResponseHistory(2, 0.1, 0.05, mass=450e3)
+    h.reset(np.vstack((_obs(2.5, -0.01), _obs(2.5, -0.03))))
+    np.testing.assert_allclose(h.mean_velocity(), [-0.01, -0.03], rtol=1e-6)
+    h.step(np.zeros(2), np.vstack((_obs(2.4, -0.02), _obs(2.4, -0.04))), np.zeros(2))
+    np.testing.assert_allclose(h.mean_velocity(), [(-0.01 * 2 - 0.02) / 3, (-0.03 * 2 - 0.04) / 3], rtol=1e-6)
+
+
 def test_the_drift_estimate_is_the_plants_own_drift_on_the_true_plant():
     """Physics: dv/dt = (H(v) - F_arrest) / m, so on the nominal plant (the observer's mass is the
     true one) the estimate is the window's mean H(v) / m, whatever the cable does."""
