@@ -3,6 +3,7 @@
 Every controller has one interface, the one ``envs.closed_loop.run`` drives:
     controller.reset(n)              before an episode of n environments (stateful ones clear)
     controller(x, v) -> force [N]    state arrays (n,) in, command forces (n,) out
+    controller(x, v, pull)           with ``reads_pull`` true (a load cell): + the arresting force [N] of the last step
 Parameters may be arrays broadcastable to (n,), so a whole tuning grid runs as one batch.
 
   constant.ConstantTension   a fixed command force (the passive winch)
