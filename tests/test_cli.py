@@ -82,7 +82,7 @@ def test_runs_with_run_dir_or_resume_make_no_other_folder(tmp_path):
     assert (run / ".hydra" / "overrides.yaml").is_file() and (run / ".hydra" / "resumed" / "overrides.yaml").is_file()
     assert not list(tmp_path.rglob("*.log"))  # no empty train.log
     out = tmp_path / "tuned"
-    assert _run("tune", f"out_dir={out}", "grids.constant.force=[600.0,650.0]", "~grids.kedt_pid", "~grids.envelope", cwd=tmp_path).returncode == 0
+    assert _run("tune", f"out_dir={out}", "grids.constant.force=[600.0,650.0]", "~grids.kedt_pid", "~grids.envelope", "~grids.envelope_load_cell", cwd=tmp_path).returncode == 0
     assert sorted(p.name for p in out.iterdir()) == ["constant.csv"] and not (tmp_path / "outputs").exists()
     cmp_out = tmp_path / "compared"
     assert _run("compare", f"out_dir={cmp_out}", "~controllers.kedt_pid", "~controllers.envelope_tracking", cwd=tmp_path).returncode == 0

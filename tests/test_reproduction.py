@@ -70,8 +70,9 @@ def test_reproduce_collects_runs_into_the_result_files(tmp_path):
                        capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr[-3000:]
     rob = list(csv.DictReader((out / "robustness.csv").open()))
-    assert {r["policy"] for r in rob} == {"constant_tension", "kedt_pid", "envelope_tracking", "kedt_pid_robust", "envelope_tracking_robust",
-                                         "kedt_pid_robust_feasible", "envelope_tracking_robust_feasible", "wsr_e_ppo_seed0", "sac_seed0"}
+    classical = set(OmegaConf.load(ROOT / "conf" / "compare.yaml")["controllers"])  # every controller of conf/compare.yaml
+    assert {"constant_tension", "kedt_pid", "envelope_tracking", "envelope_tracking_robust", "envelope_tracking_load_cell"} <= classical
+    assert {r["policy"] for r in rob} == classical | {"wsr_e_ppo_seed0", "sac_seed0"}
     for r in rob:
         k = int(r["count"])
         assert int(r["episodes"]) == 4 and float(r["rate"]) == k / 4
