@@ -42,6 +42,19 @@ def _braking_curve(params: EnvParams, model: PlantModel):
     return _CURVES[key]
 
 
+def track(model: PlantModel, fmax: float, k, x, v, u_ref, du_dx, H):
+    """The tracker's law, drive force [N]: a_d = du_ref/dt + k (u_ref - u) with u = -v [m/s], the
+    exit tension T = (H + m a_d) / (2 g(x)) for the net hydrodynamic force H [N] the controller assumes,
+    divided by the capstan ratio at the cable speed; (n,) arrays, ``model`` nominal."""
+    u = -v
+    a_d = du_dx * v + k * (u_ref - u)  # du_ref/dt = (du_ref/dx)(dx/dt), plus feedback
+    g = model.g(x)
+    tension = (H + model.values["uuv.mass"] * a_d) / np.where(np.abs(g) < 1e-6, 1e-6, 2.0 * g)
+    w = -g * v
+    drive = np.maximum(tension, 0.0) / model.tension_ratio(w)
+    return np.clip(drive, 0.0, fmax)
+
+
 class EnvelopeTracking:
     PARAMS = {"margin": (lambda m: 0 < m <= 1, "in (0, 1]"), "k": (lambda k: k >= 0, ">= 0 [1/s]")}
 
@@ -62,12 +75,5 @@ class EnvelopeTracking:
 
     def __call__(self, x, v):
         x, v = np.asarray(x, dtype=float), np.asarray(v, dtype=float)
-        u = -v
         u_ref, du_dx = self.reference(x)
-        a_d = du_dx * v + self.k * (u_ref - u)  # du_ref/dt = (du_ref/dx)(dx/dt), plus feedback
-        m = self.model
-        g = m.g(x)
-        tension = (m.hydro(v) + m.values["uuv.mass"] * a_d) / np.where(np.abs(g) < 1e-6, 1e-6, 2.0 * g)
-        w = -g * v
-        drive = np.maximum(tension, 0.0) / m.tension_ratio(w)
-        return np.clip(drive, 0.0, self.fmax)
+        return track(self.model, self.fmax, self.k, x, v, u_ref, du_dx, self.model.hydro(v))

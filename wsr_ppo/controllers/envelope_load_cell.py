@@ -24,6 +24,7 @@ import numpy as np
 
 from envs.params import EnvParams
 from wsr_ppo.controllers import time_optimal
+from wsr_ppo.controllers.envelope import EnvelopeTracking, track
 from wsr_ppo.controllers.model import PlantModel
 from wsr_ppo.rollout.history import ResponseHistory
 
@@ -57,8 +58,7 @@ def braking_curves(params: EnvParams):
 
 
 class EnvelopeLoadCell:
-    PARAMS = {"margin": (lambda m: 0 < m <= 1, "in (0, 1]"), "k": (lambda k: k >= 0, ">= 0 [1/s]"),
-              "window": (lambda w: w >= 1 and float(w).is_integer(), "an integer >= 1 [steps]")}
+    PARAMS = {**EnvelopeTracking.PARAMS, "window": (lambda w: w >= 1 and float(w).is_integer(), "an integer >= 1 [steps]")}
     reads_pull = True  # envs.closed_loop.run passes the arresting force of each step
 
     def __init__(self, params: EnvParams, margin: float = 1.0, k: float = 2.0, window: float = 40):
@@ -109,10 +109,5 @@ class EnvelopeLoadCell:
         x, v = np.asarray(x, dtype=float), np.asarray(v, dtype=float)
         A = self.estimate(x, v, pull)
         u_ref, du_dx = self.reference(x, A)
-        a_d = du_dx * v + self.k * (u_ref - (-v))
-        m = self.model
-        g = m.g(x)
-        H = m.hydro(v) + (A - self.A_nom)  # the measured offset on the nominal shape
-        tension = (H + self.mass * a_d) / np.where(np.abs(g) < 1e-6, 1e-6, 2.0 * g)
-        drive = np.maximum(tension, 0.0) / m.tension_ratio(-g * v)
-        return np.clip(drive, 0.0, self.fmax)
+        # the nominal tracker's law with the measured offset on the nominal shape of H
+        return track(self.model, self.fmax, self.k, x, v, u_ref, du_dx, self.model.hydro(v) + (A - self.A_nom))

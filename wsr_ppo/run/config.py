@@ -16,6 +16,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from envs.params import ConfigError, EnvParams, from_dict
 from wsr_ppo.rollout.gym_env import VECTORIZATION, GymSettings
+from wsr_ppo.rollout.history import ACCEL_SCALE
 from wsr_ppo.algos.hyperparams import FEATURES, LAGRANGE_METHODS, PPOSettings, SACSettings
 
 __all__ = ["ConfigError", "Settings", "settings", "to_container"]
@@ -102,7 +103,7 @@ PPO_ALGO: Spec = {
     "constraint": ((dict,), None, "", True),
 }
 #: PPO keys added after runs were saved, with the value those runs had
-PPO_LATER_KEYS = {"features": None, "history": None, "history_zero_init": False, "history_pull": False, "history_response": True, "history_pull_scale": 1.0e-3, "anneal_lr": False, "adv_norm_scope": "batch", "grad_clip": "per_network", "vf_coef": 1.0,
+PPO_LATER_KEYS = {"features": None, "history": None, "history_zero_init": False, "history_pull": False, "history_response": True, "history_pull_scale": ACCEL_SCALE, "anneal_lr": False, "adv_norm_scope": "batch", "grad_clip": "per_network", "vf_coef": 1.0,
                   "constraint": None, "adv_norm_std": "population", "value_clip": "max",
                   "ortho_init": True}
 _ema = (_num, lambda v: 0 <= v < 1, "in [0, 1)", False)
@@ -272,7 +273,7 @@ def settings(cfg: DictConfig | Mapping) -> Settings:
     pick = lambda cls: cls(**{f.name: a[f.name] for f in fields(cls)}) if a["kind"] == cls.KIND else None  # noqa: E731
     if a.get("history_pull") and not a.get("history"):
         raise ConfigError("algo.history_pull: reads the cable's pull over the window of algo.history; set algo.history >= 1 step (or history_pull false)")
-    if a.get("history_pull_scale", 1.0e-3) != 1.0e-3 and not (a.get("history") and a.get("history_pull")):
+    if a.get("history_pull_scale", ACCEL_SCALE) != ACCEL_SCALE and not (a.get("history") and a.get("history_pull")):
         raise ConfigError("algo.history_pull_scale: scales the drift estimate of algo.history_pull; set history_pull true (and algo.history) or leave it at 1.0e-3")
     if a.get("features") == "stop_point_drift" and not (a.get("history") and a.get("history_pull")):
         raise ConfigError("algo.features: stop_point_drift reads the load cell's drift estimate; set algo.history >= 1 step and algo.history_pull true")
