@@ -44,6 +44,8 @@ history_pull_scale: 1.0e-3  # m/s^2: the drift estimate's unit as an input (with
 anneal_lr: false            # true: both learning rates fall linearly to 0 over the run (CleanRL's anneal_lr)
 constraint: null            # null | a cost constraint on info["cost"] (PPO-Lagrangian, wsr_ppo/algos/lagrange.py;
                             # conf/algo/safe_docking.yaml documents every key)
+pretrain: null              # null | behaviour cloning of a controller before PPO (wsr_ppo/algos/pretrain.py;
+                            # conf/algo/safe_docking_cloned.yaml documents every key)
 # Conventions of CleanRL / Stable-Baselines3 (conf/algo/cleanrl.yaml sets them, for the matched
 # validation of make validate); the values here are the paper trainer's own:
 adv_norm_scope: batch       # batch: normalise the advantages once over the batch | minibatch: per minibatch

@@ -26,6 +26,15 @@ KINDS = {"constant": ConstantTension, "kedt_pid": KEDTPID, "envelope": EnvelopeT
 
 def make(spec: dict, params: EnvParams, name: str = "controller"):
     """A controller from a config mapping ``{kind: ..., <parameters>}`` (conf/compare.yaml)."""
+    cls, spec = check(spec, name)
+    return cls(params, **{k: float(v) for k, v in spec.items()})
+
+
+def check(spec: dict, name: str = "controller"):
+    """(class, parameters) of a config mapping ``{kind: ..., <parameters>}``, validated without building
+    the controller; ConfigError names the first bad key under ``name``."""
+    if not isinstance(spec, dict):
+        raise ConfigError(f"{name}: expected a mapping {{kind: ..., <parameters>}}, got {spec!r}")
     spec = dict(spec)
     kind = spec.pop("kind", None)
     if kind not in KINDS:
@@ -41,7 +50,7 @@ def make(spec: dict, params: EnvParams, name: str = "controller"):
         check, meaning = cls.PARAMS[key]
         if not check(value):
             raise ConfigError(f"{name}.{key}: must be {meaning}, got {value!r}")
-    return cls(params, **{k: float(v) for k, v in spec.items()})
+    return cls, spec
 
 
-__all__ = ["ConstantTension", "EnvelopeLoadCell", "EnvelopeTracking", "KEDTPID", "KINDS", "make"]
+__all__ = ["ConstantTension", "EnvelopeLoadCell", "EnvelopeTracking", "KEDTPID", "KINDS", "check", "make"]

@@ -101,11 +101,12 @@ PPO_ALGO: Spec = {
     "value_clip": ((str,), lambda v: v in ("max", "clipped_prediction"), "'max' or 'clipped_prediction'", False),
     "ortho_init": ((bool,), None, "", False),
     "constraint": ((dict,), None, "", True),
+    "pretrain": ((dict,), None, "", True),
 }
 #: PPO keys added after runs were saved, with the value those runs had
 PPO_LATER_KEYS = {"features": None, "history": None, "history_zero_init": False, "history_pull": False, "history_response": True, "history_pull_scale": ACCEL_SCALE, "anneal_lr": False, "adv_norm_scope": "batch", "grad_clip": "per_network", "vf_coef": 1.0,
                   "constraint": None, "adv_norm_std": "population", "value_clip": "max",
-                  "ortho_init": True}
+                  "ortho_init": True, "pretrain": None}
 _ema = (_num, lambda v: 0 <= v < 1, "in [0, 1)", False)
 CONSTRAINT: Spec = {  # algo.constraint (wsr_ppo/algos/lagrange.py; conf/algo/safe_docking.yaml)
     "method": ((str,), lambda v: v in LAGRANGE_METHODS, f"one of {list(LAGRANGE_METHODS)}", False),
@@ -120,6 +121,14 @@ CONSTRAINT: Spec = {  # algo.constraint (wsr_ppo/algos/lagrange.py; conf/algo/sa
     "pid_delta_p_ema_alpha": _ema,
     "pid_delta_d_ema_alpha": _ema,
     "cost_critic_lr": (_num, _pos, "> 0", False),
+}
+PRETRAIN: Spec = {  # algo.pretrain (wsr_ppo/algos/pretrain.py; conf/algo/safe_docking_cloned.yaml)
+    "teacher": ((dict,), None, "", False),
+    "episodes": (_int, _pos, ">= 1 (teacher episodes)", False),
+    "epochs": (_int, _pos, ">= 1", False),
+    "minibatch": (_int, _pos, ">= 1 (samples)", False),
+    "lr": (_num, _pos, "> 0", False),
+    "noise": (_num, _nonneg, ">= 0 (action units) or null (the actor's initial sigma)", True),
 }
 SAC_ALGO: Spec = {
     "name": ((str,), None, "", False),
@@ -267,6 +276,11 @@ def settings(cfg: DictConfig | Mapping) -> Settings:
         sec[name] = _check(name, c[name], spec)
         if name == "algo" and sec[name].get("constraint") is not None:
             sec[name]["constraint"] = _check("algo.constraint", sec[name]["constraint"], CONSTRAINT)
+        if name == "algo" and sec[name].get("pretrain") is not None:
+            from wsr_ppo.controllers import check as check_controller
+
+            sec[name]["pretrain"] = p = _check("algo.pretrain", sec[name]["pretrain"], PRETRAIN)
+            check_controller(p["teacher"], "algo.pretrain.teacher")
     if not isinstance(c.get("env"), Mapping):
         raise ConfigError("env: missing section")
     a, r = sec["algo"], sec["rollout"]
@@ -320,6 +334,8 @@ def _gym_iterations(top: dict, a: dict, r: dict, g: GymSettings) -> int:
         raise ConfigError(f"algo.features: {a['features']} is a feature of the arresting gear; set null for env.kind gym")
     if a.get("history"):
         raise ConfigError(f"algo.history: {a['history']}: the plant-response inputs are the arresting gear's (its complete-episode rollouts); set null for env.kind gym")
+    if a.get("pretrain"):
+        raise ConfigError("algo.pretrain: the teachers are the arresting gear's controllers; set null for env.kind gym")
     if a.get("constraint"):
         raise ConfigError("algo.constraint: the cost constraint is implemented for the arresting gear's complete-episode trainer; set null for env.kind gym")
     if top["validation"] is not None:

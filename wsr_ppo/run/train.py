@@ -51,6 +51,7 @@ from wsr_ppo.run.logger import EPISODE_FIELDS, RunLogger
 from wsr_ppo.run.provenance import versions
 from wsr_ppo.algos.networks import Actor, Critic
 from wsr_ppo.algos.ppo import anneal_lr, make_batch, update
+from wsr_ppo.algos.pretrain import pretrain
 from wsr_ppo.rollout.backends import make_backend
 from wsr_ppo.rollout.episodes import Collector
 from wsr_ppo.rollout.history import ACCEL_SCALE, ResponseHistory
@@ -149,6 +150,16 @@ class PPOAgent:
             self.cost_critic = ppo_critic(s)
             self.opt_cost = torch.optim.Adam(self.cost_critic.parameters(), lr=c["cost_critic_lr"], eps=s.algo["adam_eps"], fused=True)
             self.multiplier = make_multiplier(c)
+
+    def pretrain(self, gen: torch.Generator) -> dict:
+        """``algo.pretrain``: the actor cloned from a controller, the critics fitted to its returns
+        (wsr_ppo.algos.pretrain); the run's log values."""
+        from wsr_ppo.controllers import make
+
+        cfg = self.s.algo["pretrain"]
+        teacher = make(cfg["teacher"], self.s.env, "algo.pretrain.teacher")
+        return pretrain(self.actor, self.critic, self.cost_critic if self.constraint else None, teacher, self.s.env,
+                        response_history(self.s), cfg, self.s.ppo.gamma, self.s.top["seed"], gen)
 
     def iteration(self, backend, seed: int, gen: torch.Generator, where: str, iteration: int = 0):
         """Phase 1: B complete episodes; phases 2-3: advantages, K epochs of PPO."""
@@ -316,6 +327,11 @@ def train(cfg, stop_after_iterations: int | None = None, overrides: list[str] | 
     fields = EPISODE_FIELDS + (("cost",) if agent_costs else ())
     logger = RunLogger(run_dir, s.cfg, resume_episodes=episodes if resuming else None, resume_iteration=it0 if resuming else None,
                        episode_fields=fields)
+    if not state and isinstance(agent, PPOAgent) and s.algo.get("pretrain"):  # a fresh run: the warm start first
+        t0 = time.perf_counter()
+        for key, value in agent.pretrain(gen).items():
+            logger.tb.add_scalar(key, value, 0)
+        elapsed += time.perf_counter() - t0
     bar = tqdm(total=top["total_episodes"], initial=episodes, unit="ep", disable=not top["progress"], dynamic_ncols=True)
     it = it0
     try:

@@ -1,0 +1,67 @@
+# experiments/ladder.py --config-name ladder_safe_round7: the safe-docking ladder's seventh round
+# (2026-12-18), judged on its own held-out seed (conf/ladder_safe.yaml: heldout_round7, committed
+# alone before anything here was written or trained), beside the rung it branches from and the
+# classical controllers on the same draws (make ladder-safe runs it after the first six rounds):
+#   python experiments/ladder.py --config-name ladder_safe_round7 stage=train
+#   python experiments/ladder.py --config-name ladder_safe_round7 stage=validation
+#   python experiments/ladder.py --config-name ladder_safe_round7 stage=evaluate
+# Why this round (from the sixth, docs/results/safe_docking/round6/ladder.md): a classical controller
+# given the load cell (envelope_tracking_load_cell_robust_feasible) keeps 90.6% of round 6's held-out
+# compound draws inside the envelope (the ceiling: 91.9%), so the information suffices; no learned
+# policy reading the same load cell passed 63.4% in 4200 episodes, with its training cost at 11-20 per
+# episode against the limit of 1 and lambda still rising when the runs ended. The search from a
+# random actor does not find the robust law within the budget. The probes here start from it instead:
+# the actor cloned from that controller (algo=safe_docking_cloned, algo.pretrain: DART behaviour
+# cloning, the critics fitted to its returns; wsr_ppo/algos/pretrain.py), then the same PPO-Lagrangian.
+# The budget stays 4200 episodes: the teacher's 240 plus 3960 of PPO.
+# The rung: experiment=safe_docking as committed (policies/safe_docking_seed0-4), not retrained.
+defaults:
+  - ladder_safe
+  - _self_
+
+out_dir: docs/results/safe_docking/round7
+robustness:                 # held out: the seventh round's own seed, 1000 distinct draws per scenario
+  episodes: ${heldout_round7.episodes}
+  seed: ${heldout_round7.seed}
+  scenarios: [initial_position, initial_velocity, compound, compound_tied]
+validation:                 # what this round's choices are made on: seed 4242 as in rounds 3-6
+  seed: 4242
+  episodes: 200
+  scenarios: [initial_position, initial_velocity, compound, compound_tied]
+
+# The choice (written 2026-12-18, before any probe below was trained; round 6's rule, against the
+# committed policy): a probe becomes a rung if its seed-0 policy docks on the nominal plant inside the
+# envelope (<= 0.5% of the steps above it, <= 0.5 mm/s over) and, on the validation draws, docks more
+# compound draws inside the envelope than safe_docking_seed0 by more than 2 points while losing no more
+# than 2 points on any other of the four scenarios; of two such probes, the higher compound share (ties
+# within 2 points: the lower nominal recovery / bound). The rung then trains seeds 1-4 (its seed 0 is the
+# probe's run, copied: the same config and code). experiment=safe_docking becomes that rung only if,
+# pooled over its 5 seeds on the validation draws, it beats the committed policies on compound by more
+# than 2 points, loses no more than 2 points on any other scenario, and all 5 seeds dock on the nominal
+# plant inside the envelope. It is called better than the classical controllers only against the
+# load-cell tracker (the same information) on the held-out draws, which are evaluated once, after that.
+# Its nominal recovery / bound is reported beside it either way (the teacher's is 1.166).
+rungs:
+  - name: safe_docking
+    change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung initial_spread of conf/ladder_safe_round3.yaml), not retrained"
+    policies: safe_docking_seed{seed}
+    overrides: [experiment=safe_docking]
+probes:
+  # The first pair: the exploration noise the cloned actor starts with. sigma = 1 (log_std_init 0, as
+  # every rung so far) is +-900 N of noise on each step's command: the stochastic policy of the first
+  # iterations leaves the teacher's envelope, lambda rises from its cost, and PPO may drift from the
+  # clone before it improves on it; sigma = 0.22 (log_std_init -1.5; from a random actor, round 1's
+  # probe_lagrangian_limit25_std022 kept 26% of the compound draws) keeps the first iterations near the teacher. The DART noise of the teacher's
+  # rollouts is the same sigma (algo.pretrain.noise null).
+  - name: probe_cloned_40
+    change: "drift_scaled_40 (round 6) started from the load-cell tracker, cloned (algo=safe_docking_cloned: 240 teacher episodes, then 3960 of PPO-Lagrangian)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking_cloned, total_episodes=3960, env.scenario.feasible=envelope,
+                env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=40, algo.history_pull=true, algo.history_response=false,
+                algo.history_pull_scale=2.5e-4]
+  - name: probe_cloned_40_std022
+    change: "probe_cloned_40 with sigma 0.22 at the start (algo.log_std_init=-1.5) and in the teacher's rollouts"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking_cloned, total_episodes=3960, env.scenario.feasible=envelope,
+                env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=40, algo.history_pull=true, algo.history_response=false,
+                algo.history_pull_scale=2.5e-4, algo.log_std_init=-1.5]
