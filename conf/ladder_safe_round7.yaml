@@ -65,3 +65,36 @@ probes:
     overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking_cloned, total_episodes=3960, env.scenario.feasible=envelope,
                 env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=40, algo.history_pull=true, algo.history_response=false,
                 algo.history_pull_scale=2.5e-4, algo.log_std_init=-1.5]
+# The first pair by the rule (validation.csv, seed 0, 2026-12-18): neither becomes a rung. Against
+# safe_docking_seed0 (nominal 1.053 x the bound; compound 65.5%, tied 96.0%, x0 and v0 100%),
+# probe_cloned_40 docks nominally inside the envelope at 1.089 x the bound, keeps it on 100% of the x0 and
+# v0 draws, 63.0% of the compound ones (-2.5 points) and 89.5% of the tied ones; probe_cloned_40_std022
+# at 1.077: 56.0% and 88.0% (compound docked 69.5%). PPO undid the clone: the development check's clone
+# kept ~78% of its compound draws (the teacher 87%). In training, the batches' mean episode cost rose
+# from the clone's (0-5 at sigma 0.22; 60-115 at sigma 1, its noise alone) to 15-20 and stayed there
+# while lambda climbed at Adam's ~0.035 an iteration to 3.1 (sigma 1) and 4.3 (sigma 0.22) at the end: the
+# reward's pull toward speed moved the policy off the teacher's margin faster than the multiplier answered.
+# The second pair (written before either was trained, judged by the same rule), from probe_cloned_40 (the
+# better of the two): the multiplier made to answer. The PID Lagrangian (Stooke et al. 2020; the gains of
+# conf/algo/safe_docking.yaml) wound up to ~70 from a random actor's cost of ~500 in round 1 and never
+# docked; from the clone, whose cost is that of its noise, its proportional term answers a rise within an
+# iteration. And the plain Lagrangian started at lambda 3, where probe_cloned_40 ended. A third, cheap run
+# measures what PPO starts from: the clone after a single PPO iteration (270 of the 4200 episodes).
+  - name: probe_cloned_40_pid
+    change: "probe_cloned_40 with the PID Lagrangian (algo.constraint.method=pid_lagrangian; kp 0.1, ki 0.01, kd 0.01)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking_cloned, total_episodes=3960, env.scenario.feasible=envelope,
+                env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=40, algo.history_pull=true, algo.history_response=false,
+                algo.history_pull_scale=2.5e-4, algo.constraint.method=pid_lagrangian]
+  - name: probe_cloned_40_lambda3
+    change: "probe_cloned_40 with the Lagrange multiplier starting at 3 (algo.constraint.lambda_init=3.0), where probe_cloned_40 ended"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking_cloned, total_episodes=3960, env.scenario.feasible=envelope,
+                env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=40, algo.history_pull=true, algo.history_response=false,
+                algo.history_pull_scale=2.5e-4, algo.constraint.lambda_init=3.0]
+  - name: probe_cloned_40_first_iteration
+    change: "probe_cloned_40 stopped after one PPO iteration (total_episodes=30): the clone PPO starts from"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking_cloned, total_episodes=30, env.scenario.feasible=envelope,
+                env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=40, algo.history_pull=true, algo.history_response=false,
+                algo.history_pull_scale=2.5e-4]
