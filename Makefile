@@ -147,7 +147,7 @@ ladder: $(STAMP) ## the docking ladder: train (45 runs, ~2.5 h on 2 cores, re-en
 # as a constraint -> trained on the plants that can keep it -> (round 3) and from a spread of starts (experiment=safe_docking), 5 seeds each, and the probes; choose on the validation
 # draws (stage=validation -> validation.csv), then the held-out draws; into docs/results/safe_docking/.
 SAFE_RUNS ?= outputs/ladder_safe
-ladder-safe: $(STAMP) ## the safe-docking ladder: train (53 runs two at a time, re-entrant: the first 25 ~1 h, the sensors rung's 5 26 min, the cost_margin rung's 5 19 min, the 4 margin probes 18 min, the 4 aim and feasible-plant probes 17 min, the 8 feasible-plant rung runs 27 min), validate (4 min) and evaluate (~25 min for the 53 runs, one thread, beside a one-core job); then the third round (conf/ladder_safe_round3.yaml: 2 probes 6.5 min, the rung's 4 more seeds 13 min, validation ~4 min, its own held-out draws 6.7 min); then the fourth round (conf/ladder_safe_round4.yaml: 4 probes, ~11 min a pair, validation ~3 min, its own held-out draws); then the fifth (conf/ladder_safe_round5.yaml: 4 probes, 17-18 min a pair on 2026-12-17's machine, validation ~3-4 min, its own held-out draws ~19 min); then the sixth (conf/ladder_safe_round6.yaml: the committed policies and 4 probes, 12-17 min a pair beside other jobs, validation 2-3 min, its own held-out draws ~10.5 min), plot -> docs/results/safe_docking/
+ladder-safe: $(STAMP) ## the safe-docking ladder: train (53 runs two at a time, re-entrant: the first 25 ~1 h, the sensors rung's 5 26 min, the cost_margin rung's 5 19 min, the 4 margin probes 18 min, the 4 aim and feasible-plant probes 17 min, the 8 feasible-plant rung runs 27 min), validate (4 min) and evaluate (~25 min for the 53 runs, one thread, beside a one-core job); then the third round (conf/ladder_safe_round3.yaml: 2 probes 6.5 min, the rung's 4 more seeds 13 min, validation ~4 min, its own held-out draws 6.7 min); then the fourth round (conf/ladder_safe_round4.yaml: 4 probes, ~11 min a pair, validation ~3 min, its own held-out draws); then the fifth (conf/ladder_safe_round5.yaml: 4 probes, 17-18 min a pair on 2026-12-17's machine, validation ~3-4 min, its own held-out draws ~19 min); then the sixth (conf/ladder_safe_round6.yaml: the committed policies and 4 probes, 12-17 min a pair beside other jobs, validation 2-3 min, its own held-out draws ~10.5 min); then the seventh (conf/ladder_safe_round7.yaml: the committed policies and 5 probes started from a cloned controller, ~25 min a pair, validation ~4 min, its own held-out draws), plot -> docs/results/safe_docking/
 	$(PIN)
 	$(PY) experiments/ladder.py --config-name ladder_safe stage=train runs_dir=$(SAFE_RUNS) $(LAUNCH)
 	$(PY) experiments/ladder.py --config-name ladder_safe stage=validation runs_dir=$(SAFE_RUNS)
@@ -164,6 +164,9 @@ ladder-safe: $(STAMP) ## the safe-docking ladder: train (53 runs two at a time, 
 	$(PY) experiments/ladder.py --config-name ladder_safe_round6 stage=train runs_dir=$(SAFE_RUNS) $(LAUNCH)
 	$(PY) experiments/ladder.py --config-name ladder_safe_round6 stage=validation runs_dir=$(SAFE_RUNS)
 	$(PY) experiments/ladder.py --config-name ladder_safe_round6 stage=evaluate runs_dir=$(SAFE_RUNS)
+	$(PY) experiments/ladder.py --config-name ladder_safe_round7 stage=train runs_dir=$(SAFE_RUNS) $(LAUNCH)
+	$(PY) experiments/ladder.py --config-name ladder_safe_round7 stage=validation runs_dir=$(SAFE_RUNS)
+	$(PY) experiments/ladder.py --config-name ladder_safe_round7 stage=evaluate runs_dir=$(SAFE_RUNS)
 	$(PY) experiments/figures.py
 
 model-figures: $(STAMP) ## regenerate the open-loop figures of docs/model.md

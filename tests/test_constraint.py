@@ -164,6 +164,16 @@ def test_cost_advantages_are_the_gae_of_the_costs():
     torch.testing.assert_close(b.cost_returns, want)  # + V_c = 0
     adv, _ = gae(costs, torch.zeros(T, B), torch.zeros(T, B), term, trunc, 0.9, 0.5)
     torch.testing.assert_close(b.cost_advantages, adv[valid])
+    # algo.constraint.cost_gamma: the costs' own discount, the reward's untouched
+    critic = Critic()
+    b98, b99 = (make_batch(ro, Actor(), critic, s, cost_critic=_Zero(), cost_gamma=g) for g in (None, 0.99))
+    gl = 0.99 * 0.5
+    env0 = [sum(gl**k * float(costs[t + k, 0]) for k in range(T - t)) for t in range(T)]
+    env1 = [sum(gl**k * float(costs[t + k, 1]) for k in range(3 - t)) for t in range(3)]
+    want = torch.tensor([env0[0], env1[0], env0[1], env1[1], env0[2], env1[2], env0[3], env0[4]])
+    torch.testing.assert_close(b99.cost_advantages, want)
+    torch.testing.assert_close(b99.advantages, b98.advantages, rtol=0, atol=0)
+    torch.testing.assert_close(make_batch(ro, Actor(), Critic(), s, cost_critic=_Zero(), cost_gamma=0.9).cost_advantages, b.cost_advantages, rtol=0, atol=0)
     ro.costs = None  # an env that reports no cost, under a constrained algo
     with pytest.raises(ValueError, match=r"^algo\.constraint: the rollout has no per-step cost \(the env reports no info\['cost'\]\)$"):
         make_batch(ro, Actor(), Critic(), s, cost_critic=_Zero())
@@ -393,6 +403,19 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     assert sixth["robustness"]["seed"] == "${heldout_round6.seed}" and sixth["validation"]["seed"] == ladder["validation"]["seed"]
     earlier = (first_round, *(ladder[f"heldout_round{k}"]["seed"] for k in (3, 4, 5)), ladder["validation"]["seed"])
     assert ladder["heldout_round6"]["seed"] not in earlier
+    # the seventh round: the committed policies as its rung, probes from initial_spread with the load cell's
+    # drift input of round 6's probe_drift_scaled_40, started from the cloned load-cell tracker (algo.pretrain)
+    seventh = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round7.yaml"))
+    assert seventh["rungs"] == sixth["rungs"] and "export" not in seventh
+    drift = next(p["overrides"] for p in sixth["probes"] if p["name"] == "probe_drift_scaled_40")
+    for probe in seventh["probes"]:
+        swapped = [o.replace("algo=safe_docking_cloned", "algo=safe_docking") for o in probe["overrides"]]
+        extra = [o for o in swapped if o not in drift]
+        assert "algo=safe_docking_cloned" in probe["overrides"], probe["name"]
+        assert all(o.startswith(("total_episodes=", "algo.log_std_init", "algo.constraint.")) for o in extra), (probe["name"], extra)
+        assert sorted(set(drift) - set(swapped)) == ["total_episodes=4200"], probe["name"]  # only the budget differs
+    assert seventh["robustness"]["seed"] == "${heldout_round7.seed}" and seventh["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round7"]["seed"] not in (*earlier, ladder["heldout_round6"]["seed"])
 
 
 def _ladder_module():
@@ -465,6 +488,8 @@ def test_the_constraint_switches_are_off_everywhere_but_safe_docking():
                                           ("algo.constraint.cost_limit=-1", "algo.constraint.cost_limit"),
                                           ("algo.constraint.pid_delta_p_ema_alpha=1.0", "algo.constraint.pid_delta_p_ema_alpha"),
                                           ("+algo.constraint.typo=1", "algo.constraint.typo"),
+                                          ("algo.constraint.cost_gamma=1.5", "algo.constraint.cost_gamma"),
+                                          ("algo.constraint.cost_gamma=0", "algo.constraint.cost_gamma"),
                                           ("env.reward.stop_speed_cap=always", "env.reward.stop_speed_cap"),
                                           ("env.reward.cost_unit=0", "env.reward.cost_unit"),
                                           ("env.reward.stop_aim=0.1", "env.reward.stop_aim"),

@@ -20,7 +20,7 @@ from wsr_ppo.run.config import settings
 
 from test_trainer import ROOT
 
-P = load_preset("towing")
+P = load_preset("towing").replace(**{"episode.max_steps": 400})  # 40 s: enough steps to read, one braking-curve solve for the file
 TEACHER = {"kind": "envelope_load_cell", "margin": 0.83, "k": 0.6, "window": 40}
 #: experiment=safe_docking reading the load cell as round 6's drift probes, from the cloned teacher
 CLONED = ("experiment=safe_docking", "algo=safe_docking_cloned", "algo.history=40", "algo.history_pull=true", "algo.history_response=false",
@@ -75,18 +75,24 @@ def test_dart_noise_is_executed_but_the_labels_are_the_teachers_own():
     executed = 2.0 * out["force_cmd"] / P.drive.force_max - 1.0
     free = valid & (np.abs(labels) < 0.4) & (np.abs(executed) < 0.999)  # neither side clipped
     noise = (executed - labels)[free]
-    assert free.sum() > 500
+    assert free.sum() > 200
     assert abs(noise.std() - 0.2) < 0.02 and abs(noise.mean()) < 0.02
-    assert not np.allclose(out["x"][:300], run(P, controllers.make(TEACHER, P), 4)["x"][:300])  # the noise moved the UUV
+    assert not np.allclose(out["x"], run(P, controllers.make(TEACHER, P), 4)["x"])  # the noise moved the UUV
 
 
 def test_teacher_data_keeps_each_episodes_own_steps_and_its_returns():
-    p = P.replace(**{"episode.max_steps": 300})
-    d = teacher_data(controllers.make(TEACHER, p), p, _history(), 3, 0.1, 0.98, 7)
-    out = run(p, _Recorder(controllers.make(TEACHER, p), p, _history(), 0.1, np.random.default_rng(7)), 3, seed=7)
+    fast = {"kind": "constant", "force": 0.0}  # no braking, from 0.06 m/s: above the envelope, the episodes cost something
+    p = P.replace(**{"episode.v0": -0.06})
+    d = teacher_data(controllers.make(fast, p), p, _history(), 3, 0.1, 0.98, 7)
+    out = run(p, _Recorder(controllers.make(fast, p), p, _history(), 0.1, np.random.default_rng(7)), 3, seed=7)
     valid = in_episode(out)
-    assert d["labels"].shape == (valid.sum(),) and d["obs"].shape == (valid.sum(), 3)
+    assert d["labels"].shape == (valid.sum(),) and d["obs"].shape == (valid.sum(), 3) and (out["cost"][valid] > 0).sum() > 10
     np.testing.assert_allclose(d["returns"].numpy(), returns_to_go(out["reward"], valid, 0.98)[valid].astype(np.float32))
+    np.testing.assert_allclose(d["cost_returns"].numpy(), returns_to_go(out["cost"], valid, 0.98)[valid].astype(np.float32))
+    d999 = teacher_data(controllers.make(fast, p), p, _history(), 3, 0.1, 0.98, 7, cost_gamma=0.999)  # the cost's own discount
+    np.testing.assert_array_equal(d999["returns"].numpy(), d["returns"].numpy())
+    np.testing.assert_allclose(d999["cost_returns"].numpy(), returns_to_go(out["cost"], valid, 0.999)[valid].astype(np.float32))
+    assert not np.allclose(d999["cost_returns"].numpy(), d["cost_returns"].numpy())
     assert pretrain_seed(0) != pretrain_seed(1) and pretrain_seed(0) == pretrain_seed(0)
 
 
@@ -95,7 +101,7 @@ def test_regress_starts_at_the_targets_mean_and_fits_a_line():
     x = torch.linspace(-1, 1, 512)[:, None]
     y = 3.0 * x[:, 0] - 240.0
     net = torch.nn.Linear(1, 1)
-    losses = regress(net, x, y, 200, 64, 0.05, torch.Generator().manual_seed(0))
+    losses = regress(net, x, y, 40, 64, 0.05, torch.Generator().manual_seed(0))
     assert losses[-1] < 1e-3 < losses[0]
     assert abs(net.weight.item() - 3.0) < 0.02 and abs(net.bias.item() + 240.0) < 0.02
 
@@ -135,17 +141,17 @@ def test_pretraining_moves_the_networks_only_and_is_seeded():
 
 @pytest.mark.slow
 def test_the_clone_flies_its_teachers_trajectory_on_the_nominal_plant():
-    """30 teacher episodes of the nominal plant, 8 passes: the cloned actor docks inside the envelope
+    """30 teacher episodes of the nominal plant, 20 passes (8 leave it at rest 0.11 m out, outside the box): the cloned actor docks inside the envelope
     within 5% of the teacher's recovery time (a regression on wrong labels or wrong inputs cannot)."""
     from wsr_ppo.analysis.evaluation import episode_metrics, force_policy
     from wsr_ppo.run.train import PPOAgent
 
-    s = settings(_compose(*CLONED, "algo.log_std_init=-1.5", "algo.pretrain.episodes=30", "scenario=nominal", "env.scenario.x0_range=0",
+    s = settings(_compose(*CLONED, "algo.log_std_init=-1.5", "algo.pretrain.episodes=30", "scenario=nominal", "algo.pretrain.epochs=20", "env.scenario.x0_range=0",
                           "env.scenario.v0_range=0"))
     agent = PPOAgent(s)
     logs = agent.pretrain(torch.Generator().manual_seed(0))
     assert logs["pretrain/actor_mse"] < 0.02, logs
-    p = P.replace(**{"episode.max_steps": 2000, "episode.terminate_on_success": False})
+    p = load_preset("towing").replace(**{"episode.max_steps": 2000, "episode.terminate_on_success": False})
     clone, teacher = (episode_metrics(run(p, pol, 1), p, 0.001) for pol in (force_policy(agent.actor, p, True), controllers.make(s.algo["pretrain"]["teacher"], p)))
     assert clone["docked"][0] and clone["envelope_time_share"][0] <= 0.005 and clone["envelope_excess_mps"][0] <= 0.0005, clone
     assert abs(clone["recovery_time_s"][0] / teacher["recovery_time_s"][0] - 1) < 0.05, (clone["recovery_time_s"], teacher["recovery_time_s"])

@@ -30,3 +30,6 @@ constraint:
   pid_delta_p_ema_alpha: 0.95
   pid_delta_d_ema_alpha: 0.95
   cost_critic_lr: 1.0e-3    # = critic_lr (Table 4)
+  # The cost's discount (null: algo.gamma, 0.98, the paper's for the reward). The multiplier weighs the
+  # undiscounted episode cost; a gamma of 0.98 credits a cost to the last ~50 steps (5 s) before it only.
+  cost_gamma: null

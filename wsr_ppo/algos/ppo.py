@@ -53,9 +53,11 @@ def _values(critic: nn.Module, rollout: Rollout):
     return values, next_values
 
 
-def make_batch(rollout: Rollout, actor, critic: nn.Module, s: PPOSettings, cost_critic: nn.Module | None = None) -> Batch:
+def make_batch(rollout: Rollout, actor, critic: nn.Module, s: PPOSettings, cost_critic: nn.Module | None = None,
+               cost_gamma: float | None = None) -> Batch:
     """Phase 2: V on every state, GAE, and the old log-probs of the stored actions; with a
-    ``cost_critic`` also the cost advantages and targets of ``rollout.costs``."""
+    ``cost_critic`` also the cost advantages and targets of ``rollout.costs``, discounted by
+    ``cost_gamma`` (None: the reward's gamma)."""
     with torch.no_grad():
         T, B = rollout.rewards.shape
         values, next_values = _values(critic, rollout)
@@ -69,7 +71,8 @@ def make_batch(rollout: Rollout, actor, critic: nn.Module, s: PPOSettings, cost_
             if rollout.costs is None:
                 raise ValueError("algo.constraint: the rollout has no per-step cost (the env reports no info['cost'])")
             cv, cnext = _values(cost_critic, rollout)
-            cadv, cret = gae(rollout.costs, cv, cnext, rollout.terminated, rollout.truncated, s.gamma, s.gae_lambda)
+            cg = s.gamma if cost_gamma is None else cost_gamma
+            cadv, cret = gae(rollout.costs, cv, cnext, rollout.terminated, rollout.truncated, cg, s.gae_lambda)
             batch.cost_advantages, batch.cost_returns, batch.cost_values = cadv[m], cret[m], cv[m]
         return batch
 

@@ -87,9 +87,11 @@ def returns_to_go(rewards: np.ndarray, valid: np.ndarray, gamma: float) -> np.nd
     return out
 
 
-def teacher_data(teacher, params: EnvParams, history: ResponseHistory | None, episodes: int, noise: float, gamma: float, seed: int) -> dict:
+def teacher_data(teacher, params: EnvParams, history: ResponseHistory | None, episodes: int, noise: float, gamma: float, seed: int,
+                 cost_gamma: float | None = None) -> dict:
     """The teacher's noisy rollouts: flat tensors ``obs`` (N, obs_dim), ``labels`` (N,), ``returns`` and
-    ``cost_returns`` (N,) over every step of the ``episodes`` episodes, and ``success`` (episodes,)."""
+    ``cost_returns`` (N,, discounted by ``cost_gamma``; None: ``gamma``) over every step of the
+    ``episodes`` episodes, and ``success`` (episodes,)."""
     rec = _Recorder(teacher, params, history, noise, np.random.default_rng(seed))
     out = closed_loop.run(params, rec, episodes, seed=seed)
     valid = closed_loop.in_episode(out)
@@ -97,7 +99,7 @@ def teacher_data(teacher, params: EnvParams, history: ResponseHistory | None, ep
     flat = lambda a: torch.from_numpy(np.ascontiguousarray(a[valid]))  # noqa: E731
     return {"obs": flat(obs), "labels": flat(labels),
             "returns": flat(returns_to_go(out["reward"], valid, gamma).astype(np.float32)),
-            "cost_returns": flat(returns_to_go(out["cost"], valid, gamma).astype(np.float32)),
+            "cost_returns": flat(returns_to_go(out["cost"], valid, gamma if cost_gamma is None else cost_gamma).astype(np.float32)),
             "success": out["success"]}
 
 
@@ -123,11 +125,12 @@ def regress(net: nn.Module, inputs: torch.Tensor, targets: torch.Tensor, epochs:
 
 
 def pretrain(actor, critic, cost_critic, teacher, params: EnvParams, history: ResponseHistory | None, cfg: dict, gamma: float,
-             seed: int, generator: torch.Generator) -> dict:
-    """Steps 1-3 of the module docstring on the networks, in place. ``cfg``: algo.pretrain. Returns the
-    losses of the last pass and the teacher's success share, for the run's log."""
+             seed: int, generator: torch.Generator, cost_gamma: float | None = None) -> dict:
+    """Steps 1-3 of the module docstring on the networks, in place. ``cfg``: algo.pretrain; the cost
+    critic's returns discounted by ``cost_gamma`` (None: ``gamma``). Returns the losses of the last
+    pass and the teacher's success share, for the run's log."""
     noise = cfg["noise"] if cfg["noise"] is not None else float(actor.log_std.detach().exp().mean())
-    data = teacher_data(teacher, params, history, cfg["episodes"], noise, gamma, pretrain_seed(seed))
+    data = teacher_data(teacher, params, history, cfg["episodes"], noise, gamma, pretrain_seed(seed), cost_gamma)
     if not torch.isfinite(data["returns"]).all() or not torch.isfinite(data["obs"]).all():
         raise FloatingPointError("algo.pretrain: the teacher's rollouts hold non-finite observations or returns")
     fit = lambda net, y: regress(net, data["obs"], y, cfg["epochs"], cfg["minibatch"], cfg["lr"], generator)[-1]  # noqa: E731

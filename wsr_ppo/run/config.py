@@ -121,7 +121,10 @@ CONSTRAINT: Spec = {  # algo.constraint (wsr_ppo/algos/lagrange.py; conf/algo/sa
     "pid_delta_p_ema_alpha": _ema,
     "pid_delta_d_ema_alpha": _ema,
     "cost_critic_lr": (_num, _pos, "> 0", False),
+    "cost_gamma": (_num, _unit, "in (0, 1] or null (algo.gamma)", True),
 }
+#: algo.constraint keys added after runs were saved, with the value those runs had
+CONSTRAINT_LATER_KEYS = {"cost_gamma": None}
 PRETRAIN: Spec = {  # algo.pretrain (wsr_ppo/algos/pretrain.py; conf/algo/safe_docking_cloned.yaml)
     "teacher": ((dict,), None, "", False),
     "episodes": (_int, _pos, ">= 1 (teacher episodes)", False),
@@ -246,6 +249,9 @@ def with_later_keys(c: dict) -> dict:
             continue
         for key, old in later.items():
             sec.setdefault(key, old)
+        if name == "algo" and isinstance(sec.get("constraint"), dict):
+            for key, old in CONSTRAINT_LATER_KEYS.items():
+                sec["constraint"].setdefault(key, old)
     return c
 
 

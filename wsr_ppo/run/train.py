@@ -158,8 +158,9 @@ class PPOAgent:
 
         cfg = self.s.algo["pretrain"]
         teacher = make(cfg["teacher"], self.s.env, "algo.pretrain.teacher")
-        return pretrain(self.actor, self.critic, self.cost_critic if self.constraint else None, teacher, self.s.env,
-                        response_history(self.s), cfg, self.s.ppo.gamma, self.s.top["seed"], gen)
+        c = self.constraint or {}
+        return pretrain(self.actor, self.critic, self.cost_critic if c else None, teacher, self.s.env, response_history(self.s), cfg,
+                        self.s.ppo.gamma, self.s.top["seed"], gen, cost_gamma=c.get("cost_gamma"))
 
     def iteration(self, backend, seed: int, gen: torch.Generator, where: str, iteration: int = 0):
         """Phase 1: B complete episodes; phases 2-3: advantages, K epochs of PPO."""
@@ -177,7 +178,7 @@ class PPOAgent:
         else:  # the multiplier first, from this batch's mean episode cost (OmniSafe's order)
             jc = float(ro.cost_returns.mean())
             lam = self.multiplier.update(jc)
-            batch = make_batch(ro, self.actor, self.critic, self.s.ppo, self.cost_critic)
+            batch = make_batch(ro, self.actor, self.critic, self.s.ppo, self.cost_critic, self.constraint["cost_gamma"])
             losses = update(self.actor, self.critic, self.opt_actor, self.opt_critic, batch, self.s.ppo, gen, where=where,
                             cost=(self.cost_critic, self.opt_cost, lam), critic_process=self.critic_process)
             losses.update({"charts/episode_cost": jc, "charts/lagrange_multiplier": lam})
