@@ -98,3 +98,30 @@ probes:
     overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking_cloned, total_episodes=30, env.scenario.feasible=envelope,
                 env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=40, algo.history_pull=true, algo.history_response=false,
                 algo.history_pull_scale=2.5e-4]
+# The second pair by the rule (validation.csv, seed 0, 2026-12-18): none becomes a rung. probe_cloned_40_pid
+# docks nominally inside the envelope at 1.210 x the bound: compound 59.5% (docked 74.5%), tied 100%;
+# probe_cloned_40_lambda3 at 1.097: 55.0% and 77.5%; the clone after one PPO iteration
+# (probe_cloned_40_first_iteration, sigma 1 in its teacher's rollouts) at 1.142: 58.5% (docked 81.5%) and
+# 97.0%. So the sigma-1 clone is itself short of the teacher (the development check's sigma-0.22 clone kept
+# ~78% of its 60 draws): a plant it does not bring to rest inside the box (|x| < 0.1 m) is not docked.
+# And in training no multiplier brought the batches' mean episode cost down: with lambda at 25 (PID) it
+# stayed at 14-27, as at 3-6 (Adam). The third pair (written before it was trained, judged by the same
+# rule): the cost's discount. The multiplier weighs the undiscounted episode cost, but the cost critic and
+# the cost advantages discount it by the reward's gamma of 0.98: a cost counts for the last ~50 steps
+# (5 s) before it only. The excess comes near the dock, where the cable has no authority left; what
+# decides it (how much speed is left when the braking ends) happens 10-30 s earlier. With
+# algo.constraint.cost_gamma=0.999 (~1000 steps, the whole 100 s episode) the cost advantages reach back
+# to those decisions. Measured from the clone and, to tell the two apart, from a random actor (round 6's
+# probe_drift_scaled_40, 4200 episodes of PPO).
+  - name: probe_cloned_40_cost_gamma
+    change: "probe_cloned_40 with the cost discounted by 0.999 instead of the reward's 0.98 (algo.constraint.cost_gamma=0.999)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking_cloned, total_episodes=3960, env.scenario.feasible=envelope,
+                env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=40, algo.history_pull=true, algo.history_response=false,
+                algo.history_pull_scale=2.5e-4, algo.constraint.cost_gamma=0.999]
+  - name: probe_drift_scaled_40_cost_gamma
+    change: "round 6's probe_drift_scaled_40 (no cloning) with the cost discounted by 0.999 (algo.constraint.cost_gamma=0.999)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope,
+                env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=40, algo.history_pull=true, algo.history_response=false,
+                algo.history_pull_scale=2.5e-4, algo.constraint.cost_gamma=0.999]

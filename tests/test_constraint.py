@@ -409,11 +409,12 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     assert seventh["rungs"] == sixth["rungs"] and "export" not in seventh
     drift = next(p["overrides"] for p in sixth["probes"] if p["name"] == "probe_drift_scaled_40")
     for probe in seventh["probes"]:
+        cloned = "algo=safe_docking_cloned" in probe["overrides"]
         swapped = [o.replace("algo=safe_docking_cloned", "algo=safe_docking") for o in probe["overrides"]]
         extra = [o for o in swapped if o not in drift]
-        assert "algo=safe_docking_cloned" in probe["overrides"], probe["name"]
         assert all(o.startswith(("total_episodes=", "algo.log_std_init", "algo.constraint.")) for o in extra), (probe["name"], extra)
-        assert sorted(set(drift) - set(swapped)) == ["total_episodes=4200"], probe["name"]  # only the budget differs
+        assert sorted(set(drift) - set(swapped)) == (["total_episodes=4200"] if cloned else []), probe["name"]  # a clone's budget: 4200 less the teacher's
+        assert cloned or extra == ["algo.constraint.cost_gamma=0.999"], probe["name"]
     assert seventh["robustness"]["seed"] == "${heldout_round7.seed}" and seventh["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round7"]["seed"] not in (*earlier, ladder["heldout_round6"]["seed"])
 
