@@ -125,3 +125,11 @@ probes:
     overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope,
                 env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=40, algo.history_pull=true, algo.history_response=false,
                 algo.history_pull_scale=2.5e-4, algo.constraint.cost_gamma=0.999]
+# The third pair by the rule (validation.csv, seed 0, 2026-12-18): neither becomes a rung, so the round adds
+# no rung and experiment=safe_docking stays as committed. The cost's discount did what it was for in
+# training: the batches' mean episode cost fell to 0-7 (the limit 1) in the last iterations of both runs,
+# the first runs of any round to meet the limit in training, lambda settling at 2.4 (clone) and 0.9. But
+# the deterministic policies became too cautious to dock in time: probe_cloned_40_cost_gamma does not
+# dock on the nominal plant (x0 6%, v0 0%, compound 29.5%, tied 41.0% inside the envelope);
+# probe_drift_scaled_40_cost_gamma docks nominally at 1.722 x the bound, x0 and v0 100%, compound 54.0%
+# (docked 56.5%), tied 99.0%.
