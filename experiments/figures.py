@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import csv
 import sys
+import textwrap
 from collections import defaultdict
 from pathlib import Path
 
@@ -502,8 +503,8 @@ def round_figure(safe: Path, out: Path, name: str, probes: bool = False) -> None
                Line2D([], [], color="0.5", ls="-.", label="possible under the actuator limits alone"),
                Line2D([], [], **PAPER_STYLE, label="the paper's WSR-E-PPO (its success rate)")]
     what = f"the rung{'s' if len(rungs) > 1 else ''} {', '.join(rungs)} (5 seeds each)" + (f", the probes {', '.join(probe_names)} (seed 0)" if probes else "")
-    fig.suptitle(f"Safe docking, {safe.name}: {what} and the classical controllers on the round's own {n} held-out draws per scenario, 200 s",
-                 fontsize=11 if not probes else 9.5)
+    title = f"Safe docking, {safe.name}: {what} and the classical controllers on the round's own {n} held-out draws per scenario, 200 s"
+    fig.suptitle(textwrap.fill(title, 270), fontsize=11 if not probes else 9.5)  # ~270 characters fit the width at 9.5 pt
     fig.legend(handles=handles, loc="lower center", ncol=5, fontsize=8.5, bbox_to_anchor=(0.5, 0.01), framealpha=0.95)
     fig.tight_layout(rect=(0, 0.07, 1, 1))
     fig.savefig(out / name, dpi=110)  # not save(): its tight_layout would drop the legend's margin
