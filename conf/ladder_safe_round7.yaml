@@ -133,3 +133,4 @@ probes:
 # dock on the nominal plant (x0 6%, v0 0%, compound 29.5%, tied 41.0% inside the envelope);
 # probe_drift_scaled_40_cost_gamma docks nominally at 1.722 x the bound, x0 and v0 100%, compound 54.0%
 # (docked 56.5%), tied 99.0%.
+# (The "10-30 s earlier" of the third pair's reasoning was an estimate, not a measurement.)
