@@ -25,8 +25,9 @@ from wsr_ppo.run.train import CHECKPOINT, train
 
 ROOT = Path(__file__).resolve().parent.parent
 # a worker or a trainer blocked on the pipe uses no CPU: without a wall-clock limit a protocol bug (or a
-# mutant of make mutation) hangs the suite; each test here takes a few seconds (used when pytest-timeout is installed)
-pytestmark = pytest.mark.timeout(30)
+# mutant of make mutation) hangs the suite; each test here takes a few seconds alone, up to ~30 s beside the rest of the
+# suite on 2 cores (CI once ran the longest past 30 s): the limit is a hang guard, not a speed check (used when pytest-timeout is installed)
+pytestmark = pytest.mark.timeout(180)
 N = 600
 SETTINGS = PPOSettings(num_minibatches=4, update_epochs=3, clip_value=0.5)
 

@@ -102,11 +102,12 @@ def test_a_run_killed_at_random_points_and_during_a_checkpoint_write_resumes_to_
 @pytest.mark.parametrize("fault,sig,cause", [
     ("killed", signal.SIGKILL, r"it died.* \[killed by signal SIGKILL\]"),
     ("hanging", signal.SIGSTOP, r"no answer to '(step|reset)' within 5 s \(hung\?\)"),
-    ("raising", None, r"it raised(.|\n)*RuntimeError: injected fault"),  # worker 1 raises on its 600th step (iteration 6, ~2 s later)
+    ("raising", None, r"it raised(.|\n)*RuntimeError: injected fault"),  # worker 1 raises on its first step once the trigger file exists
 ])
 def test_a_faulty_worker_stops_training_within_10_s_naming_it_keeping_the_checkpoint(tmp_path, fault, sig, cause):
     run = tmp_path / "run"
-    env = dict(os.environ, WSR_PPO_WORKER_FAULT="2:600" if sig is None else "")  # worker 1 owns envs 2-3
+    trigger = tmp_path / "fault"  # the fault's moment is the test's: the clock starts when it is injected, however slow the machine
+    env = dict(os.environ, WSR_PPO_WORKER_FAULT=f"2:{trigger}" if sig is None else "")  # worker 1 owns envs 2-3
     proc = subprocess.Popen([*TRAIN, "experiment=smoke", "progress=false", "rollout.num_workers=2", "total_episodes=4000",
                              "checkpoint_every=1", f"run_dir={run}"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             cwd=tmp_path, env=env)
@@ -114,9 +115,11 @@ def test_a_faulty_worker_stops_training_within_10_s_naming_it_keeping_the_checkp
         _wait_for(lambda: _rows(run / "iterations.csv") >= 2)
         workers = sorted(int(d) for d in os.listdir("/proc") if d.isdigit() and _is_worker_of(int(d), proc.pid))
         assert len(workers) == 2
+        t0 = time.monotonic()
         if sig is not None:
             os.kill(workers[1], sig)
-        t0 = time.monotonic()
+        else:
+            trigger.touch()
         _, err = proc.communicate(timeout=10)
         assert time.monotonic() - t0 < 10.0
     finally:

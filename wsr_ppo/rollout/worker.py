@@ -96,16 +96,16 @@ def main() -> int:
         block = np.ndarray((len(ROWS), spec["num_envs"]), dtype=np.float64, buffer=shm.buf)
         envs = EnvSlice(from_dict(spec["params"]), block, spec["lo"], spec["hi"])
         _send(fd_out, b"R", json.dumps({"pid": os.getpid(), "torch_loaded": "torch" in sys.modules}).encode())
-        # fault injection for tests: WSR_PPO_WORKER_FAULT="<lo>:<n>" makes the worker whose slice
-        # starts at env <lo> raise on its n-th step
-        fault = os.environ.get("WSR_PPO_WORKER_FAULT", "").split(":")
-        raise_at = int(fault[1]) if len(fault) == 2 and int(fault[0]) == spec["lo"] else -1
+        # fault injection for tests: WSR_PPO_WORKER_FAULT="<lo>:<file>" makes the worker whose slice
+        # starts at env <lo> raise on its first step once <file> exists (the test picks the moment)
+        lo, _, trigger = os.environ.get("WSR_PPO_WORKER_FAULT", "").partition(":")
+        trigger = trigger if trigger and int(lo) == spec["lo"] else None
         steps = 0
         while True:
             cmd = _read_exact(fd_in, 1)
             if cmd == b"s":
                 steps += 1
-                if steps == raise_at:
+                if trigger is not None and os.path.exists(trigger):
                     raise RuntimeError(f"injected fault (WSR_PPO_WORKER_FAULT) at step {steps}")
                 envs.step()
             elif cmd == b"r":
