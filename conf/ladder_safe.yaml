@@ -50,6 +50,11 @@ heldout_round6:
 heldout_round7:
   seed: 20261231
   episodes: 1000
+# The eighth round's held-out seed (2026-12-18), committed alone before any of that round's variants
+# was trained or chosen; no choice of the earlier rounds or of this one has seen these draws.
+heldout_round8:
+  seed: 20270101
+  episodes: 1000
 robustness:                 # held out: 1000 distinct draws per scenario, the same for every policy and seed
   episodes: ${heldout.episodes}
   seed: ${heldout.seed}
