@@ -417,6 +417,15 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
         assert cloned or extra == ["algo.constraint.cost_gamma=0.999"], probe["name"]
     assert seventh["robustness"]["seed"] == "${heldout_round7.seed}" and seventh["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round7"]["seed"] not in (*earlier, ladder["heldout_round6"]["seed"])
+    # the eighth round: the committed policies as its rung, probes that change only the cost's discount of
+    # round 6's probe_drift_scaled_40, on a held-out seed of its own
+    eighth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round8.yaml"))
+    assert eighth["rungs"] == sixth["rungs"] and "export" not in eighth
+    for probe in eighth["probes"]:
+        extra = [o for o in probe["overrides"] if o not in drift]
+        assert set(drift) <= set(probe["overrides"]) and len(extra) == 1 and extra[0].startswith("algo.constraint."), (probe["name"], extra)
+    assert eighth["robustness"]["seed"] == "${heldout_round8.seed}" and eighth["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round8"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in (6, 7)))
 
 
 def _ladder_module():

@@ -1,0 +1,62 @@
+# experiments/ladder.py --config-name ladder_safe_round8: the safe-docking ladder's eighth round
+# (2026-12-18), judged on its own held-out seed (conf/ladder_safe.yaml: heldout_round8, committed
+# alone before anything here was written or trained), beside the rung it branches from and the
+# classical controllers on the same draws (make ladder-safe runs it after the first seven rounds):
+#   python experiments/ladder.py --config-name ladder_safe_round8 stage=train
+#   python experiments/ladder.py --config-name ladder_safe_round8 stage=validation
+#   python experiments/ladder.py --config-name ladder_safe_round8 stage=evaluate
+# Why this round (from the seventh, docs/results/safe_docking/round7/ladder.md): with the cost discounted
+# by the reward's 0.98 (a ~5 s horizon) no run of any round met the cost limit in training; with
+# algo.constraint.cost_gamma=0.999 (~100 s, the whole episode) both runs met it, but the policies became
+# too cautious (from a random actor: nominal 1.722 x the bound, compound 54.0% docked inside the envelope,
+# 56.5% docked at all, against the committed 65.5% and 100%). A reason read off the update
+# (wsr_ppo/algos/ppo.py), not measured: the reward's advantages are normalised to unit std, the cost's are
+# only centred (OmniSafe, safety-starter-agents), so lambda weighs them in cost units, and their spread
+# grows with the cost's horizon ~1 / (1 - cost_gamma): 50 steps at 0.98, 1000 at 0.999. The same lambda
+# then weighs the cost ~20x harder against the reward at 0.999 than at 0.98. This round measures the
+# horizons between: 0.99 (~10 s) and 0.995 (~20 s), from a random actor (round 6's probe_drift_scaled_40,
+# round 7's probe_drift_scaled_40_cost_gamma at 0.999), 4200 episodes as every rung.
+# The rung: experiment=safe_docking as committed (policies/safe_docking_seed0-4), not retrained.
+defaults:
+  - ladder_safe
+  - _self_
+
+out_dir: docs/results/safe_docking/round8
+robustness:                 # held out: the eighth round's own seed, 1000 distinct draws per scenario
+  episodes: ${heldout_round8.episodes}
+  seed: ${heldout_round8.seed}
+  scenarios: [initial_position, initial_velocity, compound, compound_tied]
+validation:                 # what this round's choices are made on: seed 4242 as in rounds 3-7
+  seed: 4242
+  episodes: 200
+  scenarios: [initial_position, initial_velocity, compound, compound_tied]
+
+# The choice (written 2026-12-18, before any probe below was trained; rounds 6 and 7's rule, against the
+# committed policy): a probe becomes a rung if its seed-0 policy docks on the nominal plant inside the
+# envelope (<= 0.5% of the steps above it, <= 0.5 mm/s over) and, on the validation draws, docks more
+# compound draws inside the envelope than safe_docking_seed0 by more than 2 points while losing no more
+# than 2 points on any other of the four scenarios; of two such probes, the higher compound share (ties
+# within 2 points: the lower nominal recovery / bound). The rung then trains seeds 1-4 (its seed 0 is the
+# probe's run, copied: the same config and code). experiment=safe_docking becomes that rung only if,
+# pooled over its 5 seeds on the validation draws, it beats the committed policies on compound by more
+# than 2 points, loses no more than 2 points on any other scenario, and all 5 seeds dock on the nominal
+# plant inside the envelope. It is called better than the classical controllers only against the
+# load-cell tracker (the same information) on the held-out draws, which are evaluated once, after that.
+rungs:
+  - name: safe_docking
+    change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung initial_spread of conf/ladder_safe_round3.yaml), not retrained"
+    policies: safe_docking_seed{seed}
+    overrides: [experiment=safe_docking]
+probes:
+  - name: probe_drift_scaled_40_cost_gamma_099
+    change: "round 6's probe_drift_scaled_40 (no cloning) with the cost discounted by 0.99 (algo.constraint.cost_gamma=0.99, ~10 s)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope,
+                env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=40, algo.history_pull=true, algo.history_response=false,
+                algo.history_pull_scale=2.5e-4, algo.constraint.cost_gamma=0.99]
+  - name: probe_drift_scaled_40_cost_gamma_0995
+    change: "round 6's probe_drift_scaled_40 (no cloning) with the cost discounted by 0.995 (algo.constraint.cost_gamma=0.995, ~20 s)"
+    seeds: [0]
+    overrides: [experiment=docking, env.reward.stop_speed_cap=envelope, algo=safe_docking, total_episodes=4200, env.scenario.feasible=envelope,
+                env.scenario.x0_range=0.3, env.scenario.v0_range=0.03, algo.history=40, algo.history_pull=true, algo.history_response=false,
+                algo.history_pull_scale=2.5e-4, algo.constraint.cost_gamma=0.995]
