@@ -47,6 +47,22 @@ rungs:
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung initial_spread of conf/ladder_safe_round3.yaml), not retrained"
     policies: safe_docking_seed{seed}
     overrides: [experiment=safe_docking]
+  # The first pair by the rule (validation.csv, seed 0, 2026-12-18), against safe_docking_seed0 (nominal
+  # 1.053 x the bound; docked inside the envelope: x0 and v0 100%, compound 65.5%, tied 96.0%):
+  # probe_drift_scaled_40_cost_gamma_099 docks nominally inside the envelope at 1.323 x the bound, x0 and v0
+  # 100%, compound 76.0% (docked 98.5%), tied 100%; probe_drift_scaled_40_cost_gamma_0995 at 1.469: 100%,
+  # 100%, 78.0% (docked 82.5%), 100%. Both qualify (+10.5 and +12.5 points on compound, no loss elsewhere);
+  # within 2 points of each other, the faster: probe_drift_scaled_40_cost_gamma_099 becomes the rung
+  # cost_gamma_099 (its seed 0 is that probe's run, copied: the same resolved config, checked with Hydra's
+  # compose). Seed 0 along the cost's discount (round 6's probe_drift_scaled_40 at the reward's 0.98, round
+  # 7's at 0.999): compound 66.0% / 76.0% / 78.0% / 54.0% at 0.98 / 0.99 / 0.995 / 0.999, at a nominal
+  # recovery of 1.105 / 1.323 / 1.469 / 1.722 x the bound: the safety it buys is paid in time. The rung
+  # adds two changes to the committed policies' initial_spread, the load cell's drift input (round 6's
+  # probe_drift_scaled_40: compound 66.0% at seed 0 against initial_spread's 65.5%) and the discount.
+  - name: cost_gamma_099
+    change: "initial_spread (the committed safe_docking) reading the load cell's drift over 40 steps (round 6's probe_drift_scaled_40), the cost discounted by 0.99 (~10 s) instead of the reward's 0.98"
+    base: safe_docking
+    overrides: [algo.history=40, algo.history_pull=true, algo.history_response=false, algo.history_pull_scale=2.5e-4, algo.constraint.cost_gamma=0.99]
 probes:
   - name: probe_drift_scaled_40_cost_gamma_099
     change: "round 6's probe_drift_scaled_40 (no cloning) with the cost discounted by 0.99 (algo.constraint.cost_gamma=0.99, ~10 s)"

@@ -420,7 +420,11 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     # the eighth round: the committed policies as its rung, probes that change only the cost's discount of
     # round 6's probe_drift_scaled_40, on a held-out seed of its own
     eighth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round8.yaml"))
-    assert eighth["rungs"] == sixth["rungs"] and "export" not in eighth
+    assert eighth["rungs"][0] == sixth["rungs"][0] and "export" not in eighth
+    # its rung: the committed policies' config plus what the chosen probe added (its seed-0 run is the probe's)
+    chosen = next(p["overrides"] for p in eighth["probes"] if p["name"] == "probe_drift_scaled_40_cost_gamma_099")
+    rung = eighth["rungs"][1]
+    assert rung["base"] == "safe_docking" and rung["overrides"] == [o for o in chosen if o not in fifth["rungs"][0]["overrides"]]
     for probe in eighth["probes"]:
         extra = [o for o in probe["overrides"] if o not in drift]
         assert set(drift) <= set(probe["overrides"]) and len(extra) == 1 and extra[0].startswith("algo.constraint."), (probe["name"], extra)

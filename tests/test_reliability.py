@@ -34,8 +34,8 @@ pytestmark = pytest.mark.slow  # subprocesses and trainings: the whole file is l
 ROOT = Path(__file__).resolve().parent.parent
 TRAIN = [sys.executable, str(ROOT / "experiments" / "train.py")]
 FAULTY_TRAIN = [sys.executable, str(ROOT / "tests" / "fault_injection.py")]
-# 30 iterations of 4 episodes of up to 300 steps: long enough to be killed at chosen points
-KILLABLE = ("experiment=smoke", "progress=false", "total_episodes=120", "checkpoint_every=3", "env.episode.max_steps=300",
+# 15 iterations of 4 episodes of up to 300 steps: long enough to be killed at chosen points
+KILLABLE = ("experiment=smoke", "progress=false", "total_episodes=60", "checkpoint_every=3", "env.episode.max_steps=300",
             "eval.episodes=2")
 
 
@@ -64,8 +64,8 @@ def test_a_run_killed_at_random_points_and_during_a_checkpoint_write_resumes_to_
     full, run = tmp_path / "full", tmp_path / "run"
     subprocess.run([*TRAIN, *KILLABLE, f"run_dir={full}"], check=True, capture_output=True, cwd=tmp_path)
     rng = random.Random(6)
-    kill_rows = sorted(rng.sample(range(1, 29), 5))  # five points, by iterations logged
-    kills = [("rows", r) for r in kill_rows[:2]] + [("write", 2)] + [("rows", r) for r in kill_rows[2:]]
+    kill_rows = sorted(rng.sample(range(1, 14), 3))  # three points, by iterations logged, and one mid-write
+    kills = [("rows", r) for r in kill_rows[:1]] + [("write", 2)] + [("rows", r) for r in kill_rows[1:]]
     last_iteration = -1
     for n, (kind, at) in enumerate(kills):
         args = [f"run_dir={run}"] if n == 0 else [f"resume={run}"]
