@@ -311,6 +311,8 @@ def main(results: Path, out: Path) -> None:
         round_figure(results / "safe_docking" / "round6", out, "fig_safe_docking_round6.png", probes=True)
     if (results / "safe_docking" / "round7" / "variants.csv").is_file():  # the committed policies as its rung, and the cloned probes
         round_figure(results / "safe_docking" / "round7", out, "fig_safe_docking_round7.png", probes=True)
+    if (results / "safe_docking" / "round8" / "variants.csv").is_file():  # the committed policies, the cost's discount: its probes and rung
+        round_figure(results / "safe_docking" / "round8", out, "fig_safe_docking_round8.png", probes=True)
     if (results / "robustness" / "robustness.csv").is_file():
         fair_robustness_figures(results / "robustness", out)
 
@@ -480,7 +482,7 @@ def robust_bars(ax, rob: list[dict], scen: str, legend: bool = True) -> tuple[fl
 
 
 def round_figure(safe: Path, out: Path, name: str, probes: bool = False) -> None:
-    """A later round of the safe-docking ladder (conf/ladder_safe_round3.yaml to _round7.yaml): its rungs
+    """A later round of the safe-docking ladder (conf/ladder_safe_round3.yaml to _round8.yaml): its rungs
     (and, with ``probes``, its probes, seed 0) and the classical controllers on the round's own
     held-out draws, every scenario."""
     rob, rows = read(safe / "robustness.csv"), read(safe / "variants.csv")
