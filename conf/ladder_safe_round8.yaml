@@ -63,6 +63,13 @@ rungs:
     change: "initial_spread (the committed safe_docking) reading the load cell's drift over 40 steps (round 6's probe_drift_scaled_40), the cost discounted by 0.99 (~10 s) instead of the reward's 0.98"
     base: safe_docking
     overrides: [algo.history=40, algo.history_pull=true, algo.history_response=false, algo.history_pull_scale=2.5e-4, algo.constraint.cost_gamma=0.99]
+# The rung by the rule (validation.csv, 5 seeds, 2026-12-18, before any held-out draw of this round was
+# evaluated): experiment=safe_docking stays as committed. Pooled over the 200 validation draws per scenario,
+# docked inside the envelope, cost_gamma_099 against the committed policies: x0 80.0% (100%), v0 80.0%
+# (100%), compound 50.6% (63.2%), tied 79.8% (92.0%); seed 1 does not dock on the nominal plant (it stops
+# short: x0 and v0 0%, compound 14.5%), and seeds 2-4 keep 70.0%, 52.5% and 40.0% of the compound draws
+# against seed 0's 76.0%, at 1.208-1.467 x the bound nominally. Seed 0, the probe, was the lucky draw of
+# five: the cost's discount does not reliably buy robustness at this budget.
 probes:
   - name: probe_drift_scaled_40_cost_gamma_099
     change: "round 6's probe_drift_scaled_40 (no cloning) with the cost discounted by 0.99 (algo.constraint.cost_gamma=0.99, ~10 s)"
