@@ -70,6 +70,8 @@ rungs:
 # short: x0 and v0 0%, compound 14.5%), and seeds 2-4 keep 70.0%, 52.5% and 40.0% of the compound draws
 # against seed 0's 76.0%, at 1.208-1.467 x the bound nominally. Seed 0, the probe, was the lucky draw of
 # five: the cost's discount does not reliably buy robustness at this budget.
+# The held-out draws (heldout_round8) were not evaluated: no variant was chosen (2026-12-18). They stay
+# unseen; stage=evaluate evaluates them.
 probes:
   - name: probe_drift_scaled_40_cost_gamma_099
     change: "round 6's probe_drift_scaled_40 (no cloning) with the cost discounted by 0.99 (algo.constraint.cost_gamma=0.99, ~10 s)"
