@@ -85,7 +85,9 @@ def test_a_two_job_sweep_runs_through_the_launcher_end_to_end(launcher, tmp_path
     sweep = tmp_path / "sweep"
     # update_processes=2: the critic process starts inside the launcher's job (a subprocess, not a
     # multiprocessing child, which a Ray, submitit or loky worker's start method would break)
-    p = _script("train", "-m", f"hydra/launcher={launcher}", *SMOKE, "update_processes=2", "seed=0,1", f"hydra.sweep.dir={sweep}", cwd=tmp_path)
+    # timeout: a hang guard. ~85 s beside the suite on 2 cores; a clean-clone run beside another job took Ray's past 300 s
+    p = _script("train", "-m", f"hydra/launcher={launcher}", *SMOKE, "update_processes=2", "seed=0,1", f"hydra.sweep.dir={sweep}", cwd=tmp_path,
+                timeout=900)
     assert p.returncode == 0, p.stderr[-3000:]
     rows = read_report(sweep)
     assert [r["status"] for r in rows] == ["COMPLETED", "COMPLETED"], rows
