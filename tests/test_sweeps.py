@@ -23,7 +23,9 @@ ROOT = Path(__file__).resolve().parent.parent
 SMOKE = ["experiment=smoke", "progress=false"]
 
 
-def _script(name: str, *args: str, cwd: Path, timeout: int = 300):
+# timeout: a hang guard for every script here, not a speed check. Ray's two-job sweep takes ~85 s beside the
+# suite on 2 cores, and once ran past 300 s on a clean clone beside another job
+def _script(name: str, *args: str, cwd: Path, timeout: int = 900):
     return subprocess.run([sys.executable, str(ROOT / "experiments" / f"{name}.py"), *args], capture_output=True, text=True, cwd=cwd, timeout=timeout)
 
 
@@ -85,9 +87,7 @@ def test_a_two_job_sweep_runs_through_the_launcher_end_to_end(launcher, tmp_path
     sweep = tmp_path / "sweep"
     # update_processes=2: the critic process starts inside the launcher's job (a subprocess, not a
     # multiprocessing child, which a Ray, submitit or loky worker's start method would break)
-    # timeout: a hang guard. ~85 s beside the suite on 2 cores; a clean-clone run beside another job took Ray's past 300 s
-    p = _script("train", "-m", f"hydra/launcher={launcher}", *SMOKE, "update_processes=2", "seed=0,1", f"hydra.sweep.dir={sweep}", cwd=tmp_path,
-                timeout=900)
+    p = _script("train", "-m", f"hydra/launcher={launcher}", *SMOKE, "update_processes=2", "seed=0,1", f"hydra.sweep.dir={sweep}", cwd=tmp_path)
     assert p.returncode == 0, p.stderr[-3000:]
     rows = read_report(sweep)
     assert [r["status"] for r in rows] == ["COMPLETED", "COMPLETED"], rows
