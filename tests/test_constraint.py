@@ -226,6 +226,45 @@ def test_the_logged_cost_critic_statistics_by_hand():
     assert out["losses/cost_explained_variance"] == float(explained_variance(b.cost_values, b.cost_returns))
 
 
+def test_standardized_cost_advantages_are_divided_by_their_std_and_the_reward_side_is_untouched():
+    actor, critic, cc, b = _batch_with_costs()
+    b.cost_advantages = b.cost_advantages * 40.0  # a long cost horizon: a wide spread in cost units
+    lam = 1.5
+    s = PPOSettings(update_epochs=1, num_minibatches=1, max_grad_norm=None)
+    runs = {}
+    for std in (False, True):
+        a, c, k = copy.deepcopy(actor), copy.deepcopy(critic), copy.deepcopy(cc)
+        o = _opts(a, c, k)
+        update(a, c, o[0], o[1], b, s, torch.Generator().manual_seed(0), cost=(k, o[2], lam), standardize_cost_advantages=std)
+        runs[std] = (a, c, k)
+    # by hand: (norm A_r - lambda (A_c - mean) / std(A_c)) / (1 + lambda), population std as the reward's
+    ac = b.cost_advantages
+    ac_std = (ac - ac.mean()) / (torch.sqrt(((ac - ac.mean()) ** 2).mean()) + 1e-8)
+    ar = (b.advantages - b.advantages.mean()) / (b.advantages.std(unbiased=False) + 1e-8)
+    adv = (ar - lam * ac_std) / (1.0 + lam)
+    a2, c2 = copy.deepcopy(actor), copy.deepcopy(critic)
+    b2 = Batch(obs=b.obs, actions=b.actions, logp=b.logp, advantages=adv, returns=b.returns, values=b.values)
+    update(a2, c2, *_opts(a2, c2), b2, PPOSettings(update_epochs=1, num_minibatches=1, max_grad_norm=None, normalize_advantages=False),
+           torch.Generator().manual_seed(0))
+    for x, y in zip(runs[True][0].parameters(), a2.parameters()):
+        torch.testing.assert_close(x, y, rtol=0, atol=1e-7)
+    # the switch moves the actor only: both critics take the same steps either way
+    assert any(not torch.equal(x, y) for x, y in zip(runs[True][0].parameters(), runs[False][0].parameters()))
+    for i in (1, 2):
+        for x, y in zip(runs[True][i].parameters(), runs[False][i].parameters()):
+            assert torch.equal(x, y)
+
+
+def test_the_cost_advantages_are_centred_by_default_and_saved_runs_read_as_centred():
+    from wsr_ppo.run.config import settings, with_later_keys
+
+    assert _compose("experiment=safe_docking")["algo"]["constraint"]["cost_advantages"] == "center"
+    old = _compose("experiment=safe_docking")
+    del old["algo"]["constraint"]["cost_advantages"]  # a run saved before the switch existed
+    assert with_later_keys(old)["algo"]["constraint"]["cost_advantages"] == "center"
+    assert settings(_compose("experiment=safe_docking", "algo.constraint.cost_advantages=standardize")).algo["constraint"]["cost_advantages"] == "standardize"
+
+
 def test_joint_clipping_clips_the_cost_critic_on_its_own():
     from wsr_ppo.algos.ppo import _clip
 
@@ -430,6 +469,15 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
         assert set(drift) <= set(probe["overrides"]) and len(extra) == 1 and extra[0].startswith("algo.constraint."), (probe["name"], extra)
     assert eighth["robustness"]["seed"] == "${heldout_round8.seed}" and eighth["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round8"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in (6, 7)))
+    # the ninth round: the committed policies as its rung, a probe on two seeds that adds to them only the
+    # cost's standardised advantages and its discount, on a held-out seed of its own
+    ninth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round9.yaml"))
+    assert ninth["rungs"][0] == sixth["rungs"][0] and "export" not in ninth
+    for probe in ninth["probes"]:
+        assert probe["seeds"] == [0, 1] and probe["overrides"][0] == "experiment=safe_docking"
+        assert all(o.startswith("algo.constraint.") for o in probe["overrides"][1:]), probe["name"]
+    assert ninth["robustness"]["seed"] == "${heldout_round9.seed}" and ninth["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round9"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in (6, 7, 8)))
 
 
 def _ladder_module():
@@ -504,6 +552,7 @@ def test_the_constraint_switches_are_off_everywhere_but_safe_docking():
                                           ("+algo.constraint.typo=1", "algo.constraint.typo"),
                                           ("algo.constraint.cost_gamma=1.5", "algo.constraint.cost_gamma"),
                                           ("algo.constraint.cost_gamma=0", "algo.constraint.cost_gamma"),
+                                          ("algo.constraint.cost_advantages=scale", "algo.constraint.cost_advantages"),
                                           ("env.reward.stop_speed_cap=always", "env.reward.stop_speed_cap"),
                                           ("env.reward.cost_unit=0", "env.reward.cost_unit"),
                                           ("env.reward.stop_aim=0.1", "env.reward.stop_aim"),

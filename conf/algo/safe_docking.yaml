@@ -33,3 +33,8 @@ constraint:
   # The cost's discount (null: algo.gamma, 0.98, the paper's for the reward). The multiplier weighs the
   # undiscounted episode cost; a gamma of 0.98 credits a cost to the last ~50 steps (5 s) before it only.
   cost_gamma: null
+  # center: A_c - mean A_c, in cost units (OmniSafe, safety-starter-agents) | standardize: also divided by
+  # its std over the batch, as the reward's advantages (a switch of the ninth ladder round,
+  # conf/ladder_safe_round9.yaml): lambda then weighs two advantages of unit spread, so the cost's weight
+  # against the reward no longer grows with its horizon ~1 / (1 - cost_gamma).
+  cost_advantages: center

@@ -6,7 +6,9 @@ separate actor and critic optimisers (Table 4) and GAE that bootstraps on trunca
 With a cost constraint (``algo.constraint``, PPO-Lagrangian as OmniSafe's PPOLag): a cost critic
 V_c learns the discounted episode cost, the cost advantages A_c come from the same GAE, and the
 actor's surrogate reads (A_r - lambda A_c) / (1 + lambda) for the iteration's multiplier lambda
-(wsr_ppo.algos.lagrange). A_c is centred, not scaled (OmniSafe), so lambda weighs it in cost units.
+(wsr_ppo.algos.lagrange). A_c is centred, not scaled (OmniSafe), so lambda weighs it in cost units;
+with ``standardize_cost_advantages`` it is also divided by its std, as the reward's (lambda then weighs
+two advantages of unit spread, whatever the cost's discount).
 """
 
 from __future__ import annotations
@@ -140,10 +142,11 @@ def fit_critics(critics: list[tuple], obs: torch.Tensor, s: PPOSettings, generat
 
 
 def update(actor, critic, opt_actor, opt_critic, batch: Batch, s: PPOSettings, generator: torch.Generator, where: str = "update",
-           cost: tuple | None = None, critic_process=None) -> dict[str, float]:
+           cost: tuple | None = None, critic_process=None, standardize_cost_advantages: bool = False) -> dict[str, float]:
     """Phase 3: K epochs of minibatch updates. Returns the iteration's loss metrics (means over
     all minibatches) under CleanRL's TensorBoard tags. ``cost``: (cost critic, its optimiser,
-    lambda) for the constrained update (the batch then carries the cost advantages).
+    lambda) for the constrained update (the batch then carries the cost advantages), whose A_c is
+    centred, or with ``standardize_cost_advantages`` normalised over the batch as the reward's.
     ``critic_process`` (wsr_ppo.algos.critic_process.CriticProcess): the critics' epochs run there,
     concurrently with the actor's here, on the same minibatches; the networks share no parameters,
     so every weight and statistic is bitwise that of the one-process update. Used only where the
@@ -156,7 +159,8 @@ def update(actor, critic, opt_actor, opt_critic, batch: Batch, s: PPOSettings, g
     critics = [(critic, opt_critic, batch.returns, batch.values, "value loss", s.vf_coef)]  # vf_coef 1.0 (the paper's) is exact
     if cost is not None:  # PPO-Lagrangian: the penalised advantage, scaled back by 1 + lambda (OmniSafe)
         cost_critic, opt_cost, lam = cost
-        adv_c = batch.cost_advantages - batch.cost_advantages.mean()
+        adv_c = batch.cost_advantages
+        adv_c = normalize(adv_c, unbiased=unbiased) if standardize_cost_advantages else adv_c - adv_c.mean()
         adv_all = (adv_all - lam * adv_c) / (1.0 + lam)
         critics.append((cost_critic, opt_cost, batch.cost_returns, batch.cost_values, "cost value loss", 1.0))
     apart = critic_process is not None and critics_apart(s)

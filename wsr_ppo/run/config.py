@@ -122,9 +122,10 @@ CONSTRAINT: Spec = {  # algo.constraint (wsr_ppo/algos/lagrange.py; conf/algo/sa
     "pid_delta_d_ema_alpha": _ema,
     "cost_critic_lr": (_num, _pos, "> 0", False),
     "cost_gamma": (_num, _unit, "in (0, 1] or null (algo.gamma)", True),
+    "cost_advantages": ((str,), lambda v: v in ("center", "standardize"), "'center' or 'standardize'", False),
 }
 #: algo.constraint keys added after runs were saved, with the value those runs had
-CONSTRAINT_LATER_KEYS = {"cost_gamma": None}
+CONSTRAINT_LATER_KEYS = {"cost_gamma": None, "cost_advantages": "center"}
 PRETRAIN: Spec = {  # algo.pretrain (wsr_ppo/algos/pretrain.py; conf/algo/safe_docking_cloned.yaml)
     "teacher": ((dict,), None, "", False),
     "episodes": (_int, _pos, ">= 1 (teacher episodes)", False),

@@ -180,7 +180,8 @@ class PPOAgent:
             lam = self.multiplier.update(jc)
             batch = make_batch(ro, self.actor, self.critic, self.s.ppo, self.cost_critic, self.constraint["cost_gamma"])
             losses = update(self.actor, self.critic, self.opt_actor, self.opt_critic, batch, self.s.ppo, gen, where=where,
-                            cost=(self.cost_critic, self.opt_cost, lam), critic_process=self.critic_process)
+                            cost=(self.cost_critic, self.opt_cost, lam), critic_process=self.critic_process,
+                            standardize_cost_advantages=self.constraint["cost_advantages"] == "standardize")
             losses.update({"charts/episode_cost": jc, "charts/lagrange_multiplier": lam})
         return ro, {**losses, "time/rollout_s": t1 - t0, "time/update_s": time.perf_counter() - t1}
 
