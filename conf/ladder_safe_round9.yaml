@@ -47,6 +47,18 @@ rungs:
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung initial_spread of conf/ladder_safe_round3.yaml), not retrained"
     policies: safe_docking_seed{seed}
     overrides: [experiment=safe_docking]
+  # The probe by the rule (validation.csv, seeds 0 and 1, 2026-12-22), against safe_docking_seed0 and _seed1
+  # (nominal 1.053 and 1.055 x the bound; docked inside the envelope: x0 and v0 100%, compound 65.5% and
+  # 63.0%, tied 96.0% and 91.5%): probe_standardized_cost_0999 docks nominally inside the envelope (0% of
+  # the steps above it) at 1.119 and 1.127 x the bound, x0 and v0 100%, compound 73.5% and 73.5% (docked 100%
+  # and 98.0%), tied 99.5% and 99.5%. Pooled over the two seeds: compound 73.5% against 64.25% (+9.25
+  # points), tied 99.5% against 93.75%, nothing lost: it becomes the rung standardized_cost_0999 (its seeds 0
+  # and 1 are the probe's runs, copied: the same resolved config, checked with Hydra's compose). The cost
+  # of it is time: 1.119-1.127 x the bound nominally against 1.053-1.055.
+  - name: standardized_cost_0999
+    change: "initial_spread (the committed safe_docking) with the cost's advantages standardised as the reward's and discounted over the whole episode (0.999, ~100 s) instead of the reward's 0.98"
+    base: safe_docking
+    overrides: [algo.constraint.cost_advantages=standardize, algo.constraint.cost_gamma=0.999]
 probes:
   - name: probe_standardized_cost_0999
     change: "experiment=safe_docking with the cost's advantages standardised as the reward's (algo.constraint.cost_advantages=standardize) and discounted over the whole episode (algo.constraint.cost_gamma=0.999, ~100 s)"
