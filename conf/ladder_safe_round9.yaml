@@ -59,6 +59,14 @@ rungs:
     change: "initial_spread (the committed safe_docking) with the cost's advantages standardised as the reward's and discounted over the whole episode (0.999, ~100 s) instead of the reward's 0.98"
     base: safe_docking
     overrides: [algo.constraint.cost_advantages=standardize, algo.constraint.cost_gamma=0.999]
+# The rung by the rule (validation.csv, 5 seeds, 2026-12-22, before any held-out draw of this round was
+# evaluated): experiment=safe_docking becomes standardized_cost_0999. Pooled over the 200 validation draws per
+# scenario, docked inside the envelope, against the committed policies: x0 100% (100%), v0 100% (100%),
+# compound 74.7% (63.2%, +11.5 points; seeds 73.5-79.0% against 61.0-65.5%), tied 99.6% (92.0%); all 5 seeds
+# dock on the nominal plant inside the envelope (0% of the steps above it), force TV 3228-3431 N (3183-3571),
+# at 1.119-1.240 x the bound nominally (1.045-1.078): the robustness it buys is paid in recovery time.
+export:                     # stage=export: the committed policies (policies/index.md)
+  standardized_cost_0999: safe_docking
 probes:
   - name: probe_standardized_cost_0999
     change: "experiment=safe_docking with the cost's advantages standardised as the reward's (algo.constraint.cost_advantages=standardize) and discounted over the whole episode (algo.constraint.cost_gamma=0.999, ~100 s)"
