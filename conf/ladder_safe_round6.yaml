@@ -17,7 +17,7 @@
 #   and 19-20 (the drift probes) against the limit of 1, lambda still rising (1.4-1.8) when the run ends
 #   (round5/learning_curves.csv): Adam's second moment, filled by the untrained policy's ~500, damps its
 #   later steps. The second probe starts lambda at 1.5 (algo.constraint.lambda_init), where the runs end.
-# The rung: experiment=safe_docking as committed (policies/safe_docking_seed0-4, round 3's
+# The rung: experiment=safe_docking as committed (policies/safe_docking_round3_seed0-4, round 3's
 # initial_spread), evaluated from the committed policies, not retrained (`policies:`).
 defaults:
   - ladder_safe
@@ -46,9 +46,9 @@ validation:                 # what this round's choices are made on: seed 4242 a
 # the learned one is called better than the classical ones. The held-out draws are evaluated once, after that.
 rungs:
   - name: safe_docking
-    change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung initial_spread of conf/ladder_safe_round3.yaml), not retrained"
-    policies: safe_docking_seed{seed}
-    overrides: [experiment=safe_docking]
+    change: "experiment=safe_docking as committed (policies/safe_docking_round3_seed0-4: rung initial_spread of conf/ladder_safe_round3.yaml), not retrained"
+    policies: safe_docking_round3_seed{seed}
+    overrides: [experiment=safe_docking, algo.constraint.cost_advantages=center, algo.constraint.cost_gamma=null]   # experiment=safe_docking before round 9
 probes:
   - name: probe_drift_scaled_40
     change: "initial_spread reading the load cell's drift estimate alone over the last 40 steps (4 s), in units of 0.25 mm/s^2 (algo.history=40, algo.history_pull=true, algo.history_response=false, algo.history_pull_scale=2.5e-4)"

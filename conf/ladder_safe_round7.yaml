@@ -14,7 +14,7 @@
 # the actor cloned from that controller (algo=safe_docking_cloned, algo.pretrain: DART behaviour
 # cloning, the critics fitted to its returns; wsr_ppo/algos/pretrain.py), then the same PPO-Lagrangian.
 # The budget stays 4200 episodes: the teacher's 240 plus 3960 of PPO.
-# The rung: experiment=safe_docking as committed (policies/safe_docking_seed0-4), not retrained.
+# The rung: experiment=safe_docking as committed (policies/safe_docking_round3_seed0-4), not retrained.
 defaults:
   - ladder_safe
   - _self_
@@ -43,9 +43,9 @@ validation:                 # what this round's choices are made on: seed 4242 a
 # Its nominal recovery / bound is reported beside it either way (the teacher's is 1.166).
 rungs:
   - name: safe_docking
-    change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung initial_spread of conf/ladder_safe_round3.yaml), not retrained"
-    policies: safe_docking_seed{seed}
-    overrides: [experiment=safe_docking]
+    change: "experiment=safe_docking as committed (policies/safe_docking_round3_seed0-4: rung initial_spread of conf/ladder_safe_round3.yaml), not retrained"
+    policies: safe_docking_round3_seed{seed}
+    overrides: [experiment=safe_docking, algo.constraint.cost_advantages=center, algo.constraint.cost_gamma=null]   # experiment=safe_docking before round 9
 probes:
   # The first pair: the exploration noise the cloned actor starts with. sigma = 1 (log_std_init 0, as
   # every rung so far) is +-900 N of noise on each step's command: the stochastic policy of the first

@@ -16,7 +16,7 @@
 # then weighs the cost ~20x harder against the reward at 0.999 than at 0.98. This round measures the
 # horizons between: 0.99 (~10 s) and 0.995 (~20 s), from a random actor (round 6's probe_drift_scaled_40,
 # round 7's probe_drift_scaled_40_cost_gamma at 0.999), 4200 episodes as every rung.
-# The rung: experiment=safe_docking as committed (policies/safe_docking_seed0-4), not retrained.
+# The rung: experiment=safe_docking as committed (policies/safe_docking_round3_seed0-4), not retrained.
 defaults:
   - ladder_safe
   - _self_
@@ -44,9 +44,9 @@ validation:                 # what this round's choices are made on: seed 4242 a
 # load-cell tracker (the same information) on the held-out draws, which are evaluated once, after that.
 rungs:
   - name: safe_docking
-    change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung initial_spread of conf/ladder_safe_round3.yaml), not retrained"
-    policies: safe_docking_seed{seed}
-    overrides: [experiment=safe_docking]
+    change: "experiment=safe_docking as committed (policies/safe_docking_round3_seed0-4: rung initial_spread of conf/ladder_safe_round3.yaml), not retrained"
+    policies: safe_docking_round3_seed{seed}
+    overrides: [experiment=safe_docking, algo.constraint.cost_advantages=center, algo.constraint.cost_gamma=null]   # experiment=safe_docking before round 9
   # The first pair by the rule (validation.csv, seed 0, 2026-12-18), against safe_docking_seed0 (nominal
   # 1.053 x the bound; docked inside the envelope: x0 and v0 100%, compound 65.5%, tied 96.0%):
   # probe_drift_scaled_40_cost_gamma_099 docks nominally inside the envelope at 1.323 x the bound, x0 and v0

@@ -15,7 +15,7 @@
 # switch algo.constraint.cost_advantages=standardize (wsr_ppo/algos/ppo.py: A_c divided by its std over the
 # batch, as A_r): the whole-episode cost horizon (0.999) without the growth of its weight, from
 # experiment=safe_docking as committed (the two changes are one hypothesis), 4200 episodes as every rung.
-# The rung: experiment=safe_docking as committed (policies/safe_docking_seed0-4), not retrained.
+# The rung: experiment=safe_docking as committed (policies/safe_docking_round3_seed0-4), not retrained.
 defaults:
   - ladder_safe
   - _self_
@@ -44,9 +44,9 @@ validation:                 # what this round's choices are made on: seed 4242 a
 # information) on the held-out draws, which are evaluated once, after that.
 rungs:
   - name: safe_docking
-    change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung initial_spread of conf/ladder_safe_round3.yaml), not retrained"
-    policies: safe_docking_seed{seed}
-    overrides: [experiment=safe_docking]
+    change: "experiment=safe_docking as committed (policies/safe_docking_round3_seed0-4: rung initial_spread of conf/ladder_safe_round3.yaml), not retrained"
+    policies: safe_docking_round3_seed{seed}
+    overrides: [experiment=safe_docking, algo.constraint.cost_advantages=center, algo.constraint.cost_gamma=null]   # experiment=safe_docking before round 9
   # The probe by the rule (validation.csv, seeds 0 and 1, 2026-12-22), against safe_docking_seed0 and _seed1
   # (nominal 1.053 and 1.055 x the bound; docked inside the envelope: x0 and v0 100%, compound 65.5% and
   # 63.0%, tied 96.0% and 91.5%): probe_standardized_cost_0999 docks nominally inside the envelope (0% of

@@ -23,7 +23,8 @@ classical: [kedt_pid, kedt_pid_robust, kedt_pid_robust_feasible, envelope_tracki
 learned:                    # group -> committed policies (policies/index.md)
   paper: [paper_seed0, paper_seed1, paper_seed2, paper_seed3, paper_seed4]
   docking: [docking_seed0, docking_seed1, docking_seed2, docking_seed3, docking_seed4]
-  safe_docking: [safe_docking_seed0, safe_docking_seed1, safe_docking_seed2, safe_docking_seed3, safe_docking_seed4]
+  safe_docking: [safe_docking_seed0, safe_docking_seed1, safe_docking_seed2, safe_docking_seed3, safe_docking_seed4]   # since round 9 (2026-12-22)
+  safe_docking_round3: [safe_docking_round3_seed0, safe_docking_round3_seed1, safe_docking_round3_seed2, safe_docking_round3_seed3, safe_docking_round3_seed4]   # rounds 3-8
   safe_sensors: [safe_sensors_seed0, safe_sensors_seed1, safe_sensors_seed2, safe_sensors_seed3, safe_sensors_seed4]
 
 hydra:

@@ -313,6 +313,8 @@ def main(results: Path, out: Path) -> None:
         round_figure(results / "safe_docking" / "round7", out, "fig_safe_docking_round7.png", probes=True)
     if (results / "safe_docking" / "round8" / "variants.csv").is_file():  # the committed policies, the cost's discount: its probes and rung
         round_figure(results / "safe_docking" / "round8", out, "fig_safe_docking_round8.png", probes=True)
+    if (results / "safe_docking" / "round9" / "variants.csv").is_file():  # the policies before it and the standardised cost's rung
+        round_figure(results / "safe_docking" / "round9", out, "fig_safe_docking_round9.png")  # its probe is the rung's seeds 0-1
     if (results / "robustness" / "robustness.csv").is_file():
         fair_robustness_figures(results / "robustness", out)
 
@@ -383,7 +385,7 @@ def ladder_figures(dock: Path, out: Path, p) -> None:
 
 #: the fair robustness figures: group -> (label, colour)
 FAIR = {"paper": ("WSR-E-PPO, paper's settings", "C0"), "docking": ("docking variant", "C3"), "safe_docking": ("safe docking (PPO-Lagrangian)", "C2"),
-        "safe_sensors": ("safe docking, trained with sensors", "C4"), "kedt_pid": ("KEDT+PID, nominal tuning", "0.55"),
+        "safe_docking_round3": ("safe docking of rounds 3-8", "C8"), "safe_sensors": ("safe docking, trained with sensors", "C4"), "kedt_pid": ("KEDT+PID, nominal tuning", "0.55"),
         "kedt_pid_robust": ("KEDT+PID, robust tuning", "0.3"), "kedt_pid_robust_feasible": ("KEDT+PID, robust on feasible plants", "C7"),
         "envelope_tracking": ("envelope tracking, nominal tuning", "C1"), "envelope_tracking_robust": ("envelope tracking, robust tuning", "C5"),
         "envelope_tracking_robust_feasible": ("envelope tracking, robust on feasible plants", "C9")}
@@ -482,7 +484,7 @@ def robust_bars(ax, rob: list[dict], scen: str, legend: bool = True) -> tuple[fl
 
 
 def round_figure(safe: Path, out: Path, name: str, probes: bool = False) -> None:
-    """A later round of the safe-docking ladder (conf/ladder_safe_round3.yaml to _round8.yaml): its rungs
+    """A later round of the safe-docking ladder (conf/ladder_safe_round3.yaml to _round9.yaml): its rungs
     (and, with ``probes``, its probes, seed 0) and the classical controllers on the round's own
     held-out draws, every scenario."""
     rob, rows = read(safe / "robustness.csv"), read(safe / "variants.csv")

@@ -258,7 +258,8 @@ def test_standardized_cost_advantages_are_divided_by_their_std_and_the_reward_si
 def test_the_cost_advantages_are_centred_by_default_and_saved_runs_read_as_centred():
     from wsr_ppo.run.config import settings, with_later_keys
 
-    assert _compose("experiment=safe_docking")["algo"]["constraint"]["cost_advantages"] == "center"
+    assert _compose("experiment=docking", "algo=safe_docking")["algo"]["constraint"]["cost_advantages"] == "center"  # OmniSafe's
+    assert _compose("experiment=safe_docking")["algo"]["constraint"]["cost_advantages"] == "standardize"  # round 9's choice
     old = _compose("experiment=safe_docking")
     del old["algo"]["constraint"]["cost_advantages"]  # a run saved before the switch existed
     assert with_later_keys(old)["algo"]["constraint"]["cost_advantages"] == "center"
@@ -365,6 +366,10 @@ def test_stop_aim_moves_only_the_stop_point_reading_by_the_aim():
 
 
 # ---------------------------------------------------------------------------- configs
+#: experiment=safe_docking from the third round to the eighth (policies/safe_docking_round3_seed0-4)
+ROUND3 = ("experiment=safe_docking", "algo.constraint.cost_advantages=center", "algo.constraint.cost_gamma=null")
+
+
 def _compose(*overrides):
     from hydra import compose, initialize_config_dir
     from omegaconf import OmegaConf
@@ -387,14 +392,14 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     assert ladder["rungs"][0]["overrides"] == ["experiment=docking"]
     assert names[2:] == ["envelope_constraint", "sensors", "cost_margin", "feasible_plants", "feasible_margin"]
     upto = [o for r in ladder["rungs"][: names.index("envelope_constraint") + 1] for o in r["overrides"]]
-    first = ("experiment=safe_docking", "env.scenario.feasible=all", "env.scenario.x0_range=0.0", "env.scenario.v0_range=0.0")  # before 2026-12-16
+    first = (*ROUND3, "env.scenario.feasible=all", "env.scenario.x0_range=0.0", "env.scenario.v0_range=0.0")  # before 2026-12-16
     assert _compose(*upto) == _compose(*first)
     assert _compose(*upto, *rungs["sensors"]["overrides"]) == _compose(*first, "scenario=field")
     # the branches from envelope_constraint (their base), without the sensors
     assert rungs["cost_margin"]["base"] == "envelope_constraint" and rungs["feasible_plants"]["base"] == "envelope_constraint"
     assert _compose(*upto, *rungs["cost_margin"]["overrides"]) == _compose(*first, "env.reward.cost_margin=0.004")
     feasible = [*upto, *rungs["feasible_plants"]["overrides"]]
-    second = ("experiment=safe_docking", "env.scenario.x0_range=0.0", "env.scenario.v0_range=0.0")  # 2026-12-16 to 17
+    second = (*ROUND3, "env.scenario.x0_range=0.0", "env.scenario.v0_range=0.0")  # 2026-12-16 to 17
     assert _compose(*feasible) == _compose(*second)  # the second round's chosen rung
     assert rungs["feasible_margin"]["base"] == "feasible_plants"
     assert _compose(*feasible, *rungs["feasible_margin"]["overrides"]) == _compose(*second, "env.reward.cost_margin=0.004")
@@ -403,7 +408,7 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     r3 = {r["name"]: r for r in third["rungs"]}
     assert list(r3) == ["feasible_plants", "initial_spread"]
     assert _compose(*r3["feasible_plants"]["overrides"]) == _compose(*feasible)  # the same runs (outputs/ladder_safe)
-    assert _compose(*r3["feasible_plants"]["overrides"], *r3["initial_spread"]["overrides"]) == _compose("experiment=safe_docking")
+    assert _compose(*r3["feasible_plants"]["overrides"], *r3["initial_spread"]["overrides"]) == _compose(*ROUND3)
     assert third["export"] == {"initial_spread": "safe_docking"} and "feasible_plants" not in ladder["export"]
     # judged on its own held-out seed (committed alone before the round), chosen on the same validation seed
     first_round = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder.yaml"))["heldout"]["seed"]
@@ -413,7 +418,7 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     # inputs, on a held-out seed of its own
     fourth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round4.yaml"))
     assert [r["name"] for r in fourth["rungs"]] == ["initial_spread"] and "export" not in fourth
-    assert _compose(*fourth["rungs"][0]["overrides"]) == _compose("experiment=safe_docking")
+    assert _compose(*fourth["rungs"][0]["overrides"]) == _compose(*ROUND3)
     for probe in fourth["probes"]:
         extra = [o for o in probe["overrides"] if o not in fourth["rungs"][0]["overrides"]]
         assert probe["overrides"][: len(fourth["rungs"][0]["overrides"])] == fourth["rungs"][0]["overrides"]
@@ -434,7 +439,8 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     # the sixth round: the committed policies as its rung, probes that add only the load cell's inputs (and
     # one the multiplier's start) to initial_spread, on a held-out seed of its own
     sixth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round6.yaml"))
-    assert [(r["name"], r["policies"]) for r in sixth["rungs"]] == [("safe_docking", "safe_docking_seed{seed}")] and "export" not in sixth
+    assert [(r["name"], r["policies"]) for r in sixth["rungs"]] == [("safe_docking", "safe_docking_round3_seed{seed}")] and "export" not in sixth
+    assert _compose(*sixth["rungs"][0]["overrides"]) == _compose(*ROUND3)
     for probe in sixth["probes"]:
         extra = [o for o in probe["overrides"] if o not in fifth["rungs"][0]["overrides"]]
         assert probe["overrides"][: len(fifth["rungs"][0]["overrides"])] == fifth["rungs"][0]["overrides"]
@@ -472,10 +478,14 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     # the ninth round: the committed policies as its rung, a probe on two seeds that adds to them only the
     # cost's standardised advantages and its discount, on a held-out seed of its own
     ninth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round9.yaml"))
-    assert ninth["rungs"][0] == sixth["rungs"][0] and "export" not in ninth
+    assert ninth["rungs"][0] == sixth["rungs"][0]
     for probe in ninth["probes"]:
         assert probe["seeds"] == [0, 1] and probe["overrides"][0] == "experiment=safe_docking"
         assert all(o.startswith("algo.constraint.") for o in probe["overrides"][1:]), probe["name"]
+    # its chosen rung (its seeds 0 and 1 the probe's runs) is experiment=safe_docking since, exported as its policies
+    rung = ninth["rungs"][1]
+    assert rung["base"] == "safe_docking" and ninth["export"] == {rung["name"]: "safe_docking"}
+    assert _compose(*ninth["rungs"][0]["overrides"], *rung["overrides"]) == _compose("experiment=safe_docking") == _compose(*ninth["probes"][0]["overrides"])
     assert ninth["robustness"]["seed"] == "${heldout_round9.seed}" and ninth["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round9"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in (6, 7, 8)))
 
@@ -519,9 +529,9 @@ def test_a_rung_read_from_committed_policies_is_evaluated_never_trained(tmp_path
     names, actors, info = ladder._finished_runs(c, tmp_path, skip_missing=True)  # the probe is not trained here
     assert names == ["safe_docking_seed0", "safe_docking_seed1"]
     for seed, n in enumerate(names):
-        want = load_actor(f"safe_docking_seed{seed}")[0]
+        want = load_actor(f"safe_docking_round3_seed{seed}")[0]
         assert all(torch.equal(p, q) for p, q in zip(actors[n].state_dict().values(), want.state_dict().values()))
-        assert info[n]["policy"] == f"policies/safe_docking_seed{seed}.pt" and info[n]["episodes"] == 4200
+        assert info[n]["policy"] == f"policies/safe_docking_round3_seed{seed}.pt" and info[n]["episodes"] == 4200
         assert info[n]["policy_std"] == pytest.approx(float(want.log_std.detach().exp())) and math.isnan(info[n]["train_time_s"])
     assert ladder._fmt_seconds(math.nan) == "-" and ladder._fmt_seconds(262.4) == "262"
     for bad, msg in (({**c, "rungs": [{**c["rungs"][0], "policies": "safe_docking_seed0"}]}, r"^rungs: safe_docking\.policies: a committed policy name with \{seed\}"),
@@ -571,11 +581,14 @@ def test_on_a_cheap_budget_the_constrained_variant_keeps_the_envelope_where_the_
     """600 episodes of 40 s on the nominal plant, 16 minibatches per epoch (half the variants' 32:
     0.57x the time), then the deterministic policy for 40 s. Measured (seed 0, 2026-12-17):
     experiment=docking rides above the envelope for 28.3% of the steps, up to 7.2 mm/s over;
-    experiment=safe_docking (the same budget, from its spread of starts) for none of them, >= 2.9 mm/s
-    below it, and ends 1.05 m out. A constraint that does not act (algo.constraint.lambda_lr=1e-12:
-    lambda stays ~0) rides above it for 54.5% of the steps, 28.5 mm/s over, and fails the test.
-    (With the variants' 32 minibatches: 27.5% and 5.7 mm/s, 0% and >= 2.8 mm/s below, in 335 s
-    against 192 s alone on one core.)"""
+    experiment=safe_docking of rounds 3-8 (ROUND3: centred cost advantages, the reward's discount; the
+    same budget, from its spread of starts) for none of them, >= 2.9 mm/s below it, and ends 1.05 m out.
+    A constraint that does not act (algo.constraint.lambda_lr=1e-12: lambda stays ~0) rides above it for
+    54.5% of the steps, 28.5 mm/s over, and fails the test. (With the variants' 32 minibatches: 27.5%
+    and 5.7 mm/s, 0% and >= 2.8 mm/s below, in 335 s against 192 s alone on one core.) The mechanism is
+    tested on ROUND3's settings: round 9's experiment=safe_docking (standardised cost advantages over the
+    whole episode) keeps the envelope on this budget too (0%, 46 mm/s below; 2026-12-22) but has not yet
+    learnt to move (2.61 m out at 40 s), which the last assertion refuses."""
     from omegaconf import OmegaConf
 
     from envs.closed_loop import run
@@ -586,8 +599,8 @@ def test_on_a_cheap_budget_the_constrained_variant_keeps_the_envelope_where_the_
              "eval.episodes=1", "checkpoint_every=1000", "progress=false", "seed=0")
     plant = load_preset("towing", **{"episode.max_steps": 400, "episode.terminate_on_success": False})
     out = {}
-    for exp in ("docking", "safe_docking"):
-        train(OmegaConf.to_container(OmegaConf.create(_compose(f"experiment={exp}", f"run_dir={tmp_path / exp}", *cheap)), resolve=True))
+    for exp, pinned in (("docking", ()), ("safe_docking", ROUND3[1:])):
+        train(OmegaConf.to_container(OmegaConf.create(_compose(f"experiment={exp}", *pinned, f"run_dir={tmp_path / exp}", *cheap)), resolve=True))
         actor, s = load_actor(tmp_path / exp)
         m = episode_metrics(run(plant, force_policy(actor, s.env), 1), plant)
         out[exp] = {k: float(m[k][0]) for k in ("envelope_time_share", "envelope_excess_mps", "final_abs_x_m")}

@@ -1,7 +1,7 @@
 """The committed policies (policies/index.md) reload and reproduce the committed nominal comparison
-rows they stand behind, without training: docs/results/safe_docking/validation.csv and
-round3/validation.csv (the docking and safe-docking variants' nominal columns, 200 s, the same as
-variants.csv's) and
+rows they stand behind, without training: docs/results/safe_docking/validation.csv,
+round3/validation.csv and round9/validation.csv (the docking and safe-docking variants' nominal
+columns, 200 s, the same as variants.csv's) and
 docs/results/reproduce/nominal.csv (the paper-settings seeds, 100 s)."""
 
 from __future__ import annotations
@@ -18,7 +18,8 @@ POLICIES = ROOT / "policies"
 SAFE = ROOT / "docs" / "results" / "safe_docking"
 REPRODUCE = ROOT / "docs" / "results" / "reproduce"
 #: policy name prefix -> (the validation.csv of its ladder round, its rung there: the round's `export`)
-RUNGS = {"docking": (SAFE, "docking"), "safe_docking": (SAFE / "round3", "initial_spread"), "safe_sensors": (SAFE, "sensors")}
+RUNGS = {"docking": (SAFE, "docking"), "safe_docking_round3": (SAFE / "round3", "initial_spread"), "safe_sensors": (SAFE, "sensors"),
+         "safe_docking": (SAFE / "round9", "standardized_cost_0999")}
 #: policy name prefix -> agent of conf/reproduce.yaml (its `export`)
 AGENTS = {"paper": "wsr_e_ppo"}
 
@@ -63,7 +64,7 @@ def test_every_committed_policy_is_indexed_and_small():
     for n in names:
         assert f"`{n}`" in index and (POLICIES / f"{n}.ts").is_file(), n
         total += (POLICIES / f"{n}.pt").stat().st_size + (POLICIES / f"{n}.ts").stat().st_size
-    assert total < 4 * 2**20  # the README states the size (20 policies, 3.0 MiB)
+    assert total < 4 * 2**20  # the README states the size (25 policies, 3.7 MiB)
 
 
 @pytest.mark.slow
