@@ -5,7 +5,8 @@
 #   python experiments/train.py experiment=safe_docking seed=0
 defaults:
   - docking
-  - override /algo: safe_docking     # PPO-Lagrangian on the envelope cost (conf/algo/safe_docking.yaml)
+  - override /algo: safe_docking_standardized   # PPO-Lagrangian on the envelope cost, its advantages standardised
+                                                # (conf/algo/safe_docking_standardized.yaml; round 9, 2026-12-22)
 # 4200 episodes (the paper's; experiment=docking trains 3000): the penalised advantage is divided by
 # 1 + lambda (1.6-1.9 at the end), so the reward signal is weaker; measured on the validation draws,
 # 3000 -> 4200 episodes took the compound draws docked inside the envelope from 40.0% to 51.5% and the
@@ -35,15 +36,3 @@ env:
     # (85.5%), at a median nominal recovery of 1.053 x the bound (1.048).
     x0_range: 0.3                    # m
     v0_range: 0.03                   # m/s
-algo:
-  constraint:
-    # The cost's advantages standardised as the reward's, and the cost discounted over the whole episode
-    # (0.999, ~100 s; the reward keeps the paper's 0.98): lambda weighs two advantages of unit spread, and
-    # the cost critic credits a breach to every step before it (wsr_ppo/algos/ppo.py). Chosen on the
-    # validation draws over 5 seeds (conf/ladder_safe_round9.yaml, rung standardized_cost_0999; 2026-12-22):
-    # docked inside the envelope compound 74.7% (63.2% without), tied thrust 99.6% (92.0%), x0 and v0 100%
-    # (100%), force TV 3228-3431 N (3183-3571), at a nominal recovery of 1.119-1.240 x the bound
-    # (1.045-1.078): the robustness is paid in recovery time. The policies before it (rounds 3-8) are
-    # policies/safe_docking_round3_seed0-4.
-    cost_advantages: standardize
-    cost_gamma: 0.999
