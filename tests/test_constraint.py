@@ -635,6 +635,26 @@ def test_a_constrained_run_stopped_and_resumed_equals_the_uninterrupted_run(tmp_
     assert a["multiplier"]["lambda"] == b["multiplier"]["lambda"] > 0
 
 
+def test_the_trainer_passes_the_cost_advantage_switch_to_the_update(tmp_path, monkeypatch):
+    """algo.constraint.cost_advantages reaches the PPO update (one iteration per setting)."""
+    from omegaconf import OmegaConf
+
+    import wsr_ppo.run.train as run_train
+
+    seen, real = [], run_train.update
+
+    def spy(*a, **k):
+        seen.append(k.get("standardize_cost_advantages"))
+        return real(*a, **k)
+
+    monkeypatch.setattr(run_train, "update", spy)
+    for mode in ("center", "standardize"):
+        run_train.train(OmegaConf.to_container(OmegaConf.create(_compose(
+            "experiment=safe_docking", f"algo.constraint.cost_advantages={mode}", "total_episodes=4", "algo.batch_episodes=4",
+            "env.episode.max_steps=50", "eval.episodes=1", "progress=false", f"run_dir={tmp_path / mode}")), resolve=True))
+    assert seen == [False, True]
+
+
 def test_make_multiplier_builds_each_method_from_its_config_keys():
     from wsr_ppo.algos.lagrange import make_multiplier
 

@@ -23,7 +23,7 @@ from test_trainer import ROOT
 P = load_preset("towing").replace(**{"episode.max_steps": 400})  # 40 s: enough steps to read, one braking-curve solve for the file
 TEACHER = {"kind": "envelope_load_cell", "margin": 0.83, "k": 0.6, "window": 40}
 #: experiment=safe_docking reading the load cell as round 6's drift probes, from the cloned teacher
-CLONED = ("experiment=safe_docking", "algo.constraint.cost_advantages=center", "algo.constraint.cost_gamma=null", "algo=safe_docking_cloned", "algo.history=40", "algo.history_pull=true", "algo.history_response=false",
+CLONED = ("experiment=safe_docking", "algo=safe_docking_cloned", "algo.history=40", "algo.history_pull=true", "algo.history_response=false",
           "algo.history_pull_scale=2.5e-4")
 
 

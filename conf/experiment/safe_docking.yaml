@@ -12,8 +12,8 @@ defaults:
 # 3000 -> 4200 episodes took the compound draws docked inside the envelope from 40.0% to 51.5% and the
 # nominal recovery from 1.304 to 1.168 x the bound (seed 0; validation.csv). With scenario.feasible below: 234 s of
 # training, 4 min 01 s alone on 2 cores (update_processes: 2; measured 2026-12-17; 242 s before it). Round 9's
-# setting (below): 441 s of training, 7 min 33 s alone on 2026-12-22's ~2x slower machine, where round 3's
-# took 533 s.
+# algorithm (conf/algo/safe_docking_standardized.yaml): 441 s and 418 s of training (7 min 33 s, 7 min 08 s)
+# alone on 2026-12-22's machine, where round 3's setting took 533 s (262 s on 2026-12-17's).
 total_episodes: 4200
 env:
   reward:
