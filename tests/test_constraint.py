@@ -488,6 +488,18 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     assert _compose(*ninth["rungs"][0]["overrides"], *rung["overrides"]) == _compose("experiment=safe_docking") == _compose(*ninth["probes"][0]["overrides"])
     assert ninth["robustness"]["seed"] == "${heldout_round9.seed}" and ninth["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round9"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in (6, 7, 8)))
+    # the tenth round: round 9's experiment=safe_docking as its rung, probes on two seeds that each take one
+    # of round 9's two keys back out of it, on a held-out seed of its own
+    tenth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round10.yaml"))
+    assert tenth["rungs"][0]["policies"] == "safe_docking_seed{seed}" and tenth["rungs"][0]["overrides"] == ["experiment=safe_docking"]
+    nine = ninth["rungs"][1]["overrides"]  # round 9's two keys
+    for probe in tenth["probes"]:
+        assert probe["seeds"] == [0, 1] and probe["overrides"][0] == "experiment=safe_docking" and len(probe["overrides"]) == 2, probe["name"]
+        # one key undone: the probe composes as round 3's setting with the other of round 9's keys
+        kept = [o for o in nine if o.split("=")[0] != probe["overrides"][1].split("=")[0]]
+        assert len(kept) == 1 and _compose(*probe["overrides"]) == _compose(*ninth["rungs"][0]["overrides"], *kept), probe["name"]
+    assert tenth["robustness"]["seed"] == "${heldout_round10.seed}" and tenth["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round10"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in (6, 7, 8, 9)))
 
 
 def _ladder_module():
