@@ -21,6 +21,7 @@ import torch
 sb3 = pytest.importorskip("stable_baselines3")
 from stable_baselines3 import PPO  # noqa: E402
 from stable_baselines3.common.buffers import RolloutBuffer  # noqa: E402
+from stable_baselines3.common.logger import Logger  # noqa: E402
 from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize  # noqa: E402
 
 from wsr_ppo.algos.networks import Actor, Critic  # noqa: E402
@@ -95,6 +96,7 @@ def _sb3_model(actor, critic, s, clip_range_vf=None):
             theirs.weight.copy_(mine.weight)
             theirs.bias.copy_(mine.bias)
         p.log_std.copy_(actor.log_std)
+    model.set_logger(Logger(folder=None, output_formats=[]))  # in memory: SB3's default writes a folder under /tmp per model
     model._setup_learn(total_timesteps=T * N)  # the logger train() records into
     return model, pairs
 
