@@ -46,6 +46,19 @@ rungs:
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"
     policies: safe_docking_seed{seed}
     overrides: [experiment=safe_docking]
+# The probes by the rule (validation.csv, seeds 0 and 1, 2026-12-22), against safe_docking_seed0 and _seed1
+# (nominal 1.119 and 1.127 x the bound; docked inside the envelope: x0 and v0 100%, compound 73.5% and 73.5%,
+# tied 99.5% and 99.5%; the same rows as round 9's):
+# - probe_standardized_cost_098 is round 3's robustness at round 3's speed: 1.058 and 1.044 x the bound
+#   (mean 1.051, 0.072 faster), but compound 65.5% and 62.5% (pooled 64.0%, -9.5 points) and tied 94.0% and
+#   91.5% (92.75%, -6.75). Round 3's seeds 0 and 1 had 65.5%, 63.0% and 96.0%, 91.5%: the standardised
+#   advantages at the reward's discount change nothing measurable. Not a rung (loses more than 2 points).
+# - probe_centered_cost_0999 keeps the robustness and the time of the committed: 1.154 and 1.144 x the bound
+#   (mean 1.149, 0.026 slower), compound 75.5% and 71.5% (pooled 73.5%, +0), tied 99.5% and 94.5% (97.0%,
+#   -2.5). Not a rung (slower).
+# No rung is added and experiment=safe_docking stays as committed. The ablation's reading: the whole-episode
+# discount (0.999) buys round 9's robustness and costs its recovery time; standardising the cost's advantages
+# adds little beside it (tied +2.5 points pooled, 0.026 x the bound faster, on two seeds).
 probes:
   - name: probe_standardized_cost_098
     change: "experiment=safe_docking with the cost discounted by the reward's 0.98 (algo.constraint.cost_gamma=null, ~5 s) instead of 0.999: its advantages still standardised"
