@@ -315,6 +315,8 @@ def main(results: Path, out: Path) -> None:
         round_figure(results / "safe_docking" / "round8", out, "fig_safe_docking_round8.png", probes=True)
     if (results / "safe_docking" / "round9" / "variants.csv").is_file():  # the policies before it and the standardised cost's rung
         round_figure(results / "safe_docking" / "round9", out, "fig_safe_docking_round9.png")  # its probe is the rung's seeds 0-1
+    if (results / "safe_docking" / "round10" / "variants.csv").is_file():  # the committed policies and the two ablation probes
+        round_figure(results / "safe_docking" / "round10", out, "fig_safe_docking_round10.png", probes=True)
     if (results / "robustness" / "robustness.csv").is_file():
         fair_robustness_figures(results / "robustness", out)
 
@@ -484,7 +486,7 @@ def robust_bars(ax, rob: list[dict], scen: str, legend: bool = True) -> tuple[fl
 
 
 def round_figure(safe: Path, out: Path, name: str, probes: bool = False) -> None:
-    """A later round of the safe-docking ladder (conf/ladder_safe_round3.yaml to _round9.yaml): its rungs
+    """A later round of the safe-docking ladder (conf/ladder_safe_round3.yaml to _round10.yaml): its rungs
     (and, with ``probes``, its probes, seed 0) and the classical controllers on the round's own
     held-out draws, every scenario."""
     rob, rows = read(safe / "robustness.csv"), read(safe / "variants.csv")
@@ -506,7 +508,9 @@ def round_figure(safe: Path, out: Path, name: str, probes: bool = False) -> None
                Line2D([], [], color="k", ls="--", label="docking possible inside the envelope"),
                Line2D([], [], color="0.5", ls="-.", label="possible under the actuator limits alone"),
                Line2D([], [], **PAPER_STYLE, label="the paper's WSR-E-PPO (its success rate)")]
-    what = f"the rung{'s' if len(rungs) > 1 else ''} {', '.join(rungs)} (5 seeds each)" + (f", the probes {', '.join(probe_names)} (seed 0)" if probes else "")
+    seeds = sorted({int(r["seed"]) for r in rows if r["kind"] == "probe"})  # a probe's bars pool its seeds
+    which = f"seed {seeds[0]}" if len(seeds) == 1 else f"seeds {', '.join(map(str, seeds))}, pooled"
+    what = f"the rung{'s' if len(rungs) > 1 else ''} {', '.join(rungs)} (5 seeds each)" + (f", the probes {', '.join(probe_names)} ({which})" if probes else "")
     title = f"Safe docking, {safe.name}: {what} and the classical controllers on the round's own {n} held-out draws per scenario, 200 s"
     fig.suptitle(textwrap.fill(title, 270), fontsize=11 if not probes else 9.5)  # ~270 characters fit the width at 9.5 pt
     fig.legend(handles=handles, loc="lower center", ncol=5, fontsize=8.5, bbox_to_anchor=(0.5, 0.01), framealpha=0.95)

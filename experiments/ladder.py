@@ -277,7 +277,9 @@ def ladder_md(rows: list[dict], rob: list[dict], c: dict) -> str:
         lines.append("| " + " | ".join(cells) + " |")
     classical = [x for x in rob if x["variant"] not in {r["variant"] for r in rows} and x.get("draws", "heldout") == "heldout"]
     if classical:  # the classical controllers on the same held-out draws, and the ceilings
-        lines += ["", f"The probes (seed 0) and the classical controllers (conf/compare.yaml) on the same held-out draws ({R['episodes']} per scenario, {H:g} s):", "",
+        seeds = sorted({k for p in c.get("probes") or [] for k in p["seeds"]})  # a probe's rows pool its seeds
+        which = f"seed {seeds[0]}" if len(seeds) == 1 else f"seeds {', '.join(map(str, seeds))}, pooled"
+        lines += ["", f"The probes ({which}) and the classical controllers (conf/compare.yaml) on the same held-out draws ({R['episodes']} per scenario, {H:g} s):", "",
                   "| controller | " + " | ".join(f"{s} docked" for s in scen) + " | " + " | ".join(f"{s} docked inside the envelope" for s in scen if s.startswith("compound")) + " |",
                   "|---|" + "---|" * (len(scen) + sum(s.startswith("compound") for s in scen))]
         for name in dict.fromkeys(x["variant"] for x in classical):
