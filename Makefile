@@ -48,9 +48,10 @@ simulate: $(STAMP) ## open-loop simulator demo (constant tensions, bang-hold-coa
 
 # The full suite on TEST_JOBS processes (pytest-xdist); test-fast is the developer loop: the tests
 # not marked slow (the maths, the simulator, the update on fixed batches), under a minute on the earlier sessions' machine (464 tests in 2 min 0 s on a clean clone of eda5488 on 2026-12-17's slower one).
+# Every run ends with its 25 slowest tests (--durations), so that each CI log says where the time went.
 TEST_JOBS ?= 2
 test: $(STAMP) ## create .venv if missing, install, run the test suite (what CI runs)
-	$(PY) -m pytest -n $(TEST_JOBS) --dist worksteal
+	$(PY) -m pytest -n $(TEST_JOBS) --dist worksteal --durations=25
 
 test-fast: $(STAMP) ## the fast tier: every test not marked slow (-m "not slow"), ~1-2 min
 	$(PY) -m pytest -n $(TEST_JOBS) -m "not slow"
@@ -147,7 +148,7 @@ ladder: $(STAMP) ## the docking ladder: train (45 runs, ~2.5 h on 2 cores, re-en
 # as a constraint -> trained on the plants that can keep it -> (round 3) and from a spread of starts (experiment=safe_docking), 5 seeds each, and the probes; choose on the validation
 # draws (stage=validation -> validation.csv), then the held-out draws; into docs/results/safe_docking/.
 SAFE_RUNS ?= outputs/ladder_safe
-ladder-safe: $(STAMP) ## the safe-docking ladder: train (53 runs two at a time, re-entrant: the first 25 ~1 h, the sensors rung's 5 26 min, the cost_margin rung's 5 19 min, the 4 margin probes 18 min, the 4 aim and feasible-plant probes 17 min, the 8 feasible-plant rung runs 27 min), validate (4 min) and evaluate (~25 min for the 53 runs, one thread, beside a one-core job); then the third round (conf/ladder_safe_round3.yaml: 2 probes 6.5 min, the rung's 4 more seeds 13 min, validation ~4 min, its own held-out draws 6.7 min); then the fourth round (conf/ladder_safe_round4.yaml: 4 probes, ~11 min a pair, validation ~3 min, its own held-out draws); then the fifth (conf/ladder_safe_round5.yaml: 4 probes, 17-18 min a pair on 2026-12-17's machine, validation ~3-4 min, its own held-out draws ~19 min); then the sixth (conf/ladder_safe_round6.yaml: the committed policies and 4 probes, 12-17 min a pair beside other jobs, validation 2-3 min, its own held-out draws ~10.5 min); then the seventh (conf/ladder_safe_round7.yaml: the committed policies and 7 probes, 22-25 min a pair, validation 4-7 min, its own held-out draws ~26 min on one thread); then the eighth (conf/ladder_safe_round8.yaml: 2 probes, then the rung's 4 more seeds, 18-22 min a pair, validation 4-12 min); then the ninth (conf/ladder_safe_round9.yaml: a probe on 2 seeds 13 min, the rung's 5 seeds (its seeds 0 and 1 the probe's, retrained here) ~20 min three at a time, validation 2.5 min, its own held-out draws), plot -> docs/results/safe_docking/
+ladder-safe: $(STAMP) ## the safe-docking ladder: train (53 runs two at a time, re-entrant: the first 25 ~1 h, the sensors rung's 5 26 min, the cost_margin rung's 5 19 min, the 4 margin probes 18 min, the 4 aim and feasible-plant probes 17 min, the 8 feasible-plant rung runs 27 min), validate (4 min) and evaluate (~25 min for the 53 runs, one thread, beside a one-core job); then the third round (conf/ladder_safe_round3.yaml: 2 probes 6.5 min, the rung's 4 more seeds 13 min, validation ~4 min, its own held-out draws 6.7 min); then the fourth round (conf/ladder_safe_round4.yaml: 4 probes, ~11 min a pair, validation ~3 min, its own held-out draws); then the fifth (conf/ladder_safe_round5.yaml: 4 probes, 17-18 min a pair on 2026-12-17's machine, validation ~3-4 min, its own held-out draws ~19 min); then the sixth (conf/ladder_safe_round6.yaml: the committed policies and 4 probes, 12-17 min a pair beside other jobs, validation 2-3 min, its own held-out draws ~10.5 min); then the seventh (conf/ladder_safe_round7.yaml: the committed policies and 7 probes, 22-25 min a pair, validation 4-7 min, its own held-out draws ~26 min on one thread); then the eighth (conf/ladder_safe_round8.yaml: 2 probes, then the rung's 4 more seeds, 18-22 min a pair, validation 4-12 min); then the ninth (conf/ladder_safe_round9.yaml: a probe on 2 seeds 13 min, the rung's 5 seeds (its seeds 0 and 1 the probe's, retrained here) ~20 min three at a time, validation 2.5 min, its own held-out draws); then the tenth (conf/ladder_safe_round10.yaml: 2 probes on 2 seeds each, 29 min four at a time, validation 3 min, its own held-out draws 19 min), plot -> docs/results/safe_docking/
 	$(PIN)
 	$(PY) experiments/ladder.py --config-name ladder_safe stage=train runs_dir=$(SAFE_RUNS) $(LAUNCH)
 	$(PY) experiments/ladder.py --config-name ladder_safe stage=validation runs_dir=$(SAFE_RUNS)
@@ -173,6 +174,9 @@ ladder-safe: $(STAMP) ## the safe-docking ladder: train (53 runs two at a time, 
 	$(PY) experiments/ladder.py --config-name ladder_safe_round9 stage=train runs_dir=$(SAFE_RUNS) $(LAUNCH)
 	$(PY) experiments/ladder.py --config-name ladder_safe_round9 stage=validation runs_dir=$(SAFE_RUNS)
 	$(PY) experiments/ladder.py --config-name ladder_safe_round9 stage=evaluate runs_dir=$(SAFE_RUNS)
+	$(PY) experiments/ladder.py --config-name ladder_safe_round10 stage=train runs_dir=$(SAFE_RUNS) $(LAUNCH)
+	$(PY) experiments/ladder.py --config-name ladder_safe_round10 stage=validation runs_dir=$(SAFE_RUNS)
+	$(PY) experiments/ladder.py --config-name ladder_safe_round10 stage=evaluate runs_dir=$(SAFE_RUNS)
 	$(PY) experiments/figures.py
 
 model-figures: $(STAMP) ## regenerate the open-loop figures of docs/model.md
