@@ -13,7 +13,6 @@ import sys
 from pathlib import Path
 
 import hydra
-import torch
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
@@ -21,7 +20,6 @@ from envs import ConfigError, from_dict
 from wsr_ppo.analysis import compare
 from wsr_ppo import controllers
 from wsr_ppo.analysis.evaluation import fmt_time, force_policy
-from wsr_ppo.run.train import load_actor
 from wsr_ppo.run.cli import clean_errors, one_torch_thread, require_bool, require_int
 
 
@@ -49,6 +47,10 @@ def build_policies(cfg: dict, params):
             raise ConfigError(f"{key}: must be a number > 0 or null, got {v!r}")
     policies = {name: controllers.make(spec, params, f"controllers.{name}") for name, spec in (cfg["controllers"] or {}).items()}
     for name, path in (cfg["policies"] or {}).items():
+        import torch  # here, not at the top: bad input is refused before torch is imported (wsr_ppo.run.cli)
+
+        from wsr_ppo.run.train import load_actor
+
         actor, s = load_actor(path)
         if differ := env_differences(s.env, params):
             print(f"warning: policies.{name} was trained on another plant or episode than this comparison's: "

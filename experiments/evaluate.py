@@ -18,19 +18,21 @@ import time
 from pathlib import Path
 
 import hydra
-import torch
 from omegaconf import DictConfig, OmegaConf
 
 from envs.closed_loop import run
 from wsr_ppo.analysis import compare, plots
 from wsr_ppo.analysis.evaluation import fmt_time, force_policy, summarize
-from wsr_ppo.run.train import load_actor, resolve_policy
 from wsr_ppo.run.cli import clean_errors, require_bool, require_int
 from envs import ConfigError
 
 
 def evaluate_checkpoint(checkpoint: str | Path, outdir: str | Path, env_overrides: dict | None = None, episodes: int = 1,
                         seed: int = 0, deterministic: bool = True, scenario: str | None = None, horizon_s: float | None = None) -> dict:
+    import torch
+
+    from wsr_ppo.run.train import load_actor
+
     actor, s = load_actor(checkpoint)
     params = compare.with_scenario(s.env, scenario) if scenario else s.env
     params = params.replace(**env_overrides) if env_overrides else params
@@ -66,6 +68,8 @@ def main(cfg: DictConfig) -> None:
         raise ConfigError(f"scenario_draws: no conf/scenario/{scenario}.yaml")
     if horizon is not None and (isinstance(horizon, bool) or not isinstance(horizon, (int, float)) or not horizon > 0):
         raise ConfigError(f"horizon_s: must be a number > 0 or null, got {horizon!r}")
+    from wsr_ppo.run.train import resolve_policy  # here, not at the top: bad input is refused before torch is imported (wsr_ppo.run.cli)
+
     if not resolve_policy(c["checkpoint"]).exists():
         raise ConfigError(f"checkpoint: {c['checkpoint']} is neither a run directory, a checkpoint file nor a committed policy (policies/index.md)")
     outdir = Path(c["out_dir"] or Path("outputs") / "evaluate" / time.strftime("%Y-%m-%d_%H-%M-%S"))

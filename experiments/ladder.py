@@ -48,7 +48,6 @@ import math
 
 import hydra
 import numpy as np
-import torch
 from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig, OmegaConf
@@ -59,7 +58,6 @@ from wsr_ppo.analysis import compare
 from wsr_ppo.run.config import ConfigError
 from wsr_ppo.analysis.evaluation import force_policy
 from wsr_ppo.analysis.stats import pooled_wilson_interval, wilson_interval
-from wsr_ppo.run.train import load_actor
 from wsr_ppo.run.cli import clean_errors, one_torch_thread
 from wsr_ppo.run.jobs import check, compose_training, train_with
 from wsr_ppo.run.sweep import launch
@@ -138,9 +136,17 @@ def _last(path: Path, key: str, n: int = 1) -> float:
     return float(np.mean([float(r[key]) for r in rows[-n:]]))
 
 
+def _load_actor(run_or_policy) -> tuple:
+    """wsr_ppo.run.train.load_actor, imported at the first policy: a bad stage, rung or runs_dir is
+    refused before torch is imported (wsr_ppo.run.cli)."""
+    from wsr_ppo.run.train import load_actor
+
+    return load_actor(run_or_policy)
+
+
 def run_metrics(run_dir: Path) -> dict:
     """What a run's own files say: final policy std, return, training success, wall-clock."""
-    s = load_actor(run_dir)[1]
+    s = _load_actor(run_dir)[1]
     summary = json.loads((run_dir / "summary.json").read_text())
     it = run_dir / "iterations.csv"
     return {"policy_std": _last(it, "charts/policy_std"), "final_return": _last(it, "charts/episodic_return", 10),
@@ -150,7 +156,7 @@ def run_metrics(run_dir: Path) -> dict:
 
 def policy_metrics(name: str) -> dict:
     """What a committed policy's file says (its final actor and config): no training logs."""
-    actor, s = load_actor(name)
+    actor, s = _load_actor(name)
     return {"policy_std": float(actor.log_std.detach().exp().mean()), "final_return": math.nan, "train_success": math.nan,
             "train_time_s": math.nan, "episodes": s.top["total_episodes"], "scenario_trained": _scenario_name(s.env)}
 
@@ -189,6 +195,8 @@ def evaluate_all(names: list[str], actors: dict, params, c: dict, heldout: bool 
     det = {n: force_policy(actors[n], params, True) for n in names}
     rows, runs, _ = compare.compare(params, det, 1, 0, H, tol)
     m = {r["controller"]: {"docked": r["docked"] == 1.0, **{k: r[k] for k in NOMINAL}} for r in rows}
+    import torch
+
     gen = torch.Generator().manual_seed(c["stochastic_seed"])  # one stream, the runs in order
     sto = compare.compare(params, {n: force_policy(actors[n], params, False, gen) for n in names}, c["stochastic_episodes"], 0, H, tol)[0]
     for r in sto:
@@ -311,7 +319,7 @@ def _finished_runs(c: dict, runs_dir: Path, skip_missing: bool):
             if v["policies"] is not None:  # committed: policies/<name>.pt
                 pol = v["policies"].format(seed=seed)
                 names.append(d.name)
-                actors[d.name] = load_actor(pol)[0]
+                actors[d.name] = _load_actor(pol)[0]
                 info[d.name] = {"variant": v["name"], "kind": v["kind"], "seed": seed, "change": v["change"],
                                 "overrides": " ".join(v["overrides"]), "policy": f"policies/{pol}.pt", **policy_metrics(pol)}
                 continue
@@ -322,7 +330,7 @@ def _finished_runs(c: dict, runs_dir: Path, skip_missing: bool):
                 raise ConfigError(f"runs_dir: run {d} is missing or unfinished (no summary.json); `python experiments/ladder.py stage=train` trains it")
             name = d.name
             names.append(name)
-            actors[name] = load_actor(d)[0]
+            actors[name] = _load_actor(d)[0]
             info[name] = {"variant": v["name"], "kind": v["kind"], "seed": seed, "change": v["change"],
                           "overrides": " ".join(v["overrides"]), **run_metrics(d)}
     return names, actors, info

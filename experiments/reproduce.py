@@ -25,7 +25,6 @@ from pathlib import Path
 
 import hydra
 import numpy as np
-import torch
 from omegaconf import DictConfig, OmegaConf
 
 from envs import ConfigError, from_dict
@@ -34,7 +33,6 @@ from wsr_ppo.analysis import compare
 from wsr_ppo import controllers
 from wsr_ppo.analysis.evaluation import force_policy
 from wsr_ppo.analysis.stats import t_interval, wilson_interval
-from wsr_ppo.run.train import load_actor
 from wsr_ppo.run.cli import clean_errors
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -54,7 +52,7 @@ def _read(path: Path) -> list[dict]:
 
 
 def collect_runs(runs_dir: Path, agents: dict) -> tuple[list[dict], list[dict], dict]:
-    runs, curves, actors = [], [], {}
+    runs, curves = [], []
     for prefix, seeds in agents.items():
         for seed in seeds:
             d = runs_dir / f"{prefix}_seed{seed}"
@@ -70,7 +68,9 @@ def collect_runs(runs_dir: Path, agents: dict) -> tuple[list[dict], list[dict], 
                          "eval_det_final_abs_x_m": summary["eval_deterministic"]["final_abs_x_m"]})
             curves += [{"agent": prefix, "seed": seed, "iteration": int(r["iteration"]), "episodes": int(r["episodes"]),
                         "return": float(r["charts/episodic_return"]), "success_rate": float(r["charts/success_rate"])} for r in it]
-            actors[(prefix, seed)] = load_actor(d)[0]
+    from wsr_ppo.run.train import load_actor  # once every run is found: a missing one is refused before torch is imported
+
+    actors = {(prefix, seed): load_actor(runs_dir / f"{prefix}_seed{seed}")[0] for prefix, seeds in agents.items() for seed in seeds}
     return runs, curves, actors
 
 
@@ -167,6 +167,7 @@ def main(cfg: DictConfig) -> None:
     _write(out / "learning_curves.csv", curves)
     compare_cfg = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "compare.yaml"))
     classical = compare_cfg["controllers"]
+    import torch
 
     def policies(p, seed: int):
         pol = {name: controllers.make(spec, p, name) for name, spec in classical.items()}

@@ -608,7 +608,8 @@ def test_on_a_cheap_budget_the_constrained_variant_keeps_the_envelope_where_the_
     from wsr_ppo.run.train import load_actor, train
 
     cheap = ("total_episodes=600", "algo.batch_episodes=10", "algo.num_minibatches=16", "env.episode.max_steps=400", "scenario=nominal",
-             "eval.episodes=1", "checkpoint_every=1000", "progress=false", "seed=0")
+             "eval.episodes=1", "checkpoint_every=1000", "progress=false", "seed=0",
+             "update_processes=1")  # one process: the suite's workers fill both cores (tests/test_docking.py: CHEAP)
     plant = load_preset("towing", **{"episode.max_steps": 400, "episode.terminate_on_success": False})
     out = {}
     for exp, pinned in (("docking", ()), ("safe_docking", ROUND3[1:])):
@@ -647,6 +648,7 @@ def test_a_constrained_run_stopped_and_resumed_equals_the_uninterrupted_run(tmp_
     assert a["multiplier"]["lambda"] == b["multiplier"]["lambda"] > 0
 
 
+@pytest.mark.slow
 def test_the_trainer_passes_the_cost_advantage_switch_to_the_update(tmp_path, monkeypatch):
     """algo.constraint.cost_advantages reaches the PPO update (one iteration per setting)."""
     from omegaconf import OmegaConf
@@ -663,7 +665,7 @@ def test_the_trainer_passes_the_cost_advantage_switch_to_the_update(tmp_path, mo
     for mode in ("center", "standardize"):
         run_train.train(OmegaConf.to_container(OmegaConf.create(_compose(
             "experiment=safe_docking", f"algo.constraint.cost_advantages={mode}", "total_episodes=4", "algo.batch_episodes=4",
-            "env.episode.max_steps=50", "eval.episodes=1", "progress=false", f"run_dir={tmp_path / mode}")), resolve=True))
+            "env.episode.max_steps=50", "eval.episodes=1", "progress=false", "update_processes=1", f"run_dir={tmp_path / mode}")), resolve=True))
     assert seen == [False, True]
 
 

@@ -278,8 +278,11 @@ def test_anneal_lr_falls_linearly_to_zero_and_is_off_by_default(tmp_path):
 
 
 #: the cheap budget of the learning test: 30 iterations of 10 episodes of 40 s from x0 = 1 m
+# update_processes=1: the suite's two workers already fill both cores, so the critic process only adds its
+# start and its pipe (measured: 75 s of CPU against 60 s for one of these runs); the episodes are bitwise the
+# same either way (test_critic_process.py)
 CHEAP = ("total_episodes=300", "algo.batch_episodes=10", "env.episode.x0=1.0", "env.episode.max_steps=400",
-         "eval.episodes=1", "checkpoint_every=1000", "progress=false")
+         "eval.episodes=1", "checkpoint_every=1000", "progress=false", "update_processes=1")
 PLANT = {"episode.x0": 1.0, "episode.max_steps": 400, "episode.terminate_on_success": False}
 
 

@@ -7,7 +7,6 @@ as every controller (envs.closed_loop), so learned and classical controllers are
 from __future__ import annotations
 
 import numpy as np
-import torch
 
 from envs.closed_loop import envelope_violation, episode_returns, in_episode, run
 from envs.params import EnvParams
@@ -28,6 +27,8 @@ def force_policy(actor, params: EnvParams, deterministic: bool = True, generator
     """policy(x, v) -> command force [N] from the actor (observation scaling as in the env). An
     actor with plant-response inputs (``actor.history`` > 0) gives a stateful policy: its ``reset(n)``
     (closed_loop.run calls it) starts a new batch, whose first call is each episode's first step."""
+    import torch  # here, not at the top: the entry points that only simulate or check a config never load it
+
     r, fmax = params.reward, params.drive.force_max
 
     def action(obs):
@@ -92,6 +93,8 @@ def summarize(out: dict, params: EnvParams) -> dict[str, float]:
 def evaluate(actor, params: EnvParams, episodes: int, seed: int) -> tuple[dict, dict, dict]:
     """(deterministic summary, stochastic summary, deterministic run) over ``episodes`` draws
     of the scenario (seeded by ``seed``; identical episodes in the nominal scenario)."""
+    import torch
+
     det = run(params, force_policy(actor, params, True), episodes, seed=seed)
     gen = torch.Generator().manual_seed(seed)
     sto = run(params, force_policy(actor, params, False, gen), episodes, seed=seed)
