@@ -118,6 +118,23 @@ def test_every_entry_point_has_help(script, tmp_path):
     assert p.stdout.strip()
 
 
+def test_no_entry_point_imports_torch_before_it_loads_a_policy(tmp_path):
+    """Importing every entry point loads no torch (~2.5 s of a 4 s start): --help and a refused
+    input stay fast, and a bad key is refused before any work (one subprocess for all of them)."""
+    code = ("import importlib.util, sys\n"
+            f"sys.path.insert(0, {str(ROOT)!r})\n"
+            f"for p in sorted(__import__('pathlib').Path({str(ROOT / 'experiments')!r}).glob('*.py')):\n"
+            "    spec = importlib.util.spec_from_file_location(p.stem, p)\n"
+            "    spec.loader.exec_module(importlib.util.module_from_spec(spec))\n"
+            "    print(p.stem, 'torch' in sys.modules)\n")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path, timeout=300)
+    assert p.returncode == 0, p.stderr
+    seen = dict(line.split() for line in p.stdout.splitlines())
+    assert len(seen) >= 13 and "train" in seen and "ladder" in seen, seen
+    first = next((name for name, loaded in seen.items() if loaded == "True"), None)  # those after it inherit its torch
+    assert first is None, f"experiments/{first}.py imports torch when it is imported"
+
+
 def test_compare_names_the_plant_keys_a_policy_was_not_trained_on():
     sys.path.insert(0, str(ROOT / "experiments"))
     from compare import env_differences
