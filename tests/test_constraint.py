@@ -500,6 +500,18 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
         assert len(kept) == 1 and _compose(*probe["overrides"]) == _compose(*ninth["rungs"][0]["overrides"], *kept), probe["name"]
     assert tenth["robustness"]["seed"] == "${heldout_round10.seed}" and tenth["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round10"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in (6, 7, 8, 9)))
+    # the eleventh round: the same rung, probes on two seeds that give round 9's experiment=safe_docking round 6's
+    # load-cell drift input (its four algo.history keys), one of them with the cost's discount too
+    eleventh = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round11.yaml"))
+    assert eleventh["rungs"] == tenth["rungs"] and "export" not in eleventh
+    history = [o for o in drift if o.startswith("algo.history")]
+    assert len(history) == 4
+    for probe in eleventh["probes"]:
+        assert probe["seeds"] == [0, 1] and probe["overrides"][:5] == ["experiment=safe_docking", *history], probe["name"]
+        assert all(o.startswith("algo.constraint.") for o in probe["overrides"][5:]), probe["name"]
+    assert eleventh["probes"][0]["overrides"][5:] == [] and eleventh["probes"][1]["overrides"][5:] == ["algo.constraint.cost_gamma=0.99"]
+    assert eleventh["robustness"]["seed"] == "${heldout_round11.seed}" and eleventh["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round11"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in (6, 7, 8, 9, 10)))
 
 
 def _ladder_module():
