@@ -52,6 +52,19 @@ rungs:
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"
     policies: safe_docking_seed{seed}
     overrides: [experiment=safe_docking]
+# The probes by the rule (validation.csv, seeds 0 and 1, 2026-12-22), against safe_docking_seed0 and _seed1
+# (nominal 1.119 and 1.127 x the bound; docked inside the envelope: x0 and v0 100%, compound 73.5% and 73.5%,
+# tied 99.5% and 99.5%; the same rows as rounds 9 and 10):
+# - probe_drift_standardized_0999 does not qualify: seed 0 does not dock on the nominal plant (it comes to rest
+#   0.691 m out, never above the envelope: in training its success rate fell to 0 and its cost to 0 and stayed
+#   there); seed 1 docks at 1.091 x the bound with compound 61.5% and tied 100%.
+# - probe_drift_standardized_099 is faster, 1.096 and 1.090 x the bound (mean 1.093, 0.030 below), but loses
+#   robustness: compound 46.0% and 55.5% (pooled 50.75%, -22.75 points) and tied 67.0% and 81.5% (74.25%,
+#   -25.25), docked at all on 96.0% and 98.5% of the compound draws: it docks them, above the envelope.
+#   Not a rung (loses more than 2 points).
+# No rung is added and experiment=safe_docking stays as committed. Given the load cell's drift, round 9's
+# algorithm does not leave the robust frontier: at 0.99 the policy spends the information on speed, not on
+# staying inside the envelope on the plants that brake harder.
 probes:
   - name: probe_drift_standardized_0999
     change: "experiment=safe_docking (the cost's advantages standardised, discounted by 0.999) reading the load cell's drift over 40 steps (round 6's probe_drift_scaled_40)"
