@@ -70,6 +70,11 @@ heldout_round10:
 heldout_round11:
   seed: 20270415
   episodes: 1000
+# The twelfth round's held-out seed (2026-12-22), committed alone before any of that round's variants
+# was written or trained; no choice of the earlier rounds or of this one has seen these draws.
+heldout_round12:
+  seed: 20270519
+  episodes: 1000
 robustness:                 # held out: 1000 distinct draws per scenario, the same for every policy and seed
   episodes: ${heldout.episodes}
   seed: ${heldout.seed}
