@@ -512,6 +512,13 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     assert eleventh["probes"][0]["overrides"][5:] == [] and eleventh["probes"][1]["overrides"][5:] == ["algo.constraint.cost_gamma=0.99"]
     assert eleventh["robustness"]["seed"] == "${heldout_round11.seed}" and eleventh["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round11"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in (6, 7, 8, 9, 10)))
+    # the twelfth round: the same rung, a probe on two seeds that only doubles its training budget
+    twelfth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round12.yaml"))
+    assert twelfth["rungs"] == tenth["rungs"] and "export" not in twelfth
+    assert [(p["seeds"], p["overrides"]) for p in twelfth["probes"]] == [([0, 1], ["experiment=safe_docking", "total_episodes=8400"])]
+    assert _compose("experiment=safe_docking")["total_episodes"] == 4200
+    assert twelfth["robustness"]["seed"] == "${heldout_round12.seed}" and twelfth["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round12"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 12)))
 
 
 def _ladder_module():
