@@ -51,8 +51,8 @@ rungs:
 # 1.116, 0.007 below: not a gain), never above the envelope; docked inside the envelope x0 and v0 100%,
 # compound 68.5% and 72.0% (pooled 70.25%, -3.25 points), tied 94.5% and 99.5% (97.0%, -2.5): it loses more
 # than 2 points on two scenarios. Force TV 3493 and 3591 N, largest step 80 and 90 N (3431 and 3359 N, 55 and
-# 63 N). In training the return is flat after ~4200 episodes (means over blocks of 600: -5000 +- 50 from
-# episode 3000 on) while the episode cost stays at 6-14 against the limit of 1 and lambda keeps rising
+# 63 N). In training the return is flat after ~3000 episodes (means over blocks of 600 from episode 3000 on:
+# seed 0 -4980 to -5044, seed 1 -5029 to -5119) while the episode cost stays at 6-14 against the limit of 1 and lambda keeps rising
 # (seed 0: 1.27 at 4200, 1.82 at 8400). No rung is added and experiment=safe_docking stays as committed:
 # at twice the budget the policy does not get faster or more robust; the budget is not what limits it.
 probes:
