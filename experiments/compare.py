@@ -20,7 +20,7 @@ from envs import ConfigError, from_dict
 from wsr_ppo.analysis import compare
 from wsr_ppo import controllers
 from wsr_ppo.analysis.evaluation import fmt_time, force_policy
-from wsr_ppo.run.cli import clean_errors, one_torch_thread, require_bool, require_int
+from wsr_ppo.run.cli import clean_errors, load_actor, one_torch_thread, require_bool, require_int
 
 
 def env_differences(trained, here) -> list[tuple[str, object, object]]:
@@ -47,14 +47,12 @@ def build_policies(cfg: dict, params):
             raise ConfigError(f"{key}: must be a number > 0 or null, got {v!r}")
     policies = {name: controllers.make(spec, params, f"controllers.{name}") for name, spec in (cfg["controllers"] or {}).items()}
     for name, path in (cfg["policies"] or {}).items():
-        import torch  # here, not at the top: bad input is refused before torch is imported (wsr_ppo.run.cli)
-
-        from wsr_ppo.run.train import load_actor
-
         actor, s = load_actor(path)
         if differ := env_differences(s.env, params):
             print(f"warning: policies.{name} was trained on another plant or episode than this comparison's: "
                   + ", ".join(f"env.{k} {a!r} (trained) vs {b!r} (here)" for k, a, b in differ), file=sys.stderr)
+        import torch  # loaded by load_actor above; here, not at the top: bad input is refused before it (wsr_ppo.run.cli)
+
         gen = torch.Generator().manual_seed(cfg["seed"])
         policies[name] = force_policy(actor, params, deterministic=not cfg["stochastic"], generator=gen)
     if not policies:

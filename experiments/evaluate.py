@@ -23,15 +23,13 @@ from omegaconf import DictConfig, OmegaConf
 from envs.closed_loop import run
 from wsr_ppo.analysis import compare, plots
 from wsr_ppo.analysis.evaluation import fmt_time, force_policy, summarize
-from wsr_ppo.run.cli import clean_errors, require_bool, require_int
+from wsr_ppo.run.cli import clean_errors, load_actor, require_bool, require_int
 from envs import ConfigError
 
 
 def evaluate_checkpoint(checkpoint: str | Path, outdir: str | Path, env_overrides: dict | None = None, episodes: int = 1,
                         seed: int = 0, deterministic: bool = True, scenario: str | None = None, horizon_s: float | None = None) -> dict:
     import torch
-
-    from wsr_ppo.run.train import load_actor
 
     actor, s = load_actor(checkpoint)
     params = compare.with_scenario(s.env, scenario) if scenario else s.env

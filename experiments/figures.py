@@ -26,7 +26,7 @@ import numpy as np  # noqa: E402
 
 from envs import load_preset  # noqa: E402
 from envs.reward import velocity_limit  # noqa: E402
-from wsr_ppo.analysis.stats import pooled_wilson_interval, wilson_interval  # noqa: E402
+from wsr_ppo.analysis.stats import pooled_seeds, pooled_wilson_interval, wilson_interval  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 LABEL = {"wsr_e_ppo": "WSR-E-PPO", "no_pbrs": "w/o PBRS", "no_entropy": "w/o entropy", "vanilla_ppo": "vanilla PPO",
@@ -512,8 +512,7 @@ def round_figure(safe: Path, out: Path, name: str, probes: bool = False) -> None
                Line2D([], [], color="k", ls="--", label="docking possible inside the envelope"),
                Line2D([], [], color="0.5", ls="-.", label="possible under the actuator limits alone"),
                Line2D([], [], **PAPER_STYLE, label="the paper's WSR-E-PPO (its success rate)")]
-    seeds = sorted({int(r["seed"]) for r in rows if r["kind"] == "probe"})  # a probe's bars pool its seeds
-    which = f"seed {seeds[0]}" if len(seeds) == 1 else f"seeds {', '.join(map(str, seeds))}, pooled"
+    which = pooled_seeds(int(r["seed"]) for r in rows if r["kind"] == "probe")  # a probe's bars pool its seeds
     what = f"the rung{'s' if len(rungs) > 1 else ''} {', '.join(rungs)} (5 seeds each)" + (f", the probes {', '.join(probe_names)} ({which})" if probes else "")
     title = f"Safe docking, {safe.name}: {what} and the classical controllers on the round's own {n} held-out draws per scenario, 200 s"
     fig.suptitle(textwrap.fill(title, 270), fontsize=11 if not probes else 9.5)  # ~270 characters fit the width at 9.5 pt

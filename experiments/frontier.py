@@ -30,7 +30,7 @@ from wsr_ppo import controllers
 from wsr_ppo.analysis import compare
 from wsr_ppo.analysis.evaluation import force_policy
 from wsr_ppo.analysis.frontier import frontier
-from wsr_ppo.run.cli import clean_errors, require_int
+from wsr_ppo.run.cli import clean_errors, load_actor, require_int
 
 ROOT = Path(__file__).resolve().parent.parent
 _EXPERIMENTS = str(ROOT / "experiments")
@@ -48,8 +48,6 @@ def _members(c: dict):
 
 def points(c: dict, params) -> list[dict]:
     """Every group of the robustness table: nominal recovery / bound and the compound rate."""
-    from wsr_ppo.run.train import load_actor
-
     with open(ROOT / c["robustness_csv"], newline="") as f:
         rob = [r for r in csv.DictReader(f) if r["scenario"] == c["plants"] and r["measure"] == "docked_in_envelope"]
     spec = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "compare.yaml"))["controllers"]
@@ -146,8 +144,6 @@ def main(cfg: DictConfig) -> None:
         raise ConfigError(f"robustness_csv: {c['robustness_csv']} does not exist (`python experiments/robustness.py` writes it)")
     params = from_dict(c["env"])
     _members(c)
-    from wsr_ppo.run.train import load_actor  # here, not at the top: bad input is refused before torch is imported (wsr_ppo.run.cli)
-
     for g in (c["learned"] or {}).values():
         for name in g:
             load_actor(name)  # a missing policy fails here, before any work

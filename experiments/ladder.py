@@ -57,8 +57,8 @@ from wsr_ppo import controllers
 from wsr_ppo.analysis import compare
 from wsr_ppo.run.config import ConfigError
 from wsr_ppo.analysis.evaluation import force_policy
-from wsr_ppo.analysis.stats import pooled_wilson_interval, wilson_interval
-from wsr_ppo.run.cli import clean_errors, one_torch_thread
+from wsr_ppo.analysis.stats import pooled_seeds, pooled_wilson_interval, wilson_interval
+from wsr_ppo.run.cli import clean_errors, load_actor, one_torch_thread
 from wsr_ppo.run.jobs import check, compose_training, train_with
 from wsr_ppo.run.sweep import launch
 
@@ -136,17 +136,9 @@ def _last(path: Path, key: str, n: int = 1) -> float:
     return float(np.mean([float(r[key]) for r in rows[-n:]]))
 
 
-def _load_actor(run_or_policy) -> tuple:
-    """wsr_ppo.run.train.load_actor, imported at the first policy: a bad stage, rung or runs_dir is
-    refused before torch is imported (wsr_ppo.run.cli)."""
-    from wsr_ppo.run.train import load_actor
-
-    return load_actor(run_or_policy)
-
-
 def run_metrics(run_dir: Path) -> dict:
     """What a run's own files say: final policy std, return, training success, wall-clock."""
-    s = _load_actor(run_dir)[1]
+    s = load_actor(run_dir)[1]
     summary = json.loads((run_dir / "summary.json").read_text())
     it = run_dir / "iterations.csv"
     return {"policy_std": _last(it, "charts/policy_std"), "final_return": _last(it, "charts/episodic_return", 10),
@@ -156,7 +148,7 @@ def run_metrics(run_dir: Path) -> dict:
 
 def policy_metrics(name: str) -> dict:
     """What a committed policy's file says (its final actor and config): no training logs."""
-    actor, s = _load_actor(name)
+    actor, s = load_actor(name)
     return {"policy_std": float(actor.log_std.detach().exp().mean()), "final_return": math.nan, "train_success": math.nan,
             "train_time_s": math.nan, "episodes": s.top["total_episodes"], "scenario_trained": _scenario_name(s.env)}
 
@@ -285,8 +277,7 @@ def ladder_md(rows: list[dict], rob: list[dict], c: dict) -> str:
         lines.append("| " + " | ".join(cells) + " |")
     classical = [x for x in rob if x["variant"] not in {r["variant"] for r in rows} and x.get("draws", "heldout") == "heldout"]
     if classical:  # the classical controllers on the same held-out draws, and the ceilings
-        seeds = sorted({k for p in c.get("probes") or [] for k in p["seeds"]})  # a probe's rows pool its seeds
-        which = f"seed {seeds[0]}" if len(seeds) == 1 else f"seeds {', '.join(map(str, seeds))}, pooled"
+        which = pooled_seeds(k for p in c.get("probes") or [] for k in p["seeds"])  # a probe's rows pool its seeds
         lines += ["", f"The probes ({which}) and the classical controllers (conf/compare.yaml) on the same held-out draws ({R['episodes']} per scenario, {H:g} s):", "",
                   "| controller | " + " | ".join(f"{s} docked" for s in scen) + " | " + " | ".join(f"{s} docked inside the envelope" for s in scen if s.startswith("compound")) + " |",
                   "|---|" + "---|" * (len(scen) + sum(s.startswith("compound") for s in scen))]
@@ -319,7 +310,7 @@ def _finished_runs(c: dict, runs_dir: Path, skip_missing: bool):
             if v["policies"] is not None:  # committed: policies/<name>.pt
                 pol = v["policies"].format(seed=seed)
                 names.append(d.name)
-                actors[d.name] = _load_actor(pol)[0]
+                actors[d.name] = load_actor(pol)[0]
                 info[d.name] = {"variant": v["name"], "kind": v["kind"], "seed": seed, "change": v["change"],
                                 "overrides": " ".join(v["overrides"]), "policy": f"policies/{pol}.pt", **policy_metrics(pol)}
                 continue
@@ -330,7 +321,7 @@ def _finished_runs(c: dict, runs_dir: Path, skip_missing: bool):
                 raise ConfigError(f"runs_dir: run {d} is missing or unfinished (no summary.json); `python experiments/ladder.py stage=train` trains it")
             name = d.name
             names.append(name)
-            actors[name] = _load_actor(d)[0]
+            actors[name] = load_actor(d)[0]
             info[name] = {"variant": v["name"], "kind": v["kind"], "seed": seed, "change": v["change"],
                           "overrides": " ".join(v["overrides"]), **run_metrics(d)}
     return names, actors, info

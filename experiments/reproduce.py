@@ -33,7 +33,7 @@ from wsr_ppo.analysis import compare
 from wsr_ppo import controllers
 from wsr_ppo.analysis.evaluation import force_policy
 from wsr_ppo.analysis.stats import t_interval, wilson_interval
-from wsr_ppo.run.cli import clean_errors
+from wsr_ppo.run.cli import clean_errors, load_actor
 
 ROOT = Path(__file__).resolve().parent.parent
 SERIES = ("x", "v", "force_cmd", "drive_force", "exit_tension", "valve_current", "load_pressure")
@@ -68,8 +68,7 @@ def collect_runs(runs_dir: Path, agents: dict) -> tuple[list[dict], list[dict], 
                          "eval_det_final_abs_x_m": summary["eval_deterministic"]["final_abs_x_m"]})
             curves += [{"agent": prefix, "seed": seed, "iteration": int(r["iteration"]), "episodes": int(r["episodes"]),
                         "return": float(r["charts/episodic_return"]), "success_rate": float(r["charts/success_rate"])} for r in it]
-    from wsr_ppo.run.train import load_actor  # once every run is found: a missing one is refused before torch is imported
-
+    # loaded once every run is found: a missing one is refused before the first (and torch) is loaded
     actors = {(prefix, seed): load_actor(runs_dir / f"{prefix}_seed{seed}")[0] for prefix, seeds in agents.items() for seed in seeds}
     return runs, curves, actors
 

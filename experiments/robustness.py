@@ -34,7 +34,7 @@ from wsr_ppo import controllers
 from wsr_ppo.analysis import compare
 from wsr_ppo.analysis.evaluation import force_policy
 from wsr_ppo.analysis.stats import pooled_wilson_interval, wilson_interval
-from wsr_ppo.run.cli import clean_errors, one_torch_thread, require_int
+from wsr_ppo.run.cli import clean_errors, load_actor, one_torch_thread, require_int
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -62,8 +62,6 @@ def members(c: dict) -> dict[str, list[tuple[str, str]]]:
 
 
 def evaluate(c: dict, params) -> list[dict]:
-    from wsr_ppo.run.train import load_actor
-
     groups = members(c)
     spec = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "compare.yaml"))["controllers"]
     actors = {n: load_actor(n)[0] for g in groups.values() for n, tuning in g if tuning == "learned"}
@@ -169,8 +167,6 @@ def main(cfg: DictConfig) -> None:
         if not (ROOT / "conf" / "scenario" / f"{scen}.yaml").is_file():
             raise ConfigError(f"scenarios: unknown scenario {scen!r} (conf/scenario/)")
     members(c)
-    from wsr_ppo.run.train import load_actor  # here, not at the top: bad input is refused before torch is imported (wsr_ppo.run.cli)
-
     for g in (c["learned"] or {}).values():
         for name in g:
             load_actor(name)  # a missing policy fails here, before any work

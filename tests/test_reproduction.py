@@ -13,7 +13,7 @@ import pytest
 from omegaconf import OmegaConf
 
 from wsr_ppo.run.config import settings
-from wsr_ppo.analysis.stats import t_interval, wilson_interval
+from wsr_ppo.analysis.stats import pooled_seeds, t_interval, wilson_interval
 from tests.test_trainer import compose_cfg
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -23,6 +23,11 @@ FIGURES = ["fig10_learning_curve.png", "fig11_14_wsr_e_ppo.png", "fig15_seeds.pn
            "fig_safe_docking_round4.png", "fig_safe_docking_round5.png", "fig_safe_docking_round6.png", "fig_safe_docking_round7.png",
            "fig_safe_docking_round9.png", "fig_safe_docking_round10.png",
            "fig_safe_docking_round11.png", "fig_safe_docking_round12.png"]
+
+
+def test_pooled_seeds_names_one_seed_or_the_seeds_it_pools():
+    assert pooled_seeds([0]) == "seed 0" and pooled_seeds([0, 0]) == "seed 0"
+    assert pooled_seeds(k for k in (1, 0, 1)) == "seeds 0, 1, pooled"
 
 
 def test_wilson_interval_known_values():

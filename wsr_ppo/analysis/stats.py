@@ -50,3 +50,9 @@ def tost_paired(x, y, margin: float, alpha: float = 0.05) -> dict:
     p = float(ttost_paired(x, y, -margin, margin)[0])
     m, lo, hi = t_interval(x - y, 1.0 - 2.0 * alpha)
     return {"diff": m, "ci_low": lo, "ci_high": hi, "margin": float(margin), "p": p, "equivalent": p < alpha}
+
+
+def pooled_seeds(seeds) -> str:
+    """How a table or figure names the seeds its rows pool: 'seed 0', or 'seeds 0, 1, pooled'."""
+    seeds = sorted(set(seeds))
+    return f"seed {seeds[0]}" if len(seeds) == 1 else f"seeds {', '.join(map(str, seeds))}, pooled"

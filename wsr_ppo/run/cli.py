@@ -109,3 +109,11 @@ def one_torch_thread() -> None:
     import torch  # here, not at the top: entry points reject bad input before importing torch
 
     torch.set_num_threads(1)
+
+
+def load_actor(run_or_policy):
+    """wsr_ppo.run.train.load_actor, imported at the first call: the entry points import this one, so
+    they refuse bad input before torch is imported (~2.5 s of a 4 s start)."""
+    from wsr_ppo.run.train import load_actor as load
+
+    return load(run_or_policy)
