@@ -52,8 +52,8 @@ rungs:
 # compound 68.5% and 72.0% (pooled 70.25%, -3.25 points), tied 94.5% and 99.5% (97.0%, -2.5): it loses more
 # than 2 points on two scenarios. Force TV 3493 and 3591 N, largest step 80 and 90 N (3431 and 3359 N, 55 and
 # 63 N). In training the return is flat after ~3000 episodes (means over blocks of 600 from episode 3000 on:
-# seed 0 -4980 to -5044, seed 1 -5029 to -5119) while the episode cost stays at 6-14 against the limit of 1 and lambda keeps rising
-# (seed 0: 1.27 at 4200, 1.82 at 8400). No rung is added and experiment=safe_docking stays as committed:
+# seed 0 -4980 to -5044, seed 1 -5029 to -5119) while the episode cost (block means) stays at 5.9-13.9 against the limit of 1 and lambda keeps rising
+# (seed 0: 1.29 at 4200, 1.86 at 8400; seed 1: 1.15, 1.37). No rung is added and experiment=safe_docking stays as committed:
 # at twice the budget the policy does not get faster or more robust; the budget is not what limits it.
 probes:
   - name: probe_budget_8400
