@@ -519,6 +519,13 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     assert _compose("experiment=safe_docking")["total_episodes"] == 4200
     assert twelfth["robustness"]["seed"] == "${heldout_round12.seed}" and twelfth["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round12"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 12)))
+    # the thirteenth round: the same rung, two residual probes on two seeds that differ in the correction's bound only
+    thirteenth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round13.yaml"))
+    assert thirteenth["rungs"] == tenth["rungs"] and "export" not in thirteenth
+    residual = ["experiment=safe_docking", "algo=safe_docking_residual"]
+    assert [(p["seeds"], p["overrides"]) for p in thirteenth["probes"]] == [([0, 1], residual), ([0, 1], [*residual, "algo.residual.scale=0.5"])]
+    assert thirteenth["robustness"]["seed"] == "${heldout_round13.seed}" and thirteenth["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round13"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 13)))
 
 
 def _ladder_module():

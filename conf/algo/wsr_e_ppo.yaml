@@ -46,6 +46,8 @@ constraint: null            # null | a cost constraint on info["cost"] (PPO-Lagr
                             # conf/algo/safe_docking.yaml documents every key)
 pretrain: null              # null | behaviour cloning of a controller before PPO (wsr_ppo/algos/pretrain.py;
                             # conf/algo/safe_docking_cloned.yaml documents every key)
+residual: null              # null | the actor corrects a classical controller within a bound (wsr_ppo/algos/residual.py;
+                            # conf/algo/safe_docking_residual.yaml documents every key)
 # Conventions of CleanRL / Stable-Baselines3 (conf/algo/cleanrl.yaml sets them, for the matched
 # validation of make validate); the values here are the paper trainer's own:
 adv_norm_scope: batch       # batch: normalise the advantages once over the batch | minibatch: per minibatch

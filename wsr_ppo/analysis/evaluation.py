@@ -43,14 +43,22 @@ def force_policy(actor, params: EnvParams, deterministic: bool = True, generator
     def observe(x, v):  # the env's observation (envs.arresting_gear: _obs)
         return np.stack((x / r.x_max, v / r.v_max), axis=1).astype(np.float32)
 
-    def policy(x, v):
-        return (action(observe(x, v)) + 1.0) * (0.5 * fmax)
+    def command(x, v, pull=None):  # the actor's output in [-1, 1]
+        return action(observe(x, v))
 
-    if not getattr(actor, "history", 0):
+    def policy(x, v):
+        return (command(x, v) + 1.0) * (0.5 * fmax)
+
+    if getattr(actor, "history", 0):
+        mass = params.uuv.mass if getattr(actor, "history_pull", False) else None  # the nominal UUV's, as in training
+        response, scale = getattr(actor, "history_response", True), getattr(actor, "history_pull_scale", ACCEL_SCALE)
+        policy = _HistoryPolicy(observe, action, ResponseHistory(actor.history, params.episode.dt, r.v_max, mass, response, scale), fmax)
+        command = policy.command
+    if getattr(actor, "residual", None) is None:
         return policy
-    mass = params.uuv.mass if getattr(actor, "history_pull", False) else None  # the nominal UUV's, as in training
-    response, scale = getattr(actor, "history_response", True), getattr(actor, "history_pull_scale", ACCEL_SCALE)
-    return _HistoryPolicy(observe, action, ResponseHistory(actor.history, params.episode.dt, r.v_max, mass, response, scale), fmax)
+    from wsr_ppo.algos.residual import Residual
+
+    return _ResidualPolicy(command, getattr(policy, "reset", None), Residual(actor.residual, params), fmax)
 
 
 class _HistoryPolicy:
@@ -65,12 +73,36 @@ class _HistoryPolicy:
     def reset(self, n: int) -> None:
         self.last = None
 
-    def __call__(self, x, v, pull=None):
-        """Command force [N] at (x [m], v [m/s]); ``pull``: the arresting force [N] of the step just taken."""
+    def command(self, x, v, pull=None):
+        """The actor's output a in [-1, 1] at (x [m], v [m/s]); ``pull``: the arresting force [N] of the step just taken."""
         obs = self.observe(x, v)
         first = self.last is None or self.last.shape[0] != obs.shape[0]
         self.last = self.action(self.history.reset(obs) if first else self.history.step(self.last, obs, pull if self.reads_pull else None))
-        return (self.last + 1.0) * (0.5 * self.fmax)
+        return self.last
+
+    def __call__(self, x, v, pull=None):
+        """Command force [N] at (x [m], v [m/s]); ``pull``: the arresting force [N] of the step just taken."""
+        return (self.command(x, v, pull) + 1.0) * (0.5 * self.fmax)
+
+
+class _ResidualPolicy:
+    """force_policy of an actor that corrects a base controller (``algo.residual``,
+    wsr_ppo.algos.residual): the actor's output ``command`` added within the bound to the base's, as
+    in its training rollouts; the load cell's pull read where the base or the actor reads it."""
+
+    def __init__(self, command, reset, residual, fmax: float):
+        self.actor_command, self.actor_reset, self.residual, self.fmax = command, reset, residual, fmax
+        self.reads_pull = True  # the base's pull is None on an episode's first step, as in the rollouts
+
+    def reset(self, n: int) -> None:
+        if self.actor_reset is not None:
+            self.actor_reset(n)
+        self.residual.reset(n)
+
+    def __call__(self, x, v, pull=None):
+        """Command force [N] at (x [m], v [m/s]); ``pull``: the arresting force [N] of the step just taken."""
+        u = self.actor_command(x, v, pull)
+        return (self.residual.command(x, v, pull, u) + 1.0) * (0.5 * self.fmax)
 
 
 def summarize(out: dict, params: EnvParams) -> dict[str, float]:

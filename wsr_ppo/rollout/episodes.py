@@ -43,9 +43,10 @@ class Rollout:
 class Collector:
     """Runs the actor on a backend for one batch of complete episodes (one per environment)."""
 
-    def __init__(self, backend, max_steps: int, history: ResponseHistory | None = None):
-        """``history``: the plant-response inputs appended to each observation (``algo.history``)."""
-        self.backend, self.T, self.history = backend, int(max_steps), history
+    def __init__(self, backend, max_steps: int, history: ResponseHistory | None = None, residual=None):
+        """``history``: the plant-response inputs appended to each observation (``algo.history``);
+        ``residual``: the base controller the actor corrects (``algo.residual``, wsr_ppo.algos.residual)."""
+        self.backend, self.T, self.history, self.residual = backend, int(max_steps), history, residual
         B = backend.block.shape[1]
         self._obs = np.zeros((self.T + 1, B, 2 + (history.inputs if history else 0)), dtype=np.float32)
         self._act = np.zeros((self.T, B), dtype=np.float32)
@@ -55,14 +56,20 @@ class Collector:
         with torch.no_grad():
             blk, obs, act, out = self.backend.block, self._obs, self._act, self._out
             self.backend.reset(seed)
-            h, state = self.history, lambda: blk[ROW["obs_x"] : ROW["obs_v"] + 1].T  # noqa: E731
+            h, res, state = self.history, self.residual, lambda: blk[ROW["obs_x"] : ROW["obs_v"] + 1].T  # noqa: E731
             obs[0] = state() if h is None else h.reset(state())
             B = blk.shape[1]
+            if res is not None:
+                res.reset(B)
             alive = np.ones(B, dtype=bool)
             valid = np.zeros((self.T, B), dtype=bool)
             for t in range(self.T):
                 act[t] = actor.sample(torch.from_numpy(obs[t]), generator)[:, 0].numpy()
-                blk[ROW["action"]] = act[t]
+                if res is None:
+                    blk[ROW["action"]] = act[t]
+                else:  # the base controller's command on the measured state, corrected by the actor within its bound
+                    x, v = (state() * res.obs_scale).T
+                    blk[ROW["action"]] = res.command(x, v, blk[ROW["arresting_force"]].copy() if t else None, act[t])
                 self.backend.step()
                 if h is not None:  # the cable's pull of the step (a load cell) where the history reads it
                     obs[t + 1] = h.step(act[t], state(), blk[ROW["arresting_force"]] if h.mass else None)

@@ -102,11 +102,12 @@ PPO_ALGO: Spec = {
     "ortho_init": ((bool,), None, "", False),
     "constraint": ((dict,), None, "", True),
     "pretrain": ((dict,), None, "", True),
+    "residual": ((dict,), None, "", True),
 }
 #: PPO keys added after runs were saved, with the value those runs had
 PPO_LATER_KEYS = {"features": None, "history": None, "history_zero_init": False, "history_pull": False, "history_response": True, "history_pull_scale": ACCEL_SCALE, "anneal_lr": False, "adv_norm_scope": "batch", "grad_clip": "per_network", "vf_coef": 1.0,
                   "constraint": None, "adv_norm_std": "population", "value_clip": "max",
-                  "ortho_init": True, "pretrain": None}
+                  "ortho_init": True, "pretrain": None, "residual": None}
 _ema = (_num, lambda v: 0 <= v < 1, "in [0, 1)", False)
 CONSTRAINT: Spec = {  # algo.constraint (wsr_ppo/algos/lagrange.py; conf/algo/safe_docking.yaml)
     "method": ((str,), lambda v: v in LAGRANGE_METHODS, f"one of {list(LAGRANGE_METHODS)}", False),
@@ -133,6 +134,10 @@ PRETRAIN: Spec = {  # algo.pretrain (wsr_ppo/algos/pretrain.py; conf/algo/safe_d
     "minibatch": (_int, _pos, ">= 1 (samples)", False),
     "lr": (_num, _pos, "> 0", False),
     "noise": (_num, _nonneg, ">= 0 (action units) or null (the actor's initial sigma)", True),
+}
+RESIDUAL: Spec = {  # algo.residual (wsr_ppo/algos/residual.py)
+    "base": ((dict,), None, "", False),
+    "scale": (_num, lambda v: 0 < v <= 2, "in (0, 2] (action units: the correction's bound)", False),
 }
 SAC_ALGO: Spec = {
     "name": ((str,), None, "", False),
@@ -288,6 +293,14 @@ def settings(cfg: DictConfig | Mapping) -> Settings:
 
             sec[name]["pretrain"] = p = _check("algo.pretrain", sec[name]["pretrain"], PRETRAIN)
             check_controller(p["teacher"], "algo.pretrain.teacher")
+        if name == "algo" and sec[name].get("residual") is not None:
+            from wsr_ppo.controllers import check as check_controller
+
+            sec[name]["residual"] = res = _check("algo.residual", sec[name]["residual"], RESIDUAL)
+            check_controller(res["base"], "algo.residual.base")
+            if sec[name].get("pretrain") is not None:
+                raise ConfigError("algo.residual: the actor corrects its base controller from the start; algo.pretrain (cloning a "
+                                  "controller into the actor's output) does not combine with it; set one of them null")
     if not isinstance(c.get("env"), Mapping):
         raise ConfigError("env: missing section")
     a, r = sec["algo"], sec["rollout"]
@@ -343,6 +356,8 @@ def _gym_iterations(top: dict, a: dict, r: dict, g: GymSettings) -> int:
         raise ConfigError(f"algo.history: {a['history']}: the plant-response inputs are the arresting gear's (its complete-episode rollouts); set null for env.kind gym")
     if a.get("pretrain"):
         raise ConfigError("algo.pretrain: the teachers are the arresting gear's controllers; set null for env.kind gym")
+    if a.get("residual"):
+        raise ConfigError("algo.residual: the base controllers are the arresting gear's; set null for env.kind gym")
     if a.get("constraint"):
         raise ConfigError("algo.constraint: the cost constraint is implemented for the arresting gear's complete-episode trainer; set null for env.kind gym")
     if top["validation"] is not None:
