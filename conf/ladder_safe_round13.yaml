@@ -49,6 +49,17 @@ rungs:
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"
     policies: safe_docking_seed{seed}
     overrides: [experiment=safe_docking]
+# The probes by the rule (validation.csv, seeds 0 and 1, 2026-12-22), against safe_docking_seed0 and _seed1 (the
+# same rows as rounds 9-12): neither qualifies. Both never leave the envelope on the nominal plant and keep x0 and
+# v0 at 100%. probe_residual_025: nominal 1.093 and 1.086 x the bound (mean 1.089, 0.034 below: a gain), compound
+# 83.0% and 83.0% (pooled 83.0%, +9.5 points: a gain), but tied 85.0% and 82.5% (83.75%, -15.75): it loses more
+# than 2 points on tied. probe_residual_05: nominal 1.180 and 1.100 (mean 1.140, +0.017: within the 0.02 allowed),
+# compound 89.0% and 91.0% (pooled 90.0%, +16.5 points, 2.5 below the validation ceiling of 92.5%), tied 100.0% and
+# 94.0% (97.0%, -2.5): it too loses more than 2 points on tied. Force quality, not in the rule: TV 7607 and 7641 N,
+# largest step 1575 N (0.25); 5219 and 5373 N, 764 and 935 N (0.5); the base tracker alone on the nominal plant
+# 6033 N and 1800 N (the zeroed actor flies it exactly: 1.1656 x the bound both); the committed 3431 and 3359 N,
+# 55 and 63 N. No rung is added and experiment=safe_docking stays as committed; the held-out draws are evaluated
+# once, after this is committed.
 probes:
   - name: probe_residual_025
     change: "experiment=safe_docking's algorithm as a residual policy: the actor corrects the robust load-cell envelope tracker by at most +-0.25 in action units (+-225 N), reading its drift estimate (algo=safe_docking_residual)"
