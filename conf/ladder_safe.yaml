@@ -80,6 +80,11 @@ heldout_round12:
 heldout_round13:
   seed: 20270623
   episodes: 1000
+# The fourteenth round's held-out seed (2026-12-22), committed alone before any of that round's variants
+# was committed or trained; no choice of the earlier rounds or of this one has seen these draws.
+heldout_round14:
+  seed: 20270727
+  episodes: 1000
 robustness:                 # held out: 1000 distinct draws per scenario, the same for every policy and seed
   episodes: ${heldout.episodes}
   seed: ${heldout.seed}
