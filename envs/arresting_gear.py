@@ -176,7 +176,8 @@ class ArrestingGearVectorEnv(VectorEnv):
         idx = np.flatnonzero(mask)
         if idx.size == 0:
             return
-        perturbed = bool(self.params.scenario.perturb) or self.params.scenario.thrust == "tied"
+        s = self.params.scenario
+        perturbed = bool(s.perturb) or s.thrust == "tied" or s.tied_share > 0.0
         for i in idx:  # only at resets, never in the step
             x0, v0, vals = scenarios.draw_plant(self.params, self._rngs[i])
             self.x[i], self.v[i] = x0, v0

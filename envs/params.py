@@ -155,7 +155,9 @@ class EpisodeParams:
 class ScenarioParams:
     """Per-episode draws (paper 5.3). x0_range [m], v0_range [m/s]: half-widths of uniform
     draws around episode.x0, v0; perturb: dotted name -> relative half-width r (the value is
-    multiplied by U(1-r, 1+r)); thrust: ``independent`` or ``tied`` (thrust := c u_w^2).
+    multiplied by U(1-r, 1+r)); thrust: ``independent`` or ``tied`` (thrust := c u_w^2);
+    tied_share: with thrust ``independent``, the probability that an episode's thrust is tied instead
+    (a training mixture of the two plant families; 0 = off, no extra draw).
     What the controller measures and when its command acts (envs.sensors, off at 0): x_noise [m]
     and v_noise [m/s] reading noise (standard deviations), x_drift [m/s] half-width of the
     per-episode drift rate of the x reading, sensor_latency and command_delay [steps]."""
@@ -167,6 +169,7 @@ class ScenarioParams:
     # "envelope": plants that cannot dock inside the velocity envelope (envs.scenarios.dockable_in_envelope)
     # are drawn again (beyond the paper; a training switch of the safe_docking probes; "all" = off)
     feasible: str = "all"
+    tied_share: float = 0.0
     x_noise: float = 0.0
     v_noise: float = 0.0
     x_drift: float = 0.0
@@ -390,6 +393,9 @@ def validate(p: EnvParams) -> None:
     _require(e.safe_x_min < lo and hi < e.safe_x_max, "episode.x0", f"initial positions [{lo}, {hi}] must lie inside the safe range")
     _require(abs(e.v0) + s.v0_range < e.safe_v_max, "episode.v0", "initial speeds must lie inside the safe range")
     _require(s.thrust in ("independent", "tied"), "scenario.thrust", f"must be 'independent' or 'tied', got {s.thrust!r}")
+    _require(0.0 <= s.tied_share <= 1.0, "scenario.tied_share", f"must be in [0, 1], got {s.tied_share}")
+    _require(s.tied_share == 0.0 or s.thrust == "independent", "scenario.tied_share",
+             f"with scenario.thrust: tied every episode's thrust is tied already; set 0, got {s.tied_share}")
     _require(s.feasible in ("all", "envelope"), "scenario.feasible", f"must be 'all' or 'envelope', got {s.feasible!r}")
     for name, r in s.perturb.items():
         _require(name in PERTURBABLE, f"scenario.perturb.{name}", f"not a perturbable parameter (known: {list(PERTURBABLE)})")

@@ -45,13 +45,13 @@ def draw(p: EnvParams, rng: np.random.Generator) -> tuple[float, float, dict[str
     return x0, v0, factors
 
 
-def perturbed_values(p: EnvParams, factors: dict[str, float]) -> dict[str, float]:
-    """Nominal values times their factors; with ``scenario.thrust = tied`` the thrust is then
-    redefined as what balances the (perturbed) drag at the relative water speed."""
+def perturbed_values(p: EnvParams, factors: dict[str, float], tied: bool | None = None) -> dict[str, float]:
+    """Nominal values times their factors; with a tied thrust (``tied``; None: ``scenario.thrust =
+    tied``) the thrust is then redefined as what balances the (perturbed) drag at the relative water speed."""
     vals = nominal_values(p)
     for name, f in factors.items():
         vals[name] = vals[name] * f
-    if p.scenario.thrust == "tied":
+    if (p.scenario.thrust == "tied") if tied is None else tied:
         vals["hydro.thrust"] = vals["hydro.drag_coeff"] * vals["hydro.rel_water_speed"] ** 2
     return vals
 
@@ -70,10 +70,12 @@ def dockable_in_envelope(p: EnvParams, vals: dict[str, float]) -> bool:
 def draw_plant(p: EnvParams, rng: np.random.Generator) -> tuple[float, float, dict[str, float]]:
     """One episode's (x0 [m], v0 [m/s], {dotted name: value}). With ``scenario.feasible: envelope``
     a plant that cannot dock inside the envelope (``dockable_in_envelope``) is drawn again, so the
-    number of uniforms drawn then depends on the outcome."""
+    number of uniforms drawn then depends on the outcome. With ``scenario.tied_share`` > 0 one more
+    uniform after ``draw``'s says whether this plant's thrust is tied (none is drawn at 0)."""
+    share = p.scenario.tied_share
     for _ in range(MAX_REDRAWS):
         x0, v0, factors = draw(p, rng)
-        vals = perturbed_values(p, factors)
+        vals = perturbed_values(p, factors, bool(rng.random() < share) if share > 0.0 else None)
         if p.scenario.feasible == "all" or dockable_in_envelope(p, vals):
             return x0, v0, vals
     raise RuntimeError(f"scenario.feasible: envelope: no plant of {MAX_REDRAWS} draws can dock inside the envelope")

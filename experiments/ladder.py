@@ -218,7 +218,7 @@ NOMINAL = ("recovery_time_s", "bound_s", "recovery_over_bound", "bound_free_s", 
 def _scenario_name(env) -> str:
     s = env.scenario
     if s.perturb:
-        return "compound" + ("_tied" if s.thrust == "tied" else "")
+        return "compound" + ("_tied" if s.thrust == "tied" else f"+{s.tied_share:.0%}_tied" if s.tied_share else "")
     return "nominal" if not (s.x0_range or s.v0_range) else f"x0+-{s.x0_range:g} m, v0+-{s.v0_range:g} m/s"
 
 

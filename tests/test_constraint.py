@@ -526,6 +526,14 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     assert [(p["seeds"], p["overrides"]) for p in thirteenth["probes"]] == [([0, 1], residual), ([0, 1], [*residual, "algo.residual.scale=0.5"])]
     assert thirteenth["robustness"]["seed"] == "${heldout_round13.seed}" and thirteenth["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round13"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 13)))
+    # the fourteenth round: the same rung, round 13's two probes trained on a mixture of the two compound plant families
+    fourteenth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round14.yaml"))
+    assert fourteenth["rungs"] == tenth["rungs"] and "export" not in fourteenth
+    assert [(p["seeds"], p["overrides"]) for p in fourteenth["probes"]] == [(q["seeds"], [*q["overrides"], "+env.scenario.tied_share=0.5"])
+                                                                             for q in thirteenth["probes"]]
+    assert _compose("experiment=safe_docking")["env"]["scenario"].get("tied_share", 0.0) == 0.0
+    assert fourteenth["robustness"]["seed"] == "${heldout_round14.seed}" and fourteenth["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round14"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 14)))
 
 
 def _ladder_module():
