@@ -321,6 +321,10 @@ def main(results: Path, out: Path) -> None:
         round_figure(results / "safe_docking" / "round11", out, "fig_safe_docking_round11.png", probes=True)
     if (results / "safe_docking" / "round12" / "variants.csv").is_file():  # the committed policies and twice their budget
         round_figure(results / "safe_docking" / "round12", out, "fig_safe_docking_round12.png", probes=True)
+    if (results / "safe_docking" / "round13" / "variants.csv").is_file():  # the committed policies and two residual probes
+        round_figure(results / "safe_docking" / "round13", out, "fig_safe_docking_round13.png", probes=True)
+    if (results / "safe_docking" / "round14" / "variants.csv").is_file():  # the committed policies and the residual probes on the mixture
+        round_figure(results / "safe_docking" / "round14", out, "fig_safe_docking_round14.png", probes=True)
     if (results / "robustness" / "robustness.csv").is_file():
         fair_robustness_figures(results / "robustness", out)
 
@@ -490,7 +494,7 @@ def robust_bars(ax, rob: list[dict], scen: str, legend: bool = True) -> tuple[fl
 
 
 def round_figure(safe: Path, out: Path, name: str, probes: bool = False) -> None:
-    """A later round of the safe-docking ladder (conf/ladder_safe_round3.yaml to _round12.yaml): its rungs
+    """A later round of the safe-docking ladder (conf/ladder_safe_round3.yaml to _round14.yaml): its rungs
     (and, with ``probes``, its probes, seed 0) and the classical controllers on the round's own
     held-out draws, every scenario."""
     rob, rows = read(safe / "robustness.csv"), read(safe / "variants.csv")
