@@ -46,6 +46,16 @@ rungs:
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"
     policies: safe_docking_seed{seed}
     overrides: [experiment=safe_docking]
+# The probes by the rule (validation.csv, seeds 0 and 1, 2026-12-22), against safe_docking_seed0 and _seed1 (the
+# same rows as rounds 9-13): neither qualifies, and the mixture did not keep the tied plants. Both never leave the
+# envelope on the nominal plant and keep x0 and v0 at 100%. probe_residual_025_mixed: nominal 1.086 and 1.084 x
+# the bound (mean 1.085, 0.038 below: a gain), but compound 62.0% and 62.0% (pooled 62.0%, -11.5 points) and tied
+# 80.0% and 79.5% (79.75%, -19.75). probe_residual_05_mixed: nominal 1.145 and 1.099 (mean 1.122, -0.001), compound
+# 72.5% and 80.5% (pooled 76.5%, +3.0: a gain), but tied 100.0% and 91.5% (95.75%, -3.75): it loses more than 2
+# points on tied. Against round 13's probes trained on independent thrust only (the same validation draws):
+# compound 83.0% -> 62.0% (0.25) and 90.0% -> 76.5% (0.5), tied 83.75% -> 79.75% and 97.0% -> 95.75%. Force TV
+# 7643 and 7651 N, largest step 1575 N (0.25); 5243 and 5207 N, 1350 and 848 N (0.5). No rung is added and
+# experiment=safe_docking stays as committed; the held-out draws are evaluated once, after this is committed.
 probes:
   - name: probe_residual_025_mixed
     change: "round 13's probe_residual_025 trained on a mixture of the compound plants: each one's thrust tied to its perturbed drag with probability 0.5 (env.scenario.tied_share=0.5)"
