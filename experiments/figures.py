@@ -325,6 +325,8 @@ def main(results: Path, out: Path) -> None:
         round_figure(results / "safe_docking" / "round13", out, "fig_safe_docking_round13.png", probes=True)
     if (results / "safe_docking" / "round14" / "variants.csv").is_file():  # the committed policies and the residual probes on the mixture
         round_figure(results / "safe_docking" / "round14", out, "fig_safe_docking_round14.png", probes=True)
+    if (results / "safe_docking" / "round15" / "variants.csv").is_file():  # the committed policies and the residual probes with a cost margin
+        round_figure(results / "safe_docking" / "round15", out, "fig_safe_docking_round15.png", probes=True)
     if (results / "robustness" / "robustness.csv").is_file():
         fair_robustness_figures(results / "robustness", out)
 
@@ -494,7 +496,7 @@ def robust_bars(ax, rob: list[dict], scen: str, legend: bool = True) -> tuple[fl
 
 
 def round_figure(safe: Path, out: Path, name: str, probes: bool = False) -> None:
-    """A later round of the safe-docking ladder (conf/ladder_safe_round3.yaml to _round14.yaml): its rungs
+    """A later round of the safe-docking ladder (conf/ladder_safe_round3.yaml to _round15.yaml): its rungs
     (and, with ``probes``, its probes, seed 0) and the classical controllers on the round's own
     held-out draws, every scenario."""
     rob, rows = read(safe / "robustness.csv"), read(safe / "variants.csv")

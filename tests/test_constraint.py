@@ -534,6 +534,14 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     assert _compose("experiment=safe_docking")["env"]["scenario"].get("tied_share", 0.0) == 0.0
     assert fourteenth["robustness"]["seed"] == "${heldout_round14.seed}" and fourteenth["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round14"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 14)))
+    # the fifteenth round: the same rung, round 13's +-0.5 residual probe with a cost margin of 1 and 2 mm/s under the envelope
+    fifteenth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round15.yaml"))
+    assert fifteenth["rungs"] == tenth["rungs"] and "export" not in fifteenth
+    assert [(p["seeds"], p["overrides"]) for p in fifteenth["probes"]] == [([0, 1], [*thirteenth["probes"][1]["overrides"], f"env.reward.cost_margin={m}"])
+                                                                            for m in ("0.001", "0.002")]
+    assert _compose("experiment=safe_docking")["env"]["reward"]["cost_margin"] == 0.0
+    assert fifteenth["robustness"]["seed"] == "${heldout_round15.seed}" and fifteenth["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round15"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 15)))
 
 
 def _ladder_module():
