@@ -47,6 +47,15 @@ rungs:
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"
     policies: safe_docking_seed{seed}
     overrides: [experiment=safe_docking]
+# The probes by the rule (validation.csv, seeds 0 and 1, 2026-12-22), against safe_docking_seed0 and _seed1 (the
+# same rows as rounds 9-14): neither qualifies, on time alone. Both never leave the envelope on the nominal plant
+# and keep x0, v0 and now tied at 100%. probe_residual_05_margin1: compound 88.5% and 92.5% (pooled 90.5%, +17.0
+# points: a gain), tied 100.0% and 100.0% (+0.5), but nominal 1.181 and 1.177 x the bound (mean 1.179, +0.056:
+# more than the 0.02 allowed). probe_residual_05_margin2: compound 89.0% and 92.5% (90.75%, +17.25), tied 100.0%
+# and 100.0%, nominal 1.181 and 1.185 (mean 1.183, +0.060). Against round 13's probe_residual_05 (no margin, the
+# same draws): tied 97.0% -> 100.0%, compound 90.0% -> 90.5% and 90.75%, nominal 1.140 -> 1.179 and 1.183. Force
+# TV 5182 and 5060 N, largest step 719 N (1 mm/s); 5184 and 5157 N, 1281 and 802 N (2 mm/s). No rung is added and
+# experiment=safe_docking stays as committed; the held-out draws are evaluated once, after this is committed.
 probes:
   - name: probe_residual_05_margin1
     change: "round 13's probe_residual_05 (the correction of the load-cell tracker bounded by +-0.5, +-450 N) with speeds within 1 mm/s under the envelope counted as cost (env.reward.cost_margin=0.001)"
