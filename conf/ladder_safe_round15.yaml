@@ -15,6 +15,8 @@
 # envelope, 1 mm/s under its floor at the dock and 8.5 mm/s under its 50 mm/s cruise, so the margin bites near
 # the dock only. Round 13's +-0.5 residual policy otherwise (independent thrust, algo=safe_docking_residual).
 # The hope, not measured: the dock crossed inside the envelope on the plants it was lost on, the compound gain kept.
+# (Corrected after the round, the rest above unchanged: re-measured on round 13's four runs, the breaches exceed the
+# envelope by 0.5-7.7 mm/s at worst, medians 1.4-3.5 mm/s, for 6-14 steps; docs/reproduction.md, fourteenth round.)
 defaults:
   - ladder_safe
   - _self_
