@@ -61,6 +61,17 @@ def test_the_command_is_the_bases_plus_the_bounded_correction_by_hand():
     assert fmax == 1800.0
 
 
+def test_the_fade_scales_the_bound_by_the_distance_to_the_dock_by_hand():
+    r = _residual(np.full(6, 900.0), scale=0.5)  # a_base = 0
+    r.fade = 0.125  # m
+    x = np.array([0.0, 0.025, -0.0625, 0.125, -0.3, 2.5])  # m: the dock, 1/5 and 1/2 of the fade, its edge, beyond
+    np.testing.assert_allclose(r.bound(x), [0.0, 0.1, 0.25, 0.5, 0.5, 0.5], rtol=0, atol=1e-15)
+    a = r.command(x, np.zeros(6), None, np.full(6, 1.0))
+    np.testing.assert_allclose(a, [0.0, 0.1, 0.25, 0.5, 0.5, 0.5], rtol=0, atol=1e-15)  # at the dock the base alone
+    off = _residual(np.full(6, 900.0), scale=0.5)  # fade 0 (the default): the scale everywhere, the dock included
+    assert off.bound(x) == 0.5 and (off.command(x, np.zeros(6), None, np.full(6, 1.0)) == 0.5).all()
+
+
 def test_the_actors_output_moves_the_force_by_at_most_the_bound():
     r = _residual(np.full(1000, 700.0), scale=0.25)
     u = np.random.default_rng(0).normal(0.0, 10.0, 1000)
@@ -134,6 +145,7 @@ def test_the_switch_is_off_by_default_and_on_in_the_residual_config():
     assert settings(_compose("experiment=safe_docking")).algo["residual"] is None
     a = settings(_compose(*RESIDUAL)).algo
     assert a["residual"]["base"]["kind"] == "envelope_load_cell" and a["residual"]["scale"] == 0.25
+    assert a["residual"]["fade"] == 0.0  # off: the bound is the scale everywhere (rounds 13-15)
     assert (a["history"], a["history_pull"], a["history_response"]) == (40, True, False)
     assert a["constraint"]["cost_advantages"] == "standardize" and a["constraint"]["cost_gamma"] == 0.999  # round 9's algorithm
 
@@ -144,6 +156,8 @@ def test_the_switch_is_off_by_default_and_on_in_the_residual_config():
     ("algo.residual.base.kind=pid", "algo.residual.base.kind"),
     ("algo.residual.base.margin=2", "algo.residual.base.margin"),
     ("+algo.residual.bound=1", "algo.residual.bound"),
+    ("algo.residual.fade=-0.1", "algo.residual.fade"),
+    ("algo.residual.fade=null", "algo.residual.fade"),
     ("algo.pretrain={teacher: {kind: constant, force: 900.0}, episodes: 4, epochs: 1, minibatch: 64, lr: 0.001, noise: null}", "algo.residual"),
 ])
 def test_bad_residual_settings_are_refused_naming_the_key(override, key):

@@ -23,3 +23,7 @@ residual:
   # The correction's bound in action units (F = (a + 1) F_max / 2): 0.25 = +-225 N on the 1800 N drive, 12.5%
   # of its range. Chosen before training, not measured; the round's probes measure 0.25 and 0.5.
   scale: 0.25
+  # m: the bound falls linearly from scale at |x| >= fade to 0 at the dock, so the base alone flies the last of
+  # the approach (wsr_ppo/algos/residual.py). 0 = off: the bound is scale everywhere (rounds 13-15). The
+  # sixteenth round's probes (conf/ladder_safe_round16.yaml) measure 0.03 and 0.125 m.
+  fade: 0.0

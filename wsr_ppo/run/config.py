@@ -138,7 +138,9 @@ PRETRAIN: Spec = {  # algo.pretrain (wsr_ppo/algos/pretrain.py; conf/algo/safe_d
 RESIDUAL: Spec = {  # algo.residual (wsr_ppo/algos/residual.py)
     "base": ((dict,), None, "", False),
     "scale": (_num, lambda v: 0 < v <= 2, "in (0, 2] (action units: the correction's bound)", False),
+    "fade": (_num, _nonneg, ">= 0 (m: the bound falls to 0 at the dock over this distance; 0 = off)", False),
 }
+RESIDUAL_LATER_KEYS = {"fade": 0.0}
 SAC_ALGO: Spec = {
     "name": ((str,), None, "", False),
     "kind": ((str,), None, "", False),
@@ -258,6 +260,9 @@ def with_later_keys(c: dict) -> dict:
         if name == "algo" and isinstance(sec.get("constraint"), dict):
             for key, old in CONSTRAINT_LATER_KEYS.items():
                 sec["constraint"].setdefault(key, old)
+        if name == "algo" and isinstance(sec.get("residual"), dict):
+            for key, old in RESIDUAL_LATER_KEYS.items():
+                sec["residual"].setdefault(key, old)
     return c
 
 
