@@ -542,6 +542,13 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     assert _compose("experiment=safe_docking")["env"]["reward"]["cost_margin"] == 0.0
     assert fifteenth["robustness"]["seed"] == "${heldout_round15.seed}" and fifteenth["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round15"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 15)))
+    # the sixteenth round: the same rung, round 13's +-0.5 residual probe with its bound faded to 0 over 0.125 and 0.03 m
+    sixteenth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round16.yaml"))
+    assert sixteenth["rungs"] == tenth["rungs"] and "export" not in sixteenth
+    assert [(p["seeds"], p["overrides"]) for p in sixteenth["probes"]] == [([0, 1], [*thirteenth["probes"][1]["overrides"], f"algo.residual.fade={f}"])
+                                                                            for f in ("0.125", "0.03")]
+    assert sixteenth["robustness"]["seed"] == "${heldout_round16.seed}" and sixteenth["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round16"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 16)))
 
 
 def _ladder_module():
