@@ -47,6 +47,16 @@ rungs:
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"
     policies: safe_docking_seed{seed}
     overrides: [experiment=safe_docking]
+# The probes by the rule (validation.csv, seeds 0 and 1, 2026-12-23), against safe_docking_seed0 and _seed1 (the
+# same rows as rounds 9-15): neither qualifies. Both dock on the nominal plant without leaving the envelope (0% of the
+# steps) and keep x0 and v0 at 100%. probe_residual_05_fade125: nominal 1.180 and 1.069 x the bound (mean 1.125,
+# +0.001: within the 0.02 allowed), compound 88.0% and 90.0% (pooled 89.0%, +15.5 points: a gain), but tied 100.0%
+# and 92.5% (pooled 96.25%, -3.25 points: more than the 2 allowed); its seed 1 is the fastest residual policy yet and
+# commands full-range force steps (largest 1800 N, TV 8413 N). probe_residual_05_fade03: compound 89.0% and 92.0%
+# (90.5%, +17.0), tied 100.0% and 100.0% (+0.5), but nominal 1.178 and 1.159 (mean 1.169, +0.046: more than the 0.02
+# allowed), on time alone as round 15's margins. Force TV 5674 / 8413 N and 5902 / 5917 N, largest step 1281 / 1800 N
+# and 1381 / 1520 N. No rung is added and experiment=safe_docking stays as committed; the held-out draws are evaluated
+# once, after this is committed.
 probes:
   - name: probe_residual_05_fade125
     change: "round 13's probe_residual_05 (the correction of the load-cell tracker bounded by +-0.5, +-450 N) with the bound falling linearly to 0 over the envelope's taper, the last 0.125 m to the dock (algo.residual.fade=0.125)"

@@ -36,6 +36,7 @@ LABEL = {"wsr_e_ppo": "WSR-E-PPO", "no_pbrs": "w/o PBRS", "no_entropy": "w/o ent
 PAPER = {"start_return": -14000.0, "final_return": -8500.0, "converged_after": 3000, "recovery_s": 80.0, "peak_speed": 0.042,
          "peak_force": 800.0, "current": (0.51, 0.85),
          "robustness": {"initial_position": 1.0, "initial_velocity": 0.9, "compound": 0.9}}
+ROUNDS = range(3, 17)  # the safe-docking ladder's rounds with a figure of their own (docs/results/safe_docking/roundN/)
 DOCKING_RUNG = "stop_point_feature"  # the top rung of conf/ladder.yaml = experiment=docking
 PAPER_STYLE = dict(color="k", marker="*", ms=11, ls="none", zorder=6)
 
@@ -301,32 +302,11 @@ def main(results: Path, out: Path) -> None:
         ladder_figures(dock, out, p)
     if (results / "safe_docking" / "variants.csv").is_file():
         safe_ladder_figure(results / "safe_docking", out, p)
-    if (results / "safe_docking" / "round3" / "variants.csv").is_file():
-        round_figure(results / "safe_docking" / "round3", out, "fig_safe_docking_round3.png")
-    if (results / "safe_docking" / "round4" / "variants.csv").is_file():  # no rung of its own: its probes are the round
-        round_figure(results / "safe_docking" / "round4", out, "fig_safe_docking_round4.png", probes=True)
-    if (results / "safe_docking" / "round5" / "variants.csv").is_file():  # no rung of its own either
-        round_figure(results / "safe_docking" / "round5", out, "fig_safe_docking_round5.png", probes=True)
-    if (results / "safe_docking" / "round6" / "variants.csv").is_file():  # the committed policies as its rung, and its probes
-        round_figure(results / "safe_docking" / "round6", out, "fig_safe_docking_round6.png", probes=True)
-    if (results / "safe_docking" / "round7" / "variants.csv").is_file():  # the committed policies as its rung, and the cloned probes
-        round_figure(results / "safe_docking" / "round7", out, "fig_safe_docking_round7.png", probes=True)
-    if (results / "safe_docking" / "round8" / "variants.csv").is_file():  # the committed policies, the cost's discount: its probes and rung
-        round_figure(results / "safe_docking" / "round8", out, "fig_safe_docking_round8.png", probes=True)
-    if (results / "safe_docking" / "round9" / "variants.csv").is_file():  # the policies before it and the standardised cost's rung
-        round_figure(results / "safe_docking" / "round9", out, "fig_safe_docking_round9.png")  # its probe is the rung's seeds 0-1
-    if (results / "safe_docking" / "round10" / "variants.csv").is_file():  # the committed policies and the two ablation probes
-        round_figure(results / "safe_docking" / "round10", out, "fig_safe_docking_round10.png", probes=True)
-    if (results / "safe_docking" / "round11" / "variants.csv").is_file():  # the committed policies and the two load-cell probes
-        round_figure(results / "safe_docking" / "round11", out, "fig_safe_docking_round11.png", probes=True)
-    if (results / "safe_docking" / "round12" / "variants.csv").is_file():  # the committed policies and twice their budget
-        round_figure(results / "safe_docking" / "round12", out, "fig_safe_docking_round12.png", probes=True)
-    if (results / "safe_docking" / "round13" / "variants.csv").is_file():  # the committed policies and two residual probes
-        round_figure(results / "safe_docking" / "round13", out, "fig_safe_docking_round13.png", probes=True)
-    if (results / "safe_docking" / "round14" / "variants.csv").is_file():  # the committed policies and the residual probes on the mixture
-        round_figure(results / "safe_docking" / "round14", out, "fig_safe_docking_round14.png", probes=True)
-    if (results / "safe_docking" / "round15" / "variants.csv").is_file():  # the committed policies and the residual probes with a cost margin
-        round_figure(results / "safe_docking" / "round15", out, "fig_safe_docking_round15.png", probes=True)
+    # the rounds of the safe-docking ladder (conf/ladder_safe_roundN.yaml): each beside the rung it branches from.
+    # Rounds 3 and 9 drew their probes' seeds into a rung of their own; every other round is its probes.
+    for k in ROUNDS:
+        if (results / "safe_docking" / f"round{k}" / "variants.csv").is_file():
+            round_figure(results / "safe_docking" / f"round{k}", out, f"fig_safe_docking_round{k}.png", probes=k not in (3, 9))
     if (results / "robustness" / "robustness.csv").is_file():
         fair_robustness_figures(results / "robustness", out)
 
