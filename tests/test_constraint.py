@@ -639,8 +639,12 @@ def test_bad_constraint_values_are_refused_naming_the_key(override, key):
 # ---------------------------------------------------------------------------- learning
 @pytest.mark.slow
 def test_on_a_cheap_budget_the_constrained_variant_keeps_the_envelope_where_the_docking_variant_breaks_it(tmp_path):
-    """600 episodes of 40 s on the nominal plant, 16 minibatches per epoch (half the variants' 32:
-    0.57x the time), then the deterministic policy for 40 s. Measured (seed 0, 2026-12-17):
+    """600 episodes of 40 s on the nominal plant, 8 minibatches per epoch (a quarter of the variants' 32),
+    then the deterministic policy for 40 s. Measured with 8 (seed 0, 2026-12-23; 93 s against 116 s with
+    16, two at a time on the 2 cores): experiment=docking above the envelope for 26.0% of the steps, up to
+    3.6 mm/s over; ROUND3's safe_docking for none of them, >= 3.2 mm/s below, 1.07 m out at 40 s; with the
+    multiplier frozen (algo.constraint.lambda_lr=1e-12) 54.5% of the steps, 21.6 mm/s over, which fails
+    the test. Measured with 16 minibatches (seed 0, 2026-12-17):
     experiment=docking rides above the envelope for 28.3% of the steps, up to 7.2 mm/s over;
     experiment=safe_docking of rounds 3-8 (ROUND3: centred cost advantages, the reward's discount; the
     same budget, from its spread of starts) for none of them, >= 2.9 mm/s below it, and ends 1.05 m out.
@@ -656,7 +660,7 @@ def test_on_a_cheap_budget_the_constrained_variant_keeps_the_envelope_where_the_
     from wsr_ppo.analysis.evaluation import episode_metrics, force_policy
     from wsr_ppo.run.train import load_actor, train
 
-    cheap = ("total_episodes=600", "algo.batch_episodes=10", "algo.num_minibatches=16", "env.episode.max_steps=400", "scenario=nominal",
+    cheap = ("total_episodes=600", "algo.batch_episodes=10", "algo.num_minibatches=8", "env.episode.max_steps=400", "scenario=nominal",
              "eval.episodes=1", "checkpoint_every=1000", "progress=false", "seed=0",
              "update_processes=1")  # one process: the suite's workers fill both cores (tests/test_docking.py: CHEAP)
     plant = load_preset("towing", **{"episode.max_steps": 400, "episode.terminate_on_success": False})
