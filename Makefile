@@ -96,7 +96,7 @@ tune: $(STAMP) ## the classical controllers' tunings -> docs/results/tuning/: th
 
 # Every controller (committed policies, classical controllers in both tunings) on the same held-out
 # draws of every scenario, the sensor scenarios included; no training.
-robustness: $(STAMP) ## the fair robustness table, its headline and Fig 16 from the committed policies -> docs/results/robustness/ (22 min measured beside another job)
+robustness: $(STAMP) ## the fair robustness table, its headline and Fig 16 from the committed policies -> docs/results/robustness/ (24 min on 2026-12-23 with the load-cell trackers, one core, the other mostly idle; 22 min before them beside another job)
 	$(PY) experiments/robustness.py
 	$(PY) experiments/figures.py
 

@@ -18,8 +18,12 @@ rest_v_tol: 0.001           # m/s, as conf/compare.yaml
 scenarios: [initial_position, initial_velocity, compound, compound_tied,            # paper 5.3 (Fig 16)
             sensor_noise, sensor_latency, command_delay, sensor_drift, sensors, field]   # sensors and valve (conf/scenario/)
 # conf/compare.yaml's classical controllers, in both tunings (*_robust: experiments/tune.py mode=robust;
-# *_robust_feasible: tuned on the feasible compound plants alone, experiment=safe_docking's training draws)
-classical: [kedt_pid, kedt_pid_robust, kedt_pid_robust_feasible, envelope_tracking, envelope_tracking_robust, envelope_tracking_robust_feasible]
+# *_robust_feasible: tuned on the feasible compound plants alone, experiment=safe_docking's training draws), and
+# the envelope tracker that also reads a load cell on the cable (conf/compare.yaml; the best classical controller
+# of the safe-docking rounds since round 6, and the base of the residual policies of rounds 13-16): its state is
+# measured as the others' (through the sensor scenarios' noise, latency and drift), its load cell exactly
+classical: [kedt_pid, kedt_pid_robust, kedt_pid_robust_feasible, envelope_tracking, envelope_tracking_robust, envelope_tracking_robust_feasible,
+            envelope_tracking_load_cell, envelope_tracking_load_cell_robust_feasible]
 learned:                    # group -> committed policies (policies/index.md)
   paper: [paper_seed0, paper_seed1, paper_seed2, paper_seed3, paper_seed4]
   docking: [docking_seed0, docking_seed1, docking_seed2, docking_seed3, docking_seed4]

@@ -380,7 +380,9 @@ FAIR = {"paper": ("WSR-E-PPO, paper's settings", "C0"), "docking": ("docking var
         "safe_docking_round3": ("safe docking of rounds 3-8", "C8"), "safe_sensors": ("safe docking, trained with sensors", "C4"), "kedt_pid": ("KEDT+PID, nominal tuning", "0.55"),
         "kedt_pid_robust": ("KEDT+PID, robust tuning", "0.3"), "kedt_pid_robust_feasible": ("KEDT+PID, robust on feasible plants", "C7"),
         "envelope_tracking": ("envelope tracking, nominal tuning", "C1"), "envelope_tracking_robust": ("envelope tracking, robust tuning", "C5"),
-        "envelope_tracking_robust_feasible": ("envelope tracking, robust on feasible plants", "C9")}
+        "envelope_tracking_robust_feasible": ("envelope tracking, robust on feasible plants", "C9"),
+        "envelope_tracking_load_cell": ("load-cell tracker, nominal tuning", "C6"),
+        "envelope_tracking_load_cell_robust_feasible": ("load-cell tracker, robust on feasible plants", "k")}
 
 
 def fair_robustness_figures(rob: Path, out: Path) -> None:

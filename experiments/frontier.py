@@ -107,7 +107,7 @@ def figure(front: list[dict], pts: list[dict], path: Path) -> None:
 
     plt = _pyplot()
     f = [r for r in front if math.isfinite(r["nominal_over_bound"])]
-    fig, ax = plt.subplots(figsize=(7.5, 4.8))
+    fig, ax = plt.subplots(figsize=(10.5, 4.8))
     ax.plot([r["nominal_over_bound"] for r in f], [100 * r["kept_in_envelope"] for r in f], "k-", lw=1.5, label="frontier: one coast curve for every plant")
     ax.axhline(100 * pts[0]["docking_possible"], color="0.5", ls="--", lw=1, label="ceiling: possible inside the envelope")
     markers = {"learned": "o", "nominal": "s", "robust": "D"}
@@ -124,7 +124,7 @@ def figure(front: list[dict], pts: list[dict], path: Path) -> None:
     ax.set_xlim(0.98, 2.0)
     ax.set_ylim(-2, 100)
     ax.grid(alpha=0.3)
-    ax.legend(loc="lower right", fontsize=7.5, framealpha=0.95)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7.5, framealpha=0.95)  # outside: no point hidden
     fig.tight_layout()
     fig.savefig(path, dpi=150)
     plt.close(fig)
