@@ -36,7 +36,6 @@ LABEL = {"wsr_e_ppo": "WSR-E-PPO", "no_pbrs": "w/o PBRS", "no_entropy": "w/o ent
 PAPER = {"start_return": -14000.0, "final_return": -8500.0, "converged_after": 3000, "recovery_s": 80.0, "peak_speed": 0.042,
          "peak_force": 800.0, "current": (0.51, 0.85),
          "robustness": {"initial_position": 1.0, "initial_velocity": 0.9, "compound": 0.9}}
-ROUNDS = range(3, 17)  # the safe-docking ladder's rounds with a figure of their own (docs/results/safe_docking/roundN/)
 DOCKING_RUNG = "stop_point_feature"  # the top rung of conf/ladder.yaml = experiment=docking
 PAPER_STYLE = dict(color="k", marker="*", ms=11, ls="none", zorder=6)
 
@@ -304,9 +303,9 @@ def main(results: Path, out: Path) -> None:
         safe_ladder_figure(results / "safe_docking", out, p)
     # the rounds of the safe-docking ladder (conf/ladder_safe_roundN.yaml): each beside the rung it branches from.
     # Rounds 3 and 9 drew their probes' seeds into a rung of their own; every other round is its probes.
-    for k in ROUNDS:
-        if (results / "safe_docking" / f"round{k}" / "variants.csv").is_file():
-            round_figure(results / "safe_docking" / f"round{k}", out, f"fig_safe_docking_round{k}.png", probes=k not in (3, 9))
+    for d in sorted((results / "safe_docking").glob("round*/variants.csv"), key=lambda f: int(f.parent.name.removeprefix("round"))):
+        k = int(d.parent.name.removeprefix("round"))
+        round_figure(d.parent, out, f"fig_safe_docking_round{k}.png", probes=k not in (3, 9))
     if (results / "robustness" / "robustness.csv").is_file():
         fair_robustness_figures(results / "robustness", out)
 

@@ -26,7 +26,7 @@ from test_pretrain import _compose
 
 P = load_preset("towing").replace(**{"episode.max_steps": 400})  # 40 s: through the bang phase into the braking curve
 BASE = {"kind": "envelope_load_cell", "margin": 0.83, "k": 0.6, "window": 40}
-SPEC = {"base": BASE, "scale": 0.25}
+SPEC = {"base": BASE, "scale": 0.25, "fade": 0.0}
 RESIDUAL = ("experiment=safe_docking", "algo=safe_docking_residual")
 
 
@@ -62,8 +62,8 @@ def test_the_command_is_the_bases_plus_the_bounded_correction_by_hand():
 
 
 def test_the_fade_scales_the_bound_by_the_distance_to_the_dock_by_hand():
-    r = _residual(np.full(6, 900.0), scale=0.5)  # a_base = 0
-    r.fade = 0.125  # m
+    r = Residual(SPEC | {"scale": 0.5, "fade": 0.125}, P)  # fade in m
+    r.base, r.reads_pull = _Fixed(np.full(6, 900.0)), True  # a_base = 0
     x = np.array([0.0, 0.025, -0.0625, 0.125, -0.3, 2.5])  # m: the dock, 1/5 and 1/2 of the fade, its edge, beyond
     np.testing.assert_allclose(r.bound(x), [0.0, 0.1, 0.25, 0.5, 0.5, 0.5], rtol=0, atol=1e-15)
     a = r.command(x, np.zeros(6), None, np.full(6, 1.0))

@@ -36,7 +36,7 @@ class Residual:
 
         self.base = make(dict(spec["base"]), params, "algo.residual.base")
         self.scale, self.fmax = float(spec["scale"]), float(params.drive.force_max)
-        self.fade = float(spec.get("fade", 0.0))  # m
+        self.fade = float(spec["fade"])  # m (0: off)
         self.reads_pull = bool(getattr(self.base, "reads_pull", False))
         self.obs_scale = np.array([params.reward.x_max, params.reward.v_max])  # the env's observation scaling
 

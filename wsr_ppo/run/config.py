@@ -244,7 +244,7 @@ def _check(section: str, values: Mapping, spec: Spec) -> dict:
 
 def with_later_keys(c: dict) -> dict:
     """``c`` (a saved run's config, or any) with every key added since it may have been saved, at
-    the value such runs had (TOP_, PPO_, ROLLOUT_ and GYM_LATER_KEYS; in place, and returned)."""
+    the value such runs had (TOP_, PPO_, ROLLOUT_, GYM_, CONSTRAINT_ and RESIDUAL_LATER_KEYS; in place, and returned)."""
     for key, old in TOP_LATER_KEYS.items():
         c.setdefault(key, old)
     for name, later in (("algo", PPO_LATER_KEYS), ("rollout", ROLLOUT_LATER_KEYS), ("env", GYM_LATER_KEYS)):
@@ -257,12 +257,10 @@ def with_later_keys(c: dict) -> dict:
             continue
         for key, old in later.items():
             sec.setdefault(key, old)
-        if name == "algo" and isinstance(sec.get("constraint"), dict):
-            for key, old in CONSTRAINT_LATER_KEYS.items():
-                sec["constraint"].setdefault(key, old)
-        if name == "algo" and isinstance(sec.get("residual"), dict):
-            for key, old in RESIDUAL_LATER_KEYS.items():
-                sec["residual"].setdefault(key, old)
+        for sub, later_sub in (("constraint", CONSTRAINT_LATER_KEYS), ("residual", RESIDUAL_LATER_KEYS)):
+            if name == "algo" and isinstance(sec.get(sub), dict):
+                for key, old in later_sub.items():
+                    sec[sub].setdefault(key, old)
     return c
 
 
