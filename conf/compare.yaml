@@ -90,6 +90,31 @@ controllers:
     margin: 0.8278771591029189  # -
     k: 0.6019947224721641        # 1/s
     window: 40                  # steps (fixed)
+  # Tuned as above but held to issue 19's targets for the learned controller on the nominal plant (conf/tune.yaml,
+  # robust.searches.*_cap105 / _cap102 / _targets / _matched; 2026-12-23): the best trial that docks the nominal
+  # plant inside the envelope within the limits. A search with no such trial has no controller here.
+  envelope_tracking_load_cell_robust_feasible_cap105: # robust_envelope_tracking_load_cell_feasible_cap105.csv trial 143: 100% docked, 90% inside, nominal 1.046 x bound
+    kind: envelope_load_cell    #   (81 of 200 trials within 1.05 x; force TV 244 kN on the nominal plant: a feedback gain k ~ 39 /s chatters)
+    margin: 0.9438561087305885  # -
+    k: 38.56991323864975        # 1/s
+    window: 40                  # steps (fixed)
+  envelope_tracking_load_cell_robust_feasible_cap102: # robust_envelope_tracking_load_cell_feasible_cap102.csv trial 23: 100% docked, 73% inside, nominal 1.018 x bound
+    kind: envelope_load_cell    #   (64 of 200 trials within 1.02 x)
+    margin: 0.9766263752867963  # -
+    k: 5.66843486422583         # 1/s
+    window: 40                  # steps (fixed)
+  # _targets (1.05 x, force TV <= 3528 N, largest step <= 99 N, experiment=docking's): no trial of either
+  # controller met them (KEDT+PID's fastest nominal flight inside the envelope 1.086 x; the load-cell tracker's
+  # smallest largest step 903 N). _matched (no slower or rougher than safe_docking's worst seed: 1.240 x,
+  # 3431 N, 74 N): KEDT+PID below; no trial of the load-cell tracker (its steps of >= 903 N).
+  kedt_pid_robust_feasible_matched: # robust_kedt_pid_feasible_matched.csv trial 130: 69% docked, 69% inside, nominal 1.213 x bound, TV 3420 N, largest step 17 N
+    kind: kedt_pid          #   (30 of 200 trials within the limits)
+    v_c: 0.04228684011403475    # m/s
+    x_b: 2.2793871388000833     # m
+    kp: 57187.43459725119       # N s/m
+    ki: 4685.984801088059       # N/m
+    kd: 1760.5458741167581      # N s^2/m
+    tf: 0.5                     # s (fixed)
 
 policies: {}                # name: a run directory or checkpoint of experiments/train.py
 

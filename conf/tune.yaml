@@ -123,6 +123,70 @@ robust:
         margin: [0.3, 1.0]
         k: [0.0, 40.0]
       fixed: {window: 40}
+    # Under issue 19's targets for the learned controller on the nominal plant (2026-12-23): the same searches,
+    # each trial admissible only if it docks the nominal plant inside the envelope and meets nominal_limits
+    # there (one more nominal episode per trial, wsr_ppo.controllers.tuning.robust_search): _cap105 and _cap102
+    # the recovery target (1.05 x the in-envelope bound) and goal (1.02); _targets that target and the force
+    # quality of experiment=docking (force TV 3528 N, largest step 99 N: docs/reproduction.md) as well, so
+    # that a classical controller is held to everything the learned one is. conf/compare.yaml:
+    # <controller>_robust_feasible_cap105, _cap102, _targets (the best admissible trial; none where none is).
+    envelope_tracking_load_cell_feasible_cap105:
+      controller: envelope_tracking_load_cell
+      feasible: envelope
+      nominal_limits: {recovery_over_bound: 1.05}
+      space:
+        margin: [0.3, 1.0]
+        k: [0.0, 40.0]
+      fixed: {window: 40}
+    envelope_tracking_load_cell_feasible_cap102:
+      controller: envelope_tracking_load_cell
+      feasible: envelope
+      nominal_limits: {recovery_over_bound: 1.02}
+      space:
+        margin: [0.3, 1.0]
+        k: [0.0, 40.0]
+      fixed: {window: 40}
+    envelope_tracking_load_cell_feasible_targets:
+      controller: envelope_tracking_load_cell
+      feasible: envelope
+      nominal_limits: {recovery_over_bound: 1.05, force_tv_N: 3528, force_max_step_N: 99}
+      space:
+        margin: [0.3, 1.0]
+        k: [0.0, 40.0]
+      fixed: {window: 40}
+    kedt_pid_feasible_targets:
+      controller: kedt_pid
+      feasible: envelope
+      nominal_limits: {recovery_over_bound: 1.05, force_tv_N: 3528, force_max_step_N: 99}
+      space:
+        v_c: [0.02, 0.05]
+        x_b: [0.25, 2.5]
+        kp: [1.0e3, 1.0e6, log]
+        ki: [1.0, 1.0e6, log]
+        kd: [1.0e2, 1.0e6, log]
+      fixed: {tf: 0.5}
+    # Matched to experiment=safe_docking as committed (its worst seed on the nominal plant: 1.240 x the bound,
+    # force TV 3431 N, largest step 74 N; docs/reproduction.md, issue 19's targets): a classical controller no
+    # slower and no rougher there than the learned one, whose compound share is then compared at equal terms.
+    envelope_tracking_load_cell_feasible_matched:
+      controller: envelope_tracking_load_cell
+      feasible: envelope
+      nominal_limits: {recovery_over_bound: 1.240, force_tv_N: 3431, force_max_step_N: 74}
+      space:
+        margin: [0.3, 1.0]
+        k: [0.0, 40.0]
+      fixed: {window: 40}
+    kedt_pid_feasible_matched:
+      controller: kedt_pid
+      feasible: envelope
+      nominal_limits: {recovery_over_bound: 1.240, force_tv_N: 3431, force_max_step_N: 74}
+      space:
+        v_c: [0.02, 0.05]
+        x_b: [0.25, 2.5]
+        kp: [1.0e3, 1.0e6, log]
+        ki: [1.0, 1.0e6, log]
+        kd: [1.0e2, 1.0e6, log]
+      fixed: {tf: 0.5}
 
 # out_dir= is where the results go: Hydra then makes no folder of its own (no .hydra/ among results)
 hydra:

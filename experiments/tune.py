@@ -10,7 +10,9 @@ Robust: every trial of the Optuna search on the learned controller's training dr
 order (wsr_ppo.controllers.tuning.robust_search), one file per search; the best trial over the
 searches of a controller is ``<controller>_robust`` in conf/compare.yaml, and over its searches
 with ``feasible: envelope`` (the draws that can dock inside the envelope, the training draws of
-experiment=safe_docking) ``<controller>_robust_feasible``.
+experiment=safe_docking) ``<controller>_robust_feasible``. A search with ``nominal_limits`` admits only
+the parameter sets that meet them on the nominal plant (wsr_ppo.controllers.tuning); its best admissible
+trial is ``<controller>_robust_feasible_<search's suffix>``.
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
 from envs import ConfigError, from_dict
-from wsr_ppo.controllers.tuning import grid_search, robust_search
+from wsr_ppo.controllers.tuning import check_nominal_limits, grid_search, robust_search
 from wsr_ppo.run.cli import clean_errors, require_int
 from wsr_ppo.analysis.evaluation import fmt_time
 
@@ -63,7 +65,9 @@ def robust(c: dict, params, outdir: Path) -> None:
             raise ConfigError(f"robust.searches.{name}.controller: not a tunable controller of conf/compare.yaml, got {spec.get('controller')!r}")
         if spec.get("feasible", "all") not in ("all", "envelope"):
             raise ConfigError(f"robust.searches.{name}.feasible: must be 'all' or 'envelope', got {spec['feasible']!r}")
+        check_nominal_limits(spec.get("nominal_limits"), f"robust.searches.{name}.nominal_limits")
     p = horizon_params(scenario_params(params, r["scenario"]), r["horizon_s"])
+    nominal_plant = horizon_params(params, r["horizon_s"])  # nominal_limits' plant: nominal, from the nominal start
     done = []
     for name, spec in searches.items():
         if only and name not in only:
@@ -72,10 +76,14 @@ def robust(c: dict, params, outdir: Path) -> None:
         start = {k: v for k, v in ctrl.items() if k != "kind"}
         ps = p.replace(**{"scenario.feasible": spec.get("feasible", "all")})
         rows = robust_search(ctrl["kind"], spec["space"], spec.get("fixed") or {}, start, ps, r["draws"], r["seed"],
-                             r["trials"], r["sampler_seed"], r["rest_v_tol"])
+                             r["trials"], r["sampler_seed"], r["rest_v_tol"], spec.get("nominal_limits"), nominal_plant)
         _write(rows, outdir / f"robust_{name}.csv")
         done.append(outdir / f"robust_{name}.csv")
-        best = max(rows, key=lambda row: row["score"])
+        admissible = [row for row in rows if row.get("admissible", True)]
+        if not admissible:
+            print(f"{name:<26} none of {len(rows)} trials meets nominal_limits {spec['nominal_limits']}", flush=True)
+            continue
+        best = max(admissible, key=lambda row: row["score"])
         print(f"{name:<26} best of {len(rows)} trials (#{best['trial']}): " + ", ".join(f"{k}={best[k]:.4g}" for k in list(spec["space"]) + list(spec.get("fixed") or {}))
               + f"  -> docked {best['docked']:.0%}, inside the envelope {best['docked_in_envelope']:.0%}, recovery / bound {best['recovery_over_bound']:.3f}"
               + f"  (nominal tuning, trial 0: {rows[0]['docked']:.0%}, {rows[0]['docked_in_envelope']:.0%}, {rows[0]['recovery_over_bound']:.3f})", flush=True)

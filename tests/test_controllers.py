@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import math
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -139,7 +140,11 @@ def test_bound_equals_the_analytic_bang_bang_time(envelope):
 def test_bound_is_below_every_controller_and_a_brute_force_search():
     """On the nominal scenario and 12 compound draws: the bound (actuator limits alone) <= the
     first entry of every controller that docks; with the envelope, <= every controller that kept
-    to it. A bang-coast family swept in the simulator gets close but never below."""
+    to it and is at rest (1 mm/s) at the end of the 100 s: the bound includes the coast across the dock,
+    which a run still moving at the end has not flown (measured: the load-cell tracker capped at 1.05 x
+    enters the box of compound draw 4 at 90.0 s, 3.3 s before its bound, still at 7.4 mm/s at 100 s,
+    and leaves the envelope by 1.1 mm/s crossing the dock at ~110 s). A bang-coast family swept in the
+    simulator gets close but never below."""
     for over in ({}, COMPOUND):
         p = _free_run(load_preset("towing", **over))
         n = 12 if over else 1
@@ -151,11 +156,11 @@ def test_bound_is_below_every_controller_and_a_brute_force_search():
         assert (free <= env_b).all()
         docked_any = 0
         for name, spec in COMPARE["controllers"].items():
-            m = episode_metrics(run(p, controllers.make(spec, p, name), n, seed=11), p)
+            m = episode_metrics(run(p, controllers.make(spec, p, name), n, seed=11), p, rest_v_tol=0.001)
             ok = m["success"]
             docked_any += ok.sum()
             assert (free[ok] <= m["first_entry_s"][ok]).all(), name
-            inside = ok & (m["envelope_excess_mps"] <= 0)
+            inside = ok & m["at_rest"] & (m["envelope_excess_mps"] <= 0)
             assert (env_b[inside] <= m["first_entry_s"][inside]).all(), name
         assert docked_any > 0
     # brute force on the nominal plant: the bang-hold-coast family of experiments/simulate.py
@@ -250,20 +255,57 @@ def test_robust_search_starts_from_the_nominal_tuning_and_repeats_itself(towing)
         robust_search("envelope", {"k": [5.0, 1.0]}, {}, None, p, draws=1, seed=0, trials=1, sampler_seed=0)
 
 
-ROBUST = [n for n in COMPARE["controllers"] if n.endswith(("_robust", "_robust_feasible"))]
+def test_a_search_with_nominal_limits_admits_only_what_meets_them_on_the_nominal_plant(towing):
+    p = towing.replace(**{"episode.terminate_on_success": False, "scenario.perturb": {"uuv.mass": 0.1}})
+    nominal = towing.replace(**{"episode.terminate_on_success": False})
+    space, start = {"margin": [0.6, 1.0], "k": [0.0, 10.0]}, {"margin": 0.9, "k": 2.0}
+    limits = {"recovery_over_bound": 1.05, "force_tv_N": 9000.0}
+    rows = robust_search("envelope", space, {}, start, p, draws=2, seed=5, trials=3, sampler_seed=1, nominal_limits=limits, nominal=nominal)
+    bound = compare.bounds(nominal, 1, 0)[0][0]
+    for r in rows:  # each trial's nominal flight, by hand
+        m = episode_metrics(run(nominal, controllers.make({"kind": "envelope", "margin": r["margin"], "k": r["k"]}, nominal), 1, seed=0), nominal)
+        inside = bool((m["docked"] & compare.keeps_envelope(m))[0])
+        t, tv = (float(m["recovery_time_s"][0] / bound), float(m["force_tv_N"][0])) if inside else (math.nan, math.nan)
+        assert str((r["nominal_recovery_over_bound"], r["nominal_force_tv_N"])) == str((t, tv))  # nan == nan
+        assert r["admissible"] == (inside and t <= 1.05 and tv <= 9000.0)
+    assert not rows[0]["admissible"] and rows[0]["nominal_recovery_over_bound"] > 1.08  # margin 0.9: 1.087 x (measured)
+    uncapped = robust_search("envelope", space, {}, start, p, draws=2, seed=5, trials=1, sampler_seed=1)
+    assert {k: v for k, v in rows[0].items() if not k.startswith("nominal_") and k != "admissible"} == uncapped[0]  # the limits add columns, change nothing
+    for bad, match in (({"peak_speed": 1.0}, "nominal_limits.peak_speed: not a limitable"), ({"force_tv_N": -1}, "nominal_limits.force_tv_N: a positive"),
+                       (limits, "the nominal plant")):
+        with pytest.raises(ConfigError, match=match):
+            robust_search("envelope", space, {}, None, p, draws=1, seed=0, trials=1, sampler_seed=0, nominal_limits=bad)
+
+
+#: conf/compare.yaml's robustly tuned controllers: <controller>_robust (every plant drawn),
+#: <controller>_robust_feasible (only the plants that can dock inside the envelope), and the latter
+#: with the suffix of a search with nominal_limits (<controller>_feasible_<suffix>: its admissible trials)
+LIMITED = {k: v for k, v in TUNE["robust"]["searches"].items() if v.get("nominal_limits")}
+ROBUST = [n for n in COMPARE["controllers"] if re.search(r"_robust(_feasible)?$", n)
+          or any(n == f"{v['controller']}_robust_{k.removeprefix(v['controller'] + '_')}" for k, v in LIMITED.items())]
+
+
+def _base_feasible_limits(name: str) -> tuple[str, str, dict | None]:
+    for k, v in LIMITED.items():
+        if name == f"{v['controller']}_robust_{k.removeprefix(v['controller'] + '_')}":
+            return v["controller"], v.get("feasible", "all"), v["nominal_limits"]
+    return name.removesuffix("_feasible").removesuffix("_robust"), "envelope" if name.endswith("_feasible") else "all", None
 
 
 def _searches_of(name: str) -> dict:
-    """The robust searches behind conf/compare.yaml's <controller>_robust (every plant drawn) or
-    <controller>_robust_feasible (only the plants that can dock inside the envelope)."""
-    feasible = "envelope" if name.endswith("_feasible") else "all"
-    base = name.removesuffix("_feasible").removesuffix("_robust")
-    return {k: v for k, v in TUNE["robust"]["searches"].items() if v["controller"] == base and v.get("feasible", "all") == feasible}
+    """The robust searches behind one of ROBUST: its controller's, on its plants, under its limits."""
+    base, feasible, limits = _base_feasible_limits(name)
+    return {k: v for k, v in TUNE["robust"]["searches"].items()
+            if v["controller"] == base and v.get("feasible", "all") == feasible and v.get("nominal_limits") == limits}
+
+
+def _admissible(row: dict) -> bool:
+    return row.get("admissible", "True") == "True"
 
 
 @pytest.mark.parametrize("name", ROBUST)
 def test_robustly_tuned_controllers_are_the_best_trial_of_their_committed_search(name):
-    base = name.removesuffix("_feasible").removesuffix("_robust")
+    base = _base_feasible_limits(name)[0]
     searches = _searches_of(name)
     assert searches
     nominal, rows = COMPARE["controllers"][base], []
@@ -272,7 +314,7 @@ def test_robustly_tuned_controllers_are_the_best_trial_of_their_committed_search
         assert len(mine) == TUNE["robust"]["trials"], search
         assert all(float(mine[0][k]) == nominal[k] for k in spec["space"]), search  # each search started from the nominal tuning
         rows += mine
-    best = max(rows, key=lambda r: float(r["score"]))  # over every search of the controller
+    best = max(filter(_admissible, rows), key=lambda r: float(r["score"]))  # over every search of the controller
     for key in list(spec["space"]) + list(spec["fixed"]):
         assert COMPARE["controllers"][name][key] == float(best[key]), key
 
@@ -285,13 +327,26 @@ def test_the_committed_best_trial_is_what_its_controller_does_on_the_tuning_draw
 
     r = TUNE["robust"]
     rows = [row for search in _searches_of(name) for row in csv.DictReader(open(ROOT / "docs" / "results" / "tuning" / f"robust_{search}.csv"))]
-    best = max(rows, key=lambda row: float(row["score"]))
+    best = max(filter(_admissible, rows), key=lambda row: float(row["score"]))
     p = compare.horizon_params(scenario_params(load_preset("towing"), r["scenario"]), r["horizon_s"])
-    p = p.replace(**{"scenario.feasible": "envelope" if name.endswith("_feasible") else "all"})
+    p = p.replace(**{"scenario.feasible": _base_feasible_limits(name)[1]})
     spec = {k: v for k, v in COMPARE["controllers"][name].items()}
     m = episode_metrics(run(p, controllers.make(spec, p), r["draws"], seed=r["seed"]), p, r["rest_v_tol"])
     assert m["docked"].mean() == pytest.approx(float(best["docked"]), abs=1.5 / r["draws"])
     assert (m["docked"] & compare.keeps_envelope(m)).mean() == pytest.approx(float(best["docked_in_envelope"]), abs=1.5 / r["draws"])
+    limits = _base_feasible_limits(name)[2]
+    if limits:  # and it meets them on the nominal plant, inside the envelope (0.5% for another CPU's floats)
+        nom = compare.horizon_params(load_preset("towing"), r["horizon_s"])
+        row = compare.compare(nom, {name: controllers.make(spec, nom)}, 1, 0, None, r["rest_v_tol"])[0][0]
+        assert row["docked_in_envelope"] == 1.0 and all(row[k] <= v * 1.005 for k, v in limits.items()), row
+
+
+def test_every_search_with_nominal_limits_is_a_controller_unless_no_trial_met_them():
+    for k, v in LIMITED.items():
+        name = f"{v['controller']}_robust_{k.removeprefix(v['controller'] + '_')}"
+        rows = list(csv.DictReader(open(ROOT / "docs" / "results" / "tuning" / f"robust_{k}.csv")))
+        assert len(rows) == TUNE["robust"]["trials"] and all(f"nominal_{m}" in rows[0] for m in v["nominal_limits"]), k
+        assert (name in COMPARE["controllers"]) == any(r["admissible"] == "True" for r in rows), name
 
 
 @pytest.mark.slow

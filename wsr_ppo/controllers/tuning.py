@@ -11,7 +11,12 @@ Robust (``robust_search``): Optuna's TPE sampler proposes parameter sets; each i
 ``draws`` episodes of the scenario (the learned controller's training distribution, a seed of
 its own) to the comparison's horizon, and scored lexicographically: the number of draws docked
 inside the velocity envelope, then the number docked, then the mean recovery / time-optimal
-bound of the docked draws (``robust_score``).
+bound of the docked draws (``robust_score``). With ``nominal_limits`` the search is constrained by
+what the learned controller must meet on the nominal plant (issue 19): each parameter set also flies
+the nominal plant from the nominal start, and it is admissible only if it docks there inside the
+envelope with every named metric at most its limit (the recovery / in-envelope bound, the force's
+total variation, its largest step). Optuna's ``Trial.set_constraint``, which its TPE sampler reads;
+the best trial is then the best admissible one.
 """
 
 from __future__ import annotations
@@ -63,19 +68,44 @@ def _suggest(trial, name: str, spec: list) -> float:
     return trial.suggest_float(name, float(spec[0]), float(spec[1]), log=len(spec) == 3)
 
 
+#: what ``nominal_limits`` may bound: the comparison's nominal metrics (wsr_ppo.analysis.compare)
+NOMINAL_LIMITS = ("recovery_over_bound", "force_tv_N", "force_max_step_N", "overshoot_m")
+
+
+def check_nominal_limits(limits, key: str) -> dict[str, float]:
+    """``limits`` (metric -> max, or None) validated; ConfigError naming ``key`` otherwise."""
+    limits = limits or {}
+    if not isinstance(limits, dict):
+        raise ConfigError(f"{key}: a mapping of metric -> largest value allowed, got {limits!r}")
+    for name, v in limits.items():
+        if name not in NOMINAL_LIMITS:
+            raise ConfigError(f"{key}.{name}: not a limitable nominal metric (known: {', '.join(NOMINAL_LIMITS)})")
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0:
+            raise ConfigError(f"{key}.{name}: a positive number, got {v!r}")
+    return {k: float(v) for k, v in limits.items()}
+
+
 def robust_search(kind: str, space: dict, fixed: dict, start: dict | None, params: EnvParams, draws: int, seed: int,
-                  trials: int, sampler_seed: int, rest_v_tol: float | None = None) -> list[dict]:
+                  trials: int, sampler_seed: int, rest_v_tol: float | None = None, nominal_limits: dict | None = None,
+                  nominal: EnvParams | None = None) -> list[dict]:
     """Optuna's TPE search of ``kind``'s parameters in ``space`` (name -> [low, high(, log)]),
     with ``fixed`` (name -> value) held, over ``draws`` episodes of the scenario of ``params``
     (seeded by ``seed``; the same draws for every trial) run for the whole episode. ``start``,
     if given, is the first trial (the nominal tuning). Returns one row per trial in trial order:
     the parameters, the rates, the mean recovery / bound, the score; deterministic for a given
-    ``sampler_seed`` (trials run one after another)."""
+    ``sampler_seed`` (trials run one after another). ``nominal_limits`` (metric of NOMINAL_LIMITS ->
+    largest value): the constraint of the module docstring, flown on ``nominal`` (the nominal plant
+    and start, the same horizon); each row then also has ``nominal_<metric>`` (nan where it did not
+    dock there) and ``admissible``."""
     import optuna
 
-    from wsr_ppo.analysis.compare import bounds, keeps_envelope
+    from wsr_ppo.analysis.compare import bounds, compare, keeps_envelope
 
+    limits = check_nominal_limits(nominal_limits, "nominal_limits")
+    if limits and nominal is None:
+        raise ConfigError("nominal_limits: the nominal plant to fly them on is missing")
     bound = bounds(params, draws, seed)[0]
+    nominal_solved = bounds(nominal, 1, 0) if limits else None
     rows: list[dict] = []
 
     def objective(trial) -> float:
@@ -85,8 +115,17 @@ def robust_search(kind: str, space: dict, fixed: dict, start: dict | None, param
         ok = docked & np.isfinite(bound)
         ratio = float((m["recovery_time_s"][ok] / bound[ok]).mean()) if ok.any() else float("nan")
         score = robust_score(int(inside.sum()), int(docked.sum()), ratio, draws)
-        rows.append({"trial": trial.number, **values, "docked_in_envelope": float(inside.mean()), "docked": float(docked.mean()),
-                     "recovery_over_bound": ratio, "envelope_time_share": float(m["envelope_time_share"].mean()), "score": score})
+        row = {"trial": trial.number, **values, "docked_in_envelope": float(inside.mean()), "docked": float(docked.mean()),
+               "recovery_over_bound": ratio, "envelope_time_share": float(m["envelope_time_share"].mean()), "score": score}
+        if limits:
+            nom = compare(nominal, {kind: KINDS[kind](nominal, **values)}, 1, 0, None, rest_v_tol, solved=nominal_solved, keep_runs=False)[0][0]
+            inside_nominal = nom["docked_in_envelope"] == 1.0
+            trial.set_constraint("nominal_docked_in_envelope", 0.0 if inside_nominal else 1.0)  # <= 0: admissible (Optuna's convention)
+            for name, limit in limits.items():
+                row[f"nominal_{name}"] = nom[name] if inside_nominal else float("nan")
+                trial.set_constraint(name, nom[name] / limit - 1.0 if inside_nominal else 1.0)
+            row["admissible"] = inside_nominal and all(row[f"nominal_{n}"] <= v for n, v in limits.items())
+        rows.append(row)
         return score
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
