@@ -23,7 +23,10 @@ scenarios: [initial_position, initial_velocity, compound, compound_tied,        
 # of the safe-docking rounds since round 6, and the base of the residual policies of rounds 13-16): its state is
 # measured as the others' (through the sensor scenarios' noise, latency and drift), its load cell exactly
 classical: [kedt_pid, kedt_pid_robust, kedt_pid_robust_feasible, envelope_tracking, envelope_tracking_robust, envelope_tracking_robust_feasible,
-            envelope_tracking_load_cell, envelope_tracking_load_cell_robust_feasible]
+            envelope_tracking_load_cell, envelope_tracking_load_cell_robust_feasible,
+            # held to issue 19's nominal targets for the learned controller (conf/tune.yaml, nominal_limits; 2026-12-23)
+            envelope_tracking_load_cell_robust_feasible_cap105, envelope_tracking_load_cell_robust_feasible_cap102,
+            kedt_pid_robust_feasible_matched]
 learned:                    # group -> committed policies (policies/index.md)
   paper: [paper_seed0, paper_seed1, paper_seed2, paper_seed3, paper_seed4]
   docking: [docking_seed0, docking_seed1, docking_seed2, docking_seed3, docking_seed4]

@@ -176,6 +176,14 @@ robust:
         margin: [0.3, 1.0]
         k: [0.0, 40.0]
       fixed: {window: 40}
+    envelope_tracking_feasible_matched:   # the envelope tracker reads (x, v) alone, as safe_docking does
+      controller: envelope_tracking
+      feasible: envelope
+      nominal_limits: {recovery_over_bound: 1.240, force_tv_N: 3431, force_max_step_N: 74}
+      space:
+        margin: [0.3, 1.0]
+        k: [0.0, 40.0]
+      fixed: {}
     kedt_pid_feasible_matched:
       controller: kedt_pid
       feasible: envelope

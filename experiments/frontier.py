@@ -126,7 +126,7 @@ def figure(front: list[dict], pts: list[dict], path: Path) -> None:
     ax.grid(alpha=0.3)
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7.5, framealpha=0.95)  # outside: no point hidden
     fig.tight_layout()
-    fig.savefig(path, dpi=150)
+    fig.savefig(path, dpi=150, bbox_inches="tight")  # the legend outside the axes is kept whole
     plt.close(fig)
 
 
