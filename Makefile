@@ -90,7 +90,7 @@ validate: $(STAMP) ## our PPO vs Stable-Baselines3, paired seeds, TOST and rliab
 	$(PY) -m pip install -q -e ".[dev,validate]"
 	$(PY) experiments/validate.py $(LAUNCH) $(VALIDATE_ARGS)
 
-tune: $(STAMP) ## the classical controllers' tunings -> docs/results/tuning/: the nominal grid (~10 s), the seven robust Optuna searches (14.5 min for the five on every plant, 5.5 min for the two on the feasible plants)
+tune: $(STAMP) ## the classical controllers' tunings -> docs/results/tuning/: the nominal grid (~10 s), the fifteen robust Optuna searches of conf/tune.yaml (14.5 min for the five on every plant, 5.5 min for two on the feasible plants; the seven with nominal_limits 14-21 min each, three at a time on the 2 cores: ~2 h in all, one after another)
 	$(PY) experiments/tune.py out_dir=docs/results/tuning
 	$(PY) experiments/tune.py mode=robust out_dir=docs/results/tuning
 
