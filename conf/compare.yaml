@@ -104,10 +104,10 @@ controllers:
     k: 5.66843486422583         # 1/s
     window: 40                  # steps (fixed)
   # _targets (1.05 x, force TV <= 3528 N, largest step <= 99 N, experiment=docking's): no trial of either
-  # controller met them (KEDT+PID's fastest nominal flight inside the envelope 1.086 x; the load-cell tracker's
+  # controller met them (KEDT+PID's fastest nominal flight inside the envelope 1.086 x, 1.0503 x in _matched; the load-cell tracker's
   # smallest largest step 903 N). _matched (no slower or rougher than safe_docking's worst seed: 1.240 x,
   # 3431 N, 74 N): KEDT+PID below; no trial of the load-cell tracker (its steps of >= 903 N) nor of the envelope
-  # tracker (>= 1086 N): both switch from cruise to braking in one step.
+  # tracker (>= 1086 N) in any trial.
   kedt_pid_robust_feasible_matched: # robust_kedt_pid_feasible_matched.csv trial 130: 69% docked, 69% inside, nominal 1.213 x bound, TV 3420 N, largest step 17 N
     kind: kedt_pid          #   (30 of 200 trials within the limits)
     v_c: 0.04228684011403475    # m/s
