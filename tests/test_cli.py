@@ -40,6 +40,7 @@ def _cases(tmp: Path):
         ("tune", ["mode=robust", "+robust.searches.pid={controller:pid,space:{kp:[1,2]}}"], r"robust\.searches\.pid\.controller: not a tunable controller"),
         ("tune", ["mode=robust", "robust.only=[nope]"], r"robust\.only: 'nope' is not a search"),
         ("tune", ["mode=robust", "+robust.searches.kedt_pid.feasible=some"], r"robust\.searches\.kedt_pid\.feasible: must be .all. or .envelope., got .some."),
+        ("tune", ["mode=robust", "+robust.searches.kedt_pid.nominal_limits={speed:1}"], r"robust\.searches\.kedt_pid\.nominal_limits\.speed: not a limitable"),
         ("robustness", ["scenarios=[nope]", f"out_dir={tmp / 'rob'}"], r"scenarios: unknown scenario 'nope'"),
         ("robustness", ["classical=[pid]", f"out_dir={tmp / 'rob'}"], r"classical\.pid: not a controller of conf/compare\.yaml"),
         ("robustness", ["episodes=0", f"out_dir={tmp / 'rob'}"], r"episodes: must be an integer >= 1"),
