@@ -90,13 +90,13 @@ validate: $(STAMP) ## our PPO vs Stable-Baselines3, paired seeds, TOST and rliab
 	$(PY) -m pip install -q -e ".[dev,validate]"
 	$(PY) experiments/validate.py $(LAUNCH) $(VALIDATE_ARGS)
 
-tune: $(STAMP) ## the classical controllers' tunings -> docs/results/tuning/: the nominal grid (~10 s), the fifteen robust Optuna searches of conf/tune.yaml (14.5 min for the five on every plant, 5.5 min for two on the feasible plants; the seven with nominal_limits 14-21 min each, three at a time on the 2 cores: ~2 h in all, one after another)
+tune: $(STAMP) ## the classical controllers' tunings -> docs/results/tuning/: the nominal grid (~10 s), the fifteen robust Optuna searches of conf/tune.yaml (14.5 min for the five on every plant, 5.5 min for two on the feasible plants; the seven with nominal_limits, three at a time on the 2 cores: the load-cell tracker's 15-21 min each, the others' 4-7 min)
 	$(PY) experiments/tune.py out_dir=docs/results/tuning
 	$(PY) experiments/tune.py mode=robust out_dir=docs/results/tuning
 
 # Every controller (committed policies, classical controllers in both tunings) on the same held-out
 # draws of every scenario, the sensor scenarios included; no training.
-robustness: $(STAMP) ## the fair robustness table, its headline and Fig 16 from the committed policies -> docs/results/robustness/ (24 min on 2026-12-23 with the load-cell trackers, one core, the other mostly idle; 22 min before them beside another job)
+robustness: $(STAMP) ## the fair robustness table, its headline and Fig 16 from the committed policies -> docs/results/robustness/ (27 min on 2026-12-23 with the three controllers held to nominal limits, one core, the other partly busy (a tuning, tests); 24 min with the load-cell trackers, the other core mostly idle; 22 min before them beside another job)
 	$(PY) experiments/robustness.py
 	$(PY) experiments/figures.py
 

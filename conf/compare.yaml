@@ -94,7 +94,7 @@ controllers:
   # robust.searches.*_cap105 / _cap102 / _targets / _matched; 2026-12-23): the best trial that docks the nominal
   # plant inside the envelope within the limits. A search with no such trial has no controller here.
   envelope_tracking_load_cell_robust_feasible_cap105: # robust_envelope_tracking_load_cell_feasible_cap105.csv trial 143: 100% docked, 90% inside, nominal 1.046 x bound
-    kind: envelope_load_cell    #   (81 of 200 trials within 1.05 x; force TV 244 kN on the nominal plant: a feedback gain k ~ 39 /s chatters)
+    kind: envelope_load_cell    #   (81 of 200 trials within 1.05 x; force TV 246 kN on the nominal plant (compare.py): a feedback gain k ~ 39 /s chatters)
     margin: 0.9438561087305885  # -
     k: 38.56991323864975        # 1/s
     window: 40                  # steps (fixed)

@@ -279,16 +279,17 @@ def test_a_search_with_nominal_limits_admits_only_what_meets_them_on_the_nominal
 
 #: conf/compare.yaml's robustly tuned controllers: <controller>_robust (every plant drawn),
 #: <controller>_robust_feasible (only the plants that can dock inside the envelope), and the latter
-#: with the suffix of a search with nominal_limits (<controller>_feasible_<suffix>: its admissible trials)
-LIMITED = {k: v for k, v in TUNE["robust"]["searches"].items() if v.get("nominal_limits")}
-ROBUST = [n for n in COMPARE["controllers"] if re.search(r"_robust(_feasible)?$", n)
-          or any(n == f"{v['controller']}_robust_{k.removeprefix(v['controller'] + '_')}" for k, v in LIMITED.items())]
+#: with the suffix of a search with nominal_limits (<controller>_feasible_<suffix>: its admissible trials).
+#: LIMITED: that name of each search with nominal_limits -> (search, its spec)
+LIMITED = {f"{v['controller']}_robust_{k.removeprefix(v['controller'] + '_')}": (k, v)
+           for k, v in TUNE["robust"]["searches"].items() if v.get("nominal_limits")}
+ROBUST = [n for n in COMPARE["controllers"] if re.search(r"_robust(_feasible)?$", n) or n in LIMITED]
 
 
 def _base_feasible_limits(name: str) -> tuple[str, str, dict | None]:
-    for k, v in LIMITED.items():
-        if name == f"{v['controller']}_robust_{k.removeprefix(v['controller'] + '_')}":
-            return v["controller"], v.get("feasible", "all"), v["nominal_limits"]
+    if name in LIMITED:
+        v = LIMITED[name][1]
+        return v["controller"], v.get("feasible", "all"), v["nominal_limits"]
     return name.removesuffix("_feasible").removesuffix("_robust"), "envelope" if name.endswith("_feasible") else "all", None
 
 
@@ -342,8 +343,7 @@ def test_the_committed_best_trial_is_what_its_controller_does_on_the_tuning_draw
 
 
 def test_every_search_with_nominal_limits_is_a_controller_unless_no_trial_met_them():
-    for k, v in LIMITED.items():
-        name = f"{v['controller']}_robust_{k.removeprefix(v['controller'] + '_')}"
+    for name, (k, v) in LIMITED.items():
         rows = list(csv.DictReader(open(ROOT / "docs" / "results" / "tuning" / f"robust_{k}.csv")))
         assert len(rows) == TUNE["robust"]["trials"] and all(f"nominal_{m}" in rows[0] for m in v["nominal_limits"]), k
         assert (name in COMPARE["controllers"]) == any(r["admissible"] == "True" for r in rows), name
