@@ -48,6 +48,8 @@ pretrain: null              # null | behaviour cloning of a controller before PP
                             # conf/algo/safe_docking_cloned.yaml documents every key)
 residual: null              # null | the actor corrects a classical controller within a bound (wsr_ppo/algos/residual.py;
                             # conf/algo/safe_docking_residual.yaml documents every key)
+saute: null                 # null | Sauté RL: the safety budget's share left in the observation, the reward replaced
+                            # once it is spent (wsr_ppo/algos/saute.py; conf/algo/safe_docking_saute.yaml documents every key)
 # Conventions of CleanRL / Stable-Baselines3 (conf/algo/cleanrl.yaml sets them, for the matched
 # validation of make validate); the values here are the paper trainer's own:
 adv_norm_scope: batch       # batch: normalise the advantages once over the batch | minibatch: per minibatch

@@ -49,6 +49,8 @@ def force_policy(actor, params: EnvParams, deterministic: bool = True, generator
     def policy(x, v):
         return (command(x, v) + 1.0) * (0.5 * fmax)
 
+    if getattr(actor, "saute", None) is not None:  # no history, no residual with it (wsr_ppo.run.config)
+        return _SautePolicy(observe, action, actor.saute, params, fmax)
     if getattr(actor, "history", 0):
         mass = params.uuv.mass if getattr(actor, "history_pull", False) else None  # the nominal UUV's, as in training
         response, scale = getattr(actor, "history_response", True), getattr(actor, "history_pull_scale", ACCEL_SCALE)
@@ -83,6 +85,35 @@ class _HistoryPolicy:
     def __call__(self, x, v, pull=None):
         """Command force [N] at (x [m], v [m/s]); ``pull``: the arresting force [N] of the step just taken."""
         return (self.command(x, v, pull) + 1.0) * (0.5 * self.fmax)
+
+
+class _SautePolicy:
+    """force_policy of an actor that reads its safety budget (``algo.saute``, wsr_ppo.algos.saute): the
+    budget spent step by step by the envelope cost of the state each call reads (envs.reward.envelope_cost,
+    the env's own cost of that state), appended to the observation as in its training rollouts."""
+
+    def __init__(self, observe, action, saute: dict, params: EnvParams, fmax: float):
+        from wsr_ppo.algos.saute import SafetyBudget
+
+        self.observe, self.action, self.reward_params, self.fmax = observe, action, params.reward, fmax
+        self.budget = SafetyBudget(saute["budget"], saute["unsafe_reward"])
+        self.started = False  # False: the next call is each episode's first step (the whole budget)
+
+    def reset(self, n: int) -> None:
+        self.started = False
+
+    def __call__(self, x, v, pull=None):
+        """Command force [N] at (x [m], v [m/s])."""
+        from envs.reward import envelope_cost
+
+        x, v = np.asarray(x, dtype=np.float64), np.asarray(v, dtype=np.float64)
+        if self.started and self.budget.z.shape == x.shape:
+            self.budget.step(envelope_cost(x, v, self.reward_params))
+        else:
+            self.budget.reset(x.shape[0])
+            self.started = True
+        obs = np.concatenate((self.observe(x, v), self.budget.observed()[:, None]), axis=1)
+        return (self.action(obs) + 1.0) * (0.5 * self.fmax)
 
 
 class _ResidualPolicy:

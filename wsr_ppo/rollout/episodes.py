@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
+from wsr_ppo.algos.saute import reshaped_rewards
 from wsr_ppo.rollout.history import ResponseHistory
 from wsr_ppo.rollout.worker import ROW, ROWS
 
@@ -43,12 +44,17 @@ class Rollout:
 class Collector:
     """Runs the actor on a backend for one batch of complete episodes (one per environment)."""
 
-    def __init__(self, backend, max_steps: int, history: ResponseHistory | None = None, residual=None):
+    def __init__(self, backend, max_steps: int, history: ResponseHistory | None = None, residual=None, saute=None):
         """``history``: the plant-response inputs appended to each observation (``algo.history``);
-        ``residual``: the base controller the actor corrects (``algo.residual``, wsr_ppo.algos.residual)."""
-        self.backend, self.T, self.history, self.residual = backend, int(max_steps), history, residual
+        ``residual``: the base controller the actor corrects (``algo.residual``, wsr_ppo.algos.residual);
+        ``saute``: the safety budget appended to each observation, its reward replaced where the budget
+        is spent (``algo.saute``, wsr_ppo.algos.saute.SafetyBudget; the episode statistics keep the env's)."""
+        if saute is not None and history is not None:
+            raise ValueError("saute: the safety budget does not combine with the plant-response inputs (algo.history)")
+        self.backend, self.T, self.history, self.residual, self.saute = backend, int(max_steps), history, residual, saute
         B = backend.block.shape[1]
-        self._obs = np.zeros((self.T + 1, B, 2 + (history.inputs if history else 0)), dtype=np.float32)
+        self._obs = np.zeros((self.T + 1, B, 2 + (history.inputs if history else 0) + (saute is not None)), dtype=np.float32)
+        self._z = np.zeros((self.T, B))  # saute: the budget left after each step
         self._act = np.zeros((self.T, B), dtype=np.float32)
         self._out = np.zeros((self.T, len(ROWS) - ROW["reward"], B))
 
@@ -57,8 +63,12 @@ class Collector:
             blk, obs, act, out = self.backend.block, self._obs, self._act, self._out
             self.backend.reset(seed)
             h, res, state = self.history, self.residual, lambda: blk[ROW["obs_x"] : ROW["obs_v"] + 1].T  # noqa: E731
-            obs[0] = state() if h is None else h.reset(state())
             B = blk.shape[1]
+            sb = self.saute
+            if sb is not None:  # the observation carries the budget's share left, z (wsr_ppo.algos.saute)
+                state = lambda: np.concatenate((blk[ROW["obs_x"] : ROW["obs_v"] + 1].T, sb.observed()[:, None]), axis=1)  # noqa: E731
+                sb.reset(B)
+            obs[0] = state() if h is None else h.reset(state())
             if res is not None:
                 res.reset(B)
             alive = np.ones(B, dtype=bool)
@@ -71,6 +81,8 @@ class Collector:
                     x, v = (state() * res.obs_scale).T
                     blk[ROW["action"]] = res.command(x, v, blk[ROW["arresting_force"]].copy() if t else None, act[t])
                 self.backend.step()
+                if sb is not None:  # the cost of the state the step reached, spent before that state is observed
+                    self._z[t] = sb.step(blk[ROW["cost"]])
                 if h is not None:  # the cable's pull of the step (a load cell) where the history reads it
                     obs[t + 1] = h.step(act[t], state(), blk[ROW["arresting_force"]] if h.mass else None)
                 else:
@@ -85,10 +97,11 @@ class Collector:
                 raise RuntimeError(f"environments {np.flatnonzero(alive).tolist()} did not end within {self.T} steps (env.episode.max_steps)")
             o = out[:T] * valid[:T, None, :]
             col = lambda name: o[:, ROW[name] - ROW["reward"]]  # noqa: E731
+            rewards = col("reward") if sb is None else reshaped_rewards(col("reward"), self._z[:T], sb.unsafe_reward) * valid[:T]
             return Rollout(
                 obs=torch.from_numpy(obs[: T + 1].copy()),
                 actions=torch.from_numpy(act[:T, :, None].copy()),
-                rewards=torch.from_numpy(col("reward").astype(np.float32)),
+                rewards=torch.from_numpy(rewards.astype(np.float32)),
                 terminated=torch.from_numpy(col("terminated") > 0),
                 truncated=torch.from_numpy(col("truncated") > 0),
                 valid=torch.from_numpy(valid[:T].copy()),

@@ -103,11 +103,12 @@ PPO_ALGO: Spec = {
     "constraint": ((dict,), None, "", True),
     "pretrain": ((dict,), None, "", True),
     "residual": ((dict,), None, "", True),
+    "saute": ((dict,), None, "", True),
 }
 #: PPO keys added after runs were saved, with the value those runs had
 PPO_LATER_KEYS = {"features": None, "history": None, "history_zero_init": False, "history_pull": False, "history_response": True, "history_pull_scale": ACCEL_SCALE, "anneal_lr": False, "adv_norm_scope": "batch", "grad_clip": "per_network", "vf_coef": 1.0,
                   "constraint": None, "adv_norm_std": "population", "value_clip": "max",
-                  "ortho_init": True, "pretrain": None, "residual": None}
+                  "ortho_init": True, "pretrain": None, "residual": None, "saute": None}
 _ema = (_num, lambda v: 0 <= v < 1, "in [0, 1)", False)
 CONSTRAINT: Spec = {  # algo.constraint (wsr_ppo/algos/lagrange.py; conf/algo/safe_docking.yaml)
     "method": ((str,), lambda v: v in LAGRANGE_METHODS, f"one of {list(LAGRANGE_METHODS)}", False),
@@ -141,6 +142,10 @@ RESIDUAL: Spec = {  # algo.residual (wsr_ppo/algos/residual.py)
     "fade": (_num, _nonneg, ">= 0 (m: the bound falls to 0 at the dock over this distance; 0 = off)", False),
 }
 RESIDUAL_LATER_KEYS = {"fade": 0.0}
+SAUTE: Spec = {  # algo.saute (wsr_ppo/algos/saute.py; conf/algo/safe_docking_saute.yaml)
+    "budget": (_num, _pos, "> 0 (cost units per episode)", False),
+    "unsafe_reward": (_num, None, "", False),
+}
 SAC_ALGO: Spec = {
     "name": ((str,), None, "", False),
     "kind": ((str,), None, "", False),
@@ -304,6 +309,12 @@ def settings(cfg: DictConfig | Mapping) -> Settings:
             if sec[name].get("pretrain") is not None:
                 raise ConfigError("algo.residual: the actor corrects its base controller from the start; algo.pretrain (cloning a "
                                   "controller into the actor's output) does not combine with it; set one of them null")
+        if name == "algo" and sec[name].get("saute") is not None:
+            sec[name]["saute"] = _check("algo.saute", sec[name]["saute"], SAUTE)
+            for other in ("history", "residual", "pretrain"):
+                if sec[name].get(other):
+                    raise ConfigError(f"algo.saute: the safety budget is the observation's last input, implemented without algo.{other}; "
+                                      f"set one of them null")
     if not isinstance(c.get("env"), Mapping):
         raise ConfigError("env: missing section")
     a, r = sec["algo"], sec["rollout"]
@@ -363,6 +374,8 @@ def _gym_iterations(top: dict, a: dict, r: dict, g: GymSettings) -> int:
         raise ConfigError("algo.residual: the base controllers are the arresting gear's; set null for env.kind gym")
     if a.get("constraint"):
         raise ConfigError("algo.constraint: the cost constraint is implemented for the arresting gear's complete-episode trainer; set null for env.kind gym")
+    if a.get("saute"):
+        raise ConfigError("algo.saute: the safety budget is implemented for the arresting gear's complete-episode trainer; set null for env.kind gym")
     if top["validation"] is not None:
         raise ConfigError("validation: the validation draws are the arresting gear's; set null for env.kind gym (optimise eval_deterministic.return_mean)")
     for key, value in (("total_episodes", top["total_episodes"]), ("algo.batch_episodes", a["batch_episodes"])):

@@ -51,6 +51,7 @@ from wsr_ppo.run.logger import EPISODE_FIELDS, RunLogger
 from wsr_ppo.run.provenance import versions
 from wsr_ppo.algos.networks import Actor, Critic
 from wsr_ppo.algos.residual import Residual
+from wsr_ppo.algos.saute import SafetyBudget
 from wsr_ppo.algos.ppo import anneal_lr, make_batch, update
 from wsr_ppo.algos.pretrain import pretrain
 from wsr_ppo.rollout.backends import make_backend
@@ -97,7 +98,7 @@ def _features(s: Settings) -> dict:
     and the fixed features of ``algo.features``."""
     features, extra = feature_layer(s.algo.get("features"), s.env, s.algo.get("history_pull_scale", ACCEL_SCALE))
     h = response_history(s)
-    return {"obs_dim": 2 + (h.inputs if h else 0), "features": features, "extra": extra}
+    return {"obs_dim": 2 + (h.inputs if h else 0) + bool(s.algo.get("saute")), "features": features, "extra": extra}
 
 
 def ppo_actor(s: Settings) -> Actor:
@@ -106,7 +107,7 @@ def ppo_actor(s: Settings) -> Actor:
     return _history_init(s, Actor(hidden=tuple(a["actor_hidden"]), log_std_init=a["log_std_init"], ortho_init=a["ortho_init"],
                                   history=a.get("history") or 0, history_pull=bool(a.get("history") and a.get("history_pull")),
                                   history_response=a.get("history_response", True), history_pull_scale=a.get("history_pull_scale", ACCEL_SCALE),
-                                  residual=a.get("residual"), **_features(s)))
+                                  residual=a.get("residual"), saute=a.get("saute"), **_features(s)))
 
 
 def ppo_critic(s: Settings) -> Critic:
@@ -166,8 +167,9 @@ class PPOAgent:
     def iteration(self, backend, seed: int, gen: torch.Generator, where: str, iteration: int = 0):
         """Phase 1: B complete episodes; phases 2-3: advantages, K epochs of PPO."""
         if self.collector is None:
-            res = self.s.algo.get("residual")
-            self.collector = Collector(backend, self.s.env.episode.max_steps, response_history(self.s), res and Residual(res, self.s.env))
+            res, sa = self.s.algo.get("residual"), self.s.algo.get("saute")
+            self.collector = Collector(backend, self.s.env.episode.max_steps, response_history(self.s), res and Residual(res, self.s.env),
+                                       sa and SafetyBudget(sa["budget"], sa["unsafe_reward"]))
         if self.s.algo["anneal_lr"]:
             anneal_lr(self.opt_actor, self.opt_critic, self.s.algo, iteration, self.s.num_iterations)
         t0 = time.perf_counter()
@@ -375,12 +377,14 @@ def train(cfg, stop_after_iterations: int | None = None, overrides: list[str] | 
 
     # --- the end: export, evaluate, plot, summarise
     try:
-        if getattr(actor, "residual", None) is None:  # a residual actor's output is a correction: its command needs the base controller
+        if getattr(actor, "residual", None) is None and getattr(actor, "saute", None) is None:
             export_torchscript(actor, p, run_dir / "policy.ts")
             if top["onnx"]:
                 export_onnx(actor, p, run_dir / "policy.onnx")
-        else:
-            print("policy.ts / policy.onnx: not written: algo.residual's command is the base controller's (numpy) plus the actor's; "
+        else:  # a residual actor's output is a correction: its command needs the base controller; a Sauté actor reads its budget
+            why = ("algo.residual's command is the base controller's (numpy) plus the actor's" if getattr(actor, "residual", None) is not None
+                   else "algo.saute's actor reads the safety budget it has left, which the policy keeps from the costs of its readings")
+            print(f"policy.ts / policy.onnx: not written: {why}; "
                   "load the run with wsr_ppo.run.cli.load_actor and wsr_ppo.analysis.evaluation.force_policy", flush=True)
         det, sto, traj = evaluate(actor, p, s.eval["episodes"], s.eval["seed"])
         for key, val in det.items():
