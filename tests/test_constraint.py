@@ -549,6 +549,16 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
                                                                             for f in ("0.125", "0.03")]
     assert sixteenth["robustness"]["seed"] == "${heldout_round16.seed}" and sixteenth["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round16"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 16)))
+    # the seventeenth round: the same rung, Sauté RL alone (its own algo file) and on the committed PPO-Lagrangian
+    seventeenth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round17.yaml"))
+    assert seventeenth["rungs"] == tenth["rungs"] and "export" not in seventeenth
+    assert [(p["seeds"], p["overrides"]) for p in seventeenth["probes"]] == [
+        ([0, 1], ["experiment=safe_docking", "algo=safe_docking_saute"]), ([0, 1], ["experiment=safe_docking", "algo.saute={budget:1.0,unsafe_reward:-12.5}"])]
+    saute = _compose("experiment=safe_docking", "algo=safe_docking_saute")
+    assert saute["algo"]["saute"] == {"budget": 1.0, "unsafe_reward": -12.5} and saute["algo"]["constraint"] is None
+    assert _compose("experiment=safe_docking")["algo"]["saute"] is None
+    assert seventeenth["robustness"]["seed"] == "${heldout_round17.seed}" and seventeenth["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round17"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 17)))
 
 
 def _ladder_module():

@@ -170,6 +170,7 @@ def _bad_inputs(tmp_path: Path) -> list[tuple[list[str], str]]:
         (["env=nonexistent"], r"env"),
         (["algo=ppo2"], r"algo"),
         (["algo.clip_coeff=0.2"], r"clip_coeff"),
+        (["algo.saute={budget:0,unsafe_reward:-1}"], r"algo\.saute\.budget"),
         (["+unknown_key=1"], r"unknown_key"),
         ([f"resume={tmp_path / 'missing'}"], re.escape(str(tmp_path / "missing" / "config.yaml"))),
         ([f"resume={corrupt}"], re.escape(str(corrupt / CHECKPOINT))),
