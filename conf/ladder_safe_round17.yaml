@@ -47,6 +47,15 @@ rungs:
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"
     policies: safe_docking_seed{seed}
     overrides: [experiment=safe_docking]
+# The probes by the rule (validation.csv, seeds 0 and 1, 2026-12-23), against safe_docking_seed0 and _seed1 (the
+# same rows as rounds 9-16): neither qualifies. Both dock on the nominal plant inside the envelope and keep x0 and v0
+# at 100%. probe_saute: nominal 1.046 and 1.048 x the bound (mean 1.047, 0.076 faster: a gain; seed 1 above the
+# envelope for 0.2% of the steps, 0.07 mm/s over, within the tolerance), but compound 65.0% and 61.5% (pooled 63.25%,
+# -10.25 points) and tied 96.5% and 96.0% (96.25%, -3.25): more than the 2 points allowed on both. Force TV 3528 and
+# 3731 N, largest step 42 and 184 N. probe_saute_lagrangian: compound 76.0% and 72.0% (74.0%, +0.5), tied 100% and
+# 100% (+0.5), but nominal 1.189 and 1.151 (mean 1.170, +0.047: more than the 0.02 allowed) and no gain. Force TV 3238
+# and 3235 N, largest step 32 and 62 N. No rung is added and experiment=safe_docking stays as committed; the held-out
+# draws are evaluated once, after this is committed.
 probes:
   - name: probe_saute
     change: "Sauté RL in place of PPO-Lagrangian: plain PPO (experiment=docking's algorithm) with the safety budget's share left in the observation and -12.5 per step once it is spent (algo=safe_docking_saute: budget 1 cost unit per episode)"
