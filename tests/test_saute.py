@@ -83,12 +83,17 @@ def test_the_rollout_appends_the_budget_left_and_replaces_the_reward_once_it_is_
     env = ArrestingGearVectorEnv(3, p, autoreset_mode="disabled")
     env.reset(seed=3)
     env_costs = np.array([env.step(ro.actions[t].numpy().astype(np.float64))[4]["cost"] for t in range(c.shape[0])])
-    z = 1.0 - np.cumsum(env_costs, axis=0) / 30.0
+    z, left = np.empty_like(env_costs), np.ones(3)
+    for t, cost in enumerate(env_costs):  # step by step, as the bookkeeping spends it
+        left = left - cost / 30.0
+        z[t] = left
     np.testing.assert_array_equal(ro.obs[0, :, 2].numpy(), np.ones(3, dtype=np.float32))
     np.testing.assert_array_equal(ro.obs[1:, :, 2].numpy(), np.maximum(z, -1.0).astype(np.float32))
     valid = ro.valid.numpy()
     want = np.where(z > 0.0, plain.rewards.numpy(), np.float32(-7.0)) * valid
     np.testing.assert_array_equal(ro.rewards.numpy(), want.astype(np.float32))
+    np.testing.assert_array_equal(ro.budget_left, z[ro.lengths - 1, np.arange(3)])  # z at each episode's last step
+    assert plain.budget_left is None
     spent = (z <= 0.0) & valid
     assert spent.any() and (~spent & valid).any()  # the case is not trivial: some steps of each kind
     assert not np.array_equal(ro.rewards.numpy(), plain.rewards.numpy())
@@ -158,6 +163,12 @@ def test_a_saute_actor_has_the_budget_input_and_a_short_run_resumes_bitwise(tmp_
     for part in ("actor", "critic"):
         assert all(torch.equal(a[part][k], b[part][k]) for k in a[part]), part
     assert "cost_critic" not in a  # plain PPO: no cost critic, no multiplier
+    import csv
+
+    rows = list(csv.DictReader(open(tmp_path / "full" / "iterations.csv")))
+    ep = list(csv.DictReader(open(tmp_path / "full" / "episodes.csv")))
+    assert len(rows) == 3 and all(0.0 <= float(r["charts/budget_kept"]) <= 1.0 and float(r["charts/episode_cost"]) >= 0.0 for r in rows)
+    assert float(rows[0]["charts/episode_cost"]) > 1.0  # from 0.06 m/s, above the envelope: the untrained actor spends its budget
     actor, s = load_actor(tmp_path / "full")
     assert actor.saute == {"budget": 1.0, "unsafe_reward": -12.5}
     first = next(m for m in actor.mu.modules() if isinstance(m, torch.nn.Linear))

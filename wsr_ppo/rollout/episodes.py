@@ -36,6 +36,7 @@ class Rollout:
     first_success: np.ndarray | None = None  # (B,) steps to the first entry into the box (0: never; = length when success ends episodes)
     costs: torch.Tensor | None = None  # (T, B) float32: the env's per-step cost, info["cost"] (0 past an episode's end)
     cost_returns: np.ndarray | None = None  # (B,) undiscounted episode cost J_c
+    budget_left: np.ndarray | None = None  # (B,) algo.saute: the share z of the safety budget left at the episode's end
     # fixed-length rollouts (wsr_ppo.rollout.fixed_steps): (T, B, obs_dim) the state each step reached,
     # the final observation where an episode ended (obs[t + 1] is then the next episode's first)
     next_obs: torch.Tensor | None = None
@@ -98,6 +99,7 @@ class Collector:
             o = out[:T] * valid[:T, None, :]
             col = lambda name: o[:, ROW[name] - ROW["reward"]]  # noqa: E731
             rewards = col("reward") if sb is None else reshaped_rewards(col("reward"), self._z[:T], sb.unsafe_reward) * valid[:T]
+            lengths = valid[:T].sum(0)
             return Rollout(
                 obs=torch.from_numpy(obs[: T + 1].copy()),
                 actions=torch.from_numpy(act[:T, :, None].copy()),
@@ -105,11 +107,12 @@ class Collector:
                 terminated=torch.from_numpy(col("terminated") > 0),
                 truncated=torch.from_numpy(col("truncated") > 0),
                 valid=torch.from_numpy(valid[:T].copy()),
-                lengths=valid[:T].sum(0),
+                lengths=lengths,
                 returns=col("reward").sum(0),
                 success=col("success").sum(0) > 0,
                 first_success=np.where(col("success").any(0), np.argmax(col("success") > 0, axis=0) + 1, 0),
                 parts={k: col(k).sum(0) for k in ("r_base", "r_pbrs", "r_final")},
                 costs=torch.from_numpy(col("cost").astype(np.float32)),
                 cost_returns=col("cost").sum(0),
+                budget_left=None if sb is None else self._z[lengths - 1, np.arange(B)].copy(),
             )

@@ -187,6 +187,9 @@ class PPOAgent:
                             cost=(self.cost_critic, self.opt_cost, lam), critic_process=self.critic_process,
                             standardize_cost_advantages=self.constraint["cost_advantages"] == "standardize")
             losses.update({"charts/episode_cost": jc, "charts/lagrange_multiplier": lam})
+        if ro.budget_left is not None:  # algo.saute: what the Lagrangian runs log, and the share of episodes within their budget
+            losses.setdefault("charts/episode_cost", float(ro.cost_returns.mean()))
+            losses["charts/budget_kept"] = float((ro.budget_left > 0.0).mean())
         return ro, {**losses, "time/rollout_s": t1 - t0, "time/update_s": time.perf_counter() - t1}
 
     def state_dict(self) -> dict:
