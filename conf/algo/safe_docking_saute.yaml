@@ -5,6 +5,8 @@
 # is paid that for the rest of it. Plain PPO otherwise: experiment=docking's algorithm (conf/algo/docking.yaml),
 # no cost critic, no multiplier. The safe-docking ladder's seventeenth round (conf/ladder_safe_round17.yaml)
 # measures it alone and on top of experiment=safe_docking's PPO-Lagrangian (algo.saute set there).
+# Its runs log charts/episode_cost (the mean episode cost) and charts/budget_kept (the share of the batch's episodes
+# that ended with budget left) in iterations.csv and TensorBoard.
 defaults:
   - docking
 name: safe_docking_saute
