@@ -382,12 +382,10 @@ FAIR = {"paper": ("WSR-E-PPO, paper's settings", "C0"), "docking": ("docking var
         "envelope_tracking_robust_feasible": ("envelope tracking, robust on feasible plants", "C9"),
         "envelope_tracking_load_cell": ("load-cell tracker, nominal tuning", "C6"),
         "envelope_tracking_load_cell_robust_feasible": ("load-cell tracker, robust on feasible plants", "k"),
-        # held to issue 19's nominal targets for the learned controller (conf/tune.yaml, nominal_limits)
+        # held to issue 19's nominal targets for the learned controller (conf/tune.yaml, nominal_limits; the searches
+        # with no admissible trial give no controller, so no entry)
         "envelope_tracking_load_cell_robust_feasible_cap105": ("load-cell tracker, robust, nominal <= 1.05 x bound", "olive"),
         "envelope_tracking_load_cell_robust_feasible_cap102": ("load-cell tracker, robust, nominal <= 1.02 x bound", "tan"),
-        "envelope_tracking_load_cell_robust_feasible_targets": ("load-cell tracker, robust, issue 19's nominal targets", "teal"),
-        "envelope_tracking_load_cell_robust_feasible_matched": ("load-cell tracker, robust, matched to safe docking", "navy"),
-        "kedt_pid_robust_feasible_targets": ("KEDT+PID, robust, issue 19's nominal targets", "sienna"),
         "kedt_pid_robust_feasible_matched": ("KEDT+PID, robust, matched to safe docking", "maroon")}
 
 
