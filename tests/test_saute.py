@@ -174,3 +174,19 @@ def test_a_saute_actor_has_the_budget_input_and_a_short_run_resumes_bitwise(tmp_
     first = next(m for m in actor.mu.modules() if isinstance(m, torch.nn.Linear))
     assert first.in_features == 2 + 1 + 1  # x, v, the budget left, and the stop point feature
     assert not (tmp_path / "full" / "policy.ts").exists()  # the budget is the policy's state: no stateless export
+
+
+def test_the_collector_refuses_the_budget_beside_the_plant_response_inputs():
+    """The budget is the observation's last input; the plant-response inputs (and the drift feature that reads the
+    last input) would take its place. wsr_ppo.run.config refuses the combination first, naming algo.saute."""
+    from wsr_ppo.rollout.backends import make_backend
+    from wsr_ppo.rollout.episodes import Collector
+    from wsr_ppo.rollout.history import ResponseHistory
+
+    p = load_preset("towing", **{"episode.max_steps": 10})
+    backend = make_backend(p, 1, 0, 5.0, 30.0)
+    try:
+        with pytest.raises(ValueError, match="does not combine with the plant-response inputs"):
+            Collector(backend, 10, ResponseHistory(4, p.episode.dt, p.reward.v_max), saute=SafetyBudget(1.0, -1.0))
+    finally:
+        backend.close()
