@@ -55,7 +55,7 @@ class Collector:
         self.backend, self.T, self.history, self.residual, self.saute = backend, int(max_steps), history, residual, saute
         B = backend.block.shape[1]
         self._obs = np.zeros((self.T + 1, B, 2 + (history.inputs if history else 0) + (saute is not None)), dtype=np.float32)
-        self._z = np.zeros((self.T, B))  # saute: the budget left after each step
+        self._z = np.zeros((self.T, B)) if saute is not None else None  # saute: the budget left after each step
         self._act = np.zeros((self.T, B), dtype=np.float32)
         self._out = np.zeros((self.T, len(ROWS) - ROW["reward"], B))
 
