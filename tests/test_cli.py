@@ -86,7 +86,10 @@ def test_runs_with_run_dir_or_resume_make_no_other_folder(tmp_path):
     assert _run("tune", f"out_dir={out}", "grids.constant.force=[600.0,650.0]", "~grids.kedt_pid", "~grids.envelope", "~grids.envelope_load_cell", cwd=tmp_path).returncode == 0
     assert sorted(p.name for p in out.iterdir()) == ["constant.csv"] and not (tmp_path / "outputs").exists()
     cmp_out = tmp_path / "compared"
-    assert _run("compare", f"out_dir={cmp_out}", "~controllers.kedt_pid", "~controllers.envelope_tracking", cwd=tmp_path).returncode == 0
+    from omegaconf import OmegaConf
+
+    one = [f"~controllers.{n}" for n in OmegaConf.load(ROOT / "conf" / "compare.yaml")["controllers"] if n != "kedt_pid"]
+    assert _run("compare", f"out_dir={cmp_out}", *one, cwd=tmp_path).returncode == 0  # one controller: the folders are the test
     assert sorted(p.name for p in cmp_out.iterdir()) == ["compare.csv", "compare.md", "compare_config.json", "trajectories.csv", "trajectories.png"]
     assert not (tmp_path / "outputs").exists()
 

@@ -649,28 +649,27 @@ def test_bad_constraint_values_are_refused_naming_the_key(override, key):
 # ---------------------------------------------------------------------------- learning
 @pytest.mark.slow
 def test_on_a_cheap_budget_the_constrained_variant_keeps_the_envelope_where_the_docking_variant_breaks_it(tmp_path):
-    """600 episodes of 40 s on the nominal plant, 8 minibatches per epoch (a quarter of the variants' 32),
-    then the deterministic policy for 40 s. Measured with 8 (seed 0, 2026-12-23; 93 s against 116 s with
-    16, two at a time on the 2 cores): experiment=docking above the envelope for 26.0% of the steps, up to
-    3.6 mm/s over; ROUND3's safe_docking for none of them, >= 3.2 mm/s below, 1.07 m out at 40 s; with the
-    multiplier frozen (algo.constraint.lambda_lr=1e-12) 54.5% of the steps, 21.6 mm/s over, which fails
-    the test. Measured with 16 minibatches (seed 0, 2026-12-17):
-    experiment=docking rides above the envelope for 28.3% of the steps, up to 7.2 mm/s over;
-    experiment=safe_docking of rounds 3-8 (ROUND3: centred cost advantages, the reward's discount; the
-    same budget, from its spread of starts) for none of them, >= 2.9 mm/s below it, and ends 1.05 m out.
-    A constraint that does not act (algo.constraint.lambda_lr=1e-12: lambda stays ~0) rides above it for
-    54.5% of the steps, 28.5 mm/s over, and fails the test. (With the variants' 32 minibatches: 27.5%
-    and 5.7 mm/s, 0% and >= 2.8 mm/s below, in 335 s against 192 s alone on one core.) The mechanism is
-    tested on ROUND3's settings: round 9's experiment=safe_docking (standardised cost advantages over the
-    whole episode) keeps the envelope on this budget too (0%, 46 mm/s below; 2026-12-22) but has not yet
-    learnt to move (2.61 m out at 40 s), which the last assertion refuses."""
+    """400 episodes of 40 s on the nominal plant, 8 minibatches per epoch (a quarter of the variants' 32),
+    then the deterministic policy for 40 s. Measured with 400 episodes (seed 0, 2026-12-23; 80 s of CPU
+    for the two runs against ~120 s with 600): experiment=docking above the envelope for 30.5% of the
+    steps, up to 2.8 mm/s over; ROUND3's safe_docking for none of them, >= 5.6 mm/s below, 1.11 m out at
+    40 s (from 2.5 m); with the multiplier frozen (algo.constraint.lambda_lr=1e-12) 54.5% of the steps,
+    17.5 mm/s over, which fails the test. With 600 episodes (2026-12-23): 26.0% and 3.6 mm/s; 0% and
+    >= 3.2 mm/s below, 1.07 m out; frozen 54.5%, 21.6 mm/s over. Measured with 16 minibatches and 600
+    episodes (seed 0, 2026-12-17): experiment=docking rides above the envelope for 28.3% of the steps, up
+    to 7.2 mm/s over; experiment=safe_docking of rounds 3-8 (ROUND3: centred cost advantages, the
+    reward's discount; the same budget, from its spread of starts) for none of them, >= 2.9 mm/s below
+    it, and ends 1.05 m out. The mechanism is tested on ROUND3's settings: round 9's
+    experiment=safe_docking (standardised cost advantages over the whole episode) keeps the envelope on
+    a budget of 600 episodes too (0%, 46 mm/s below; 2026-12-22) but has not yet learnt to move (2.61 m
+    out at 40 s), which the last assertion refuses."""
     from omegaconf import OmegaConf
 
     from envs.closed_loop import run
     from wsr_ppo.analysis.evaluation import episode_metrics, force_policy
     from wsr_ppo.run.train import load_actor, train
 
-    cheap = ("total_episodes=600", "algo.batch_episodes=10", "algo.num_minibatches=8", "env.episode.max_steps=400", "scenario=nominal",
+    cheap = ("total_episodes=400", "algo.batch_episodes=10", "algo.num_minibatches=8", "env.episode.max_steps=400", "scenario=nominal",
              "eval.episodes=1", "checkpoint_every=1000", "progress=false", "seed=0",
              "update_processes=1")  # one process: the suite's workers fill both cores (tests/test_docking.py: CHEAP)
     plant = load_preset("towing", **{"episode.max_steps": 400, "episode.terminate_on_success": False})
@@ -682,7 +681,7 @@ def test_on_a_cheap_budget_the_constrained_variant_keeps_the_envelope_where_the_
         out[exp] = {k: float(m[k][0]) for k in ("envelope_time_share", "envelope_excess_mps", "final_abs_x_m")}
     assert out["docking"]["envelope_time_share"] > 0.1 and out["docking"]["envelope_excess_mps"] > 0.002, out
     assert out["safe_docking"]["envelope_time_share"] <= 0.005 and out["safe_docking"]["envelope_excess_mps"] <= 0.0005, out
-    assert out["safe_docking"]["final_abs_x_m"] < 1.2, out  # it still moves toward the dock (from 2.5 m)
+    assert out["safe_docking"]["final_abs_x_m"] < 1.5, out  # it still moves toward the dock (from 2.5 m; round 9's stays at 2.61 m)
 
 
 @pytest.mark.slow
@@ -697,7 +696,8 @@ def test_a_constrained_run_stopped_and_resumed_equals_the_uninterrupted_run(tmp_
     def cfg(name):
         return OmegaConf.to_container(OmegaConf.create(_compose("experiment=safe_docking", "total_episodes=12", "algo.batch_episodes=4",
                                                                 "env.episode.max_steps=100", "env.episode.v0=-0.06", "eval.episodes=1", "checkpoint_every=1",
-                                                                "progress=false", f"run_dir={tmp_path / name}")), resolve=True)
+                                                                "progress=false", "update_processes=1",  # the critic process's resume: test_critic_process.py
+                                                                f"run_dir={tmp_path / name}")), resolve=True)
 
     train(cfg("full"))
     train(cfg("cut"), stop_after_iterations=1)

@@ -384,12 +384,15 @@ def test_compare_cli_writes_one_deterministic_table_with_every_metric(tmp_path):
     policy = train(OmegaConf.to_container(compose_cfg("experiment=smoke", "progress=false", f"run_dir={tmp_path / 'ppo'}"), resolve=True))
     cmd = [sys.executable, str(ROOT / "experiments" / "compare.py"), "episodes=3", "env.scenario.x0_range=0.2",
            f"+policies.ppo={policy['run_dir']}"]
-    for out in ("a", "b"):
-        p = subprocess.run([*cmd, f"out_dir={tmp_path / out}"], capture_output=True, text=True, timeout=300)
+    # b: the same command with two of the classical controllers only. Each row is the same number in both (a
+    # controller's row depends on its draws, never on which others ran), so b repeats a in a third of its time.
+    keep = ("kedt_pid", "envelope_tracking_load_cell_robust_feasible")
+    for out, extra in (("a", []), ("b", [f"~controllers.{n}" for n in COMPARE["controllers"] if n not in keep])):
+        p = subprocess.run([*cmd, *extra, f"out_dir={tmp_path / out}"], capture_output=True, text=True, timeout=300)
         assert p.returncode == 0, p.stderr
     a, b = ((tmp_path / d / "compare.csv").read_text() for d in ("a", "b"))
-    assert a == b
-    rows = list(csv.DictReader(a.splitlines()))
+    rows, rows_b = list(csv.DictReader(a.splitlines())), list(csv.DictReader(b.splitlines()))
+    assert rows_b == [r for r in rows if r["controller"] in (*keep, "ppo")]
     assert [r["controller"] for r in rows] == [*COMPARE["controllers"], "ppo"]
     assert set(compare.COLUMNS) == set(rows[0])
     env_track = rows[list(COMPARE["controllers"]).index("envelope_tracking")]

@@ -313,7 +313,8 @@ def test_experiment_paper_gives_the_episodes_of_the_trainer_before_the_gym_path_
     for workers in (0, 2):
         with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
             cfg = compose(config_name="config", overrides=["experiment=paper", "total_episodes=60", "seed=3", "progress=false",
-                                                           f"rollout.num_workers={workers}", f"run_dir={tmp_path / str(workers)}"])
+                                                           f"rollout.num_workers={workers}", f"run_dir={tmp_path / str(workers)}",
+                                                           "update_processes=1"])  # bitwise the 2-process update (test_critic_process.py), without its start
         train(OmegaConf.to_container(cfg, resolve=True))
         runs[workers] = tmp_path / str(workers)
     for f in ("episodes.csv", "iterations.csv"):  # bitwise on one machine, whatever the worker count

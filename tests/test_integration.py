@@ -37,8 +37,11 @@ def test_position_error_under_1cm_over_100s(name, preset):
 
 @pytest.mark.slow
 def test_reference_is_converged():
+    """The 1 ms RK4 reference against a step 4 x finer, over 50 s of 2 s force holds: measured (2026-12-23)
+    2.2e-10 m apart (5e-4: 1.9e-10). The 50 us step of the issue is no closer: 3.0e-9 m from 1 ms and from
+    0.25 ms, the round-off of 10^6 steps, in 5 x the time of this test."""
     p = load_preset("towing")
     forces = PROFILES["random_2s_holds"][:500]
     x1, _ = simulate(p, forces, h_fine=1e-3)
-    x2, _ = simulate(p, forces, h_fine=5e-5)  # the 50 us step of the issue, over 50 s
-    assert np.max(np.abs(x1 - x2)) < 1e-5
+    x2, _ = simulate(p, forces, h_fine=2.5e-4)
+    assert np.max(np.abs(x1 - x2)) < 1e-8

@@ -165,7 +165,8 @@ def test_a_cloned_run_stopped_and_resumed_equals_the_uninterrupted_run(tmp_path)
     def cfg(name):
         return OmegaConf.to_container(OmegaConf.create(_compose(*CLONED, "total_episodes=8", "algo.batch_episodes=4", "env.episode.max_steps=100",
                                                                 "algo.pretrain.episodes=2", "algo.pretrain.epochs=1", "eval.episodes=1",
-                                                                "checkpoint_every=1", "progress=false", f"run_dir={tmp_path / name}")), resolve=True)
+                                                                "checkpoint_every=1", "progress=false", "update_processes=1",  # test_critic_process.py
+                                                                f"run_dir={tmp_path / name}")), resolve=True)
 
     train(cfg("full"))
     train(cfg("cut"), stop_after_iterations=1)

@@ -339,18 +339,18 @@ def test_load_actor_refuses_a_checkpoint_of_another_architecture(tmp_path):
 
 @pytest.mark.slow
 def test_a_short_training_run_improves_the_return(tmp_path):
-    # Measured (seed 0, this config, 40 iterations of 10 full-length episodes): the batch return
-    # rises from -7966 to -7538 (mean of the last 5 iterations, +428). The same run with learning
-    # rates of 1e-12 (no learning) stays within -8019 ... -7897: the noise of a batch is ~60, so
-    # +300 is far outside it. The paper settings (30 episodes per iteration) need ~1500 episodes
-    # for a comparable rise, too long for a unit test.
-    c = smoke(tmp_path, "learn", "total_episodes=400", "algo.batch_episodes=10", "algo.update_epochs=10",
+    # Measured (seed 0, this config, 20 iterations of 10 full-length episodes; 2026-12-23): the batch
+    # return rises from -7966 to -7615 (mean of the last 5 iterations, +351; seed 1: +429). The
+    # same run with learning rates of 1e-12 (no learning) stays within -8019 ... -7948 and ends at -15:
+    # +200 is far outside that noise and well below the learner's rise. (40 iterations rose +428, in
+    # twice the time; the paper settings, 30 episodes per iteration, need ~1500 episodes.)
+    c = smoke(tmp_path, "learn", "total_episodes=200", "algo.batch_episodes=10", "algo.update_epochs=10",
               "algo.num_minibatches=8", "env.episode.max_steps=1000", "eval.episodes=1", "checkpoint_every=100")
     train(c)
     with open(tmp_path / "learn" / "iterations.csv", newline="") as f:
         ret = [float(r["charts/episodic_return"]) for r in csv.DictReader(f)]
-    assert len(ret) == 40
-    assert np.mean(ret[-5:]) > ret[0] + 300.0, (ret[0], ret[-5:])
+    assert len(ret) == 20
+    assert np.mean(ret[-5:]) > ret[0] + 200.0, (ret[0], ret[-5:])
 
 
 @pytest.mark.slow
