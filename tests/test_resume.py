@@ -70,3 +70,31 @@ def test_resume_refuses_an_override_whose_group_is_not_repeated_in_one_line(tmp_
     same = "env.id=Pendulum-v1" if kind == "gym" else "env.reward.k1=5.0"
     p = subprocess.run([*TRAIN, f"resume={run}", same, "progress=false"], capture_output=True, text=True, cwd=tmp_path)
     assert p.returncode == 0, p.stderr
+
+
+def test_a_resumed_log_of_a_version_with_fewer_columns_gets_the_new_header_and_keeps_its_rows(tmp_path):
+    """A run written before a column existed (the Sauté runs' per-episode cost, say) and resumed by this
+    version: the CSV gets this run's header, the earlier rows are kept with that column empty, and the
+    appended row lands under its own names. A file with a column this run does not log is refused."""
+    import csv
+
+    from wsr_ppo.run.checkpoint import CheckpointError
+    from wsr_ppo.run.logger import EPISODE_FIELDS, RunLogger
+
+    old = {k: str(i) for i, k in enumerate(EPISODE_FIELDS)}
+    with (tmp_path / "episodes.csv").open("w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=EPISODE_FIELDS)
+        w.writeheader()
+        w.writerows([{**old, "episode": "0"}, {**old, "episode": "1"}, {**old, "episode": "5"}])  # episode 5: past the checkpoint
+    (tmp_path / "iterations.csv").write_text("iteration,charts/a\n0,1.5\n")
+    log = RunLogger(tmp_path, {}, resume_episodes=2, resume_iteration=1, episode_fields=(*EPISODE_FIELDS, "cost"))
+    log.episodes([{**old, "episode": 2, "cost": 0.25}])
+    log.iteration(3, {"iteration": 1, "charts/a": 2.5, "charts/b": 7.0})
+    log.close()
+    rows = list(csv.DictReader(open(tmp_path / "episodes.csv", newline="")))
+    assert list(rows[0]) == [*EPISODE_FIELDS, "cost"]
+    assert [(r["episode"], r["cost"]) for r in rows] == [("0", ""), ("1", ""), ("2", "0.25")]
+    assert all(r[k] == old[k] for r in rows for k in EPISODE_FIELDS if k != "episode")
+    assert (tmp_path / "iterations.csv").read_text().splitlines() == ["iteration,charts/a,charts/b", "0,1.5,", "1,2.5,7.0"]
+    with pytest.raises(CheckpointError, match=r"episodes\.csv: its columns \['cost'\] are not logged by this run's config"):
+        RunLogger(tmp_path, {}, resume_episodes=3, resume_iteration=2)

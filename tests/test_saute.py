@@ -169,6 +169,11 @@ def test_a_saute_actor_has_the_budget_input_and_a_short_run_resumes_bitwise(tmp_
     ep = list(csv.DictReader(open(tmp_path / "full" / "episodes.csv")))
     assert len(rows) == 3 and all(0.0 <= float(r["charts/budget_kept"]) <= 1.0 and float(r["charts/episode_cost"]) >= 0.0 for r in rows)
     assert float(rows[0]["charts/episode_cost"]) > 1.0  # from 0.06 m/s, above the envelope: the untrained actor spends its budget
+    for r in rows:  # the charts by hand from each episode's cost: its mean, and the share of episodes that kept the budget of 1
+        c = np.array([float(e["cost"]) for e in ep if e["iteration"] == r["iteration"]])
+        assert len(c) == 4 and float(r["charts/episode_cost"]) == pytest.approx(c.mean(), rel=1e-9)
+        assert float(r["charts/budget_kept"]) == (c < 1.0).mean()
+    assert {float(r["charts/budget_kept"]) for r in rows} - {0.0, 1.0}, rows  # a batch with both outcomes: the count is not all or nothing
     actor, s = load_actor(tmp_path / "full")
     assert actor.saute == {"budget": 1.0, "unsafe_reward": -12.5}
     first = next(m for m in actor.mu.modules() if isinstance(m, torch.nn.Linear))

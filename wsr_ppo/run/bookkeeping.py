@@ -25,7 +25,7 @@ def batch_charts(ro, dt: float) -> dict[str, float]:
 def episode_rows(ro, dt: float, first: int, iteration: int, costs: bool = False) -> list[dict]:
     """One episodes.csv row per environment b of the batch, numbered from ``first``: return,
     length [steps], success, recovery time [s] ("" if it never entered the box), reward parts,
-    and the episode cost when the agent is constrained (``costs``)."""
+    and the episode cost when the agent is constrained or keeps a safety budget (``costs``)."""
     return [{"episode": first + b, "iteration": iteration, "env": b, "return": float(ro.returns[b]), "length": int(ro.lengths[b]),
              "success": bool(ro.success[b]), "recovery_time": float(ro.first_success[b] * dt) if ro.success[b] else "",
              **{k: float(v[b]) for k, v in ro.parts.items()}, **({"cost": float(ro.cost_returns[b])} if costs else {})}

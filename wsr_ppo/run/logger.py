@@ -6,7 +6,8 @@ Files in the run directory:
   iterations.csv   one row per iteration, every deterministic metric (no wall-clock columns,
                    so two runs with the same seed give byte-identical files)
 On resume, rows past the checkpoint are dropped and TensorBoard purges the events logged after
-it, so the curves continue unbroken.
+it, so the curves continue unbroken; a CSV of a version that logged fewer columns gets the new header,
+its earlier rows blank there.
 """
 
 from __future__ import annotations
@@ -17,6 +18,8 @@ from pathlib import Path
 
 from torch.utils.tensorboard import SummaryWriter
 from torch.utils.tensorboard.summary import hparams as hparams_summary
+
+from wsr_ppo.run.checkpoint import CheckpointError
 
 EPISODE_FIELDS = ("episode", "iteration", "env", "return", "length", "success", "recovery_time", "r_base", "r_pbrs", "r_final")
 #: metrics that depend on the wall clock; TensorBoard only
@@ -40,6 +43,26 @@ def _truncate_csv(path: Path, key: str, limit: int) -> None:
     tmp.replace(path)
 
 
+def _match_columns(path: Path, fields: list[str]) -> None:
+    """Before a resumed run appends to ``path``: a file written by a version that logged fewer columns
+    gets this run's header, its rows kept with those columns empty (a row appended under the old header
+    would put its numbers under the wrong names). A file with a column this run does not log is refused."""
+    with path.open(newline="") as f:
+        header = next(csv.reader(f), [])
+        if header == fields:
+            return
+        missing = [k for k in header if k not in fields]
+        if missing:
+            raise CheckpointError(f"{path}: its columns {missing} are not logged by this run's config: resume it with the version that wrote it")
+        rows = list(csv.DictReader(f, fieldnames=header))
+    tmp = path.with_suffix(".tmp")
+    with tmp.open("w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields, restval="")
+        w.writeheader()
+        w.writerows(rows)
+    tmp.replace(path)
+
+
 class RunLogger:
     def __init__(self, run_dir: Path, hparams: dict, resume_episodes: int | None = None, resume_iteration: int | None = None,
                  episode_fields=EPISODE_FIELDS, resume_step: int | None = None):
@@ -50,6 +73,7 @@ class RunLogger:
         if resumed:
             _truncate_csv(self.run_dir / "episodes.csv", "episode", resume_episodes)
             _truncate_csv(self.run_dir / "iterations.csv", "iteration", resume_iteration)
+        self._episodes = self._open("episodes.csv", episode_fields, resumed)  # before TensorBoard: a log it cannot continue is refused first
         # the checkpoint's own point (its step) stays; everything logged after it goes
         step = resume_episodes if resume_step is None else resume_step
         self.tb = SummaryWriter(str(self.run_dir / "tb"), purge_step=step + 1 if resumed else None)
@@ -58,7 +82,6 @@ class RunLogger:
             metrics = {"charts/success_rate": math.nan, "charts/episodic_return": math.nan, "eval/success_rate": math.nan}
             for summary in hparams_summary(_flat_hparams(hparams), metrics):
                 self.tb.file_writer.add_summary(summary)
-        self._episodes = self._open("episodes.csv", episode_fields, resumed)
         self._iterations = None
         self._iter_fields: list[str] | None = None
         self._resumed = resumed
@@ -66,6 +89,8 @@ class RunLogger:
     def _open(self, name: str, fields, append: bool):
         path = self.run_dir / name
         exists = append and path.is_file() and path.stat().st_size > 0
+        if exists:
+            _match_columns(path, list(fields))
         f = path.open("a" if exists else "w", newline="")
         w = csv.DictWriter(f, fieldnames=list(fields))
         if not exists:

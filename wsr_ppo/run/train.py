@@ -305,7 +305,7 @@ def train(cfg, stop_after_iterations: int | None = None, overrides: list[str] | 
 
     agent = make_agent(s)
     actor = agent.actor
-    agent_costs = bool(getattr(agent, "constraint", None))  # constrained runs log each episode's cost
+    agent_costs = bool(getattr(agent, "constraint", None) or s.algo.get("saute"))  # constrained and Sauté runs log each episode's cost
     gen = torch.Generator().manual_seed(top["seed"])
     it0 = episodes = env_steps = 0
     elapsed = 0.0
@@ -329,13 +329,18 @@ def train(cfg, stop_after_iterations: int | None = None, overrides: list[str] | 
 
     B, dt = s.algo["batch_episodes"], p.episode.dt
     r = s.rollout
-    backend = make_backend(p, B, r["num_workers"], r["step_timeout_s"], r["startup_timeout_s"])
-    if isinstance(agent, PPOAgent):
-        agent.critic_process = start_if_useful(top, s.ppo)
     resuming = state is not None
     fields = EPISODE_FIELDS + (("cost",) if agent_costs else ())
+    # the logs first: one this version cannot continue is refused before any worker starts
     logger = RunLogger(run_dir, s.cfg, resume_episodes=episodes if resuming else None, resume_iteration=it0 if resuming else None,
                        episode_fields=fields)
+    try:
+        backend = make_backend(p, B, r["num_workers"], r["step_timeout_s"], r["startup_timeout_s"])
+        if isinstance(agent, PPOAgent):
+            agent.critic_process = start_if_useful(top, s.ppo)
+    except BaseException:
+        logger.close()
+        raise
     if not state and isinstance(agent, PPOAgent) and s.algo.get("pretrain"):  # a fresh run: the warm start first
         t0 = time.perf_counter()
         for key, value in agent.pretrain(gen).items():
