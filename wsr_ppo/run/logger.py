@@ -26,27 +26,32 @@ EPISODE_FIELDS = ("episode", "iteration", "env", "return", "length", "success", 
 TIMING = ("charts/SPS", "time/rollout_s", "time/update_s", "time/elapsed_s")
 
 
+def _rewrite_csv(path: Path, fields, rows) -> None:
+    """Write ``rows`` under the header ``fields`` (a column a row lacks stays empty), atomically."""
+    tmp = path.with_suffix(".tmp")
+    with tmp.open("w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(fields), restval="")
+        w.writeheader()
+        w.writerows(rows)
+    tmp.replace(path)
+
+
 def _truncate_csv(path: Path, key: str, limit: int) -> None:
     """Keep the header and the rows whose integer column ``key`` is < limit."""
     if not path.is_file():
         return
     with path.open(newline="") as f:
         rows = list(csv.DictReader(f))
-        fields = rows[0].keys() if rows else None
-    if fields is None:
-        return
-    tmp = path.with_suffix(".tmp")
-    with tmp.open("w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(fields))
-        w.writeheader()
-        w.writerows(r for r in rows if int(r[key]) < limit)
-    tmp.replace(path)
+    if rows:
+        _rewrite_csv(path, rows[0].keys(), (r for r in rows if int(r[key]) < limit))
 
 
 def _match_columns(path: Path, fields: list[str]) -> None:
     """Before a resumed run appends to ``path``: a file written by a version that logged fewer columns
     gets this run's header, its rows kept with those columns empty (a row appended under the old header
-    would put its numbers under the wrong names). A file with a column this run does not log is refused."""
+    would put its numbers under the wrong names). A file with a column this run does not log is refused:
+    episodes.csv before any work, iterations.csv when the run logs its first iteration (before that
+    iteration's checkpoint, so the run loses nothing)."""
     with path.open(newline="") as f:
         header = next(csv.reader(f), [])
         if header == fields:
@@ -55,12 +60,7 @@ def _match_columns(path: Path, fields: list[str]) -> None:
         if missing:
             raise CheckpointError(f"{path}: its columns {missing} are not logged by this run's config: resume it with the version that wrote it")
         rows = list(csv.DictReader(f, fieldnames=header))
-    tmp = path.with_suffix(".tmp")
-    with tmp.open("w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=fields, restval="")
-        w.writeheader()
-        w.writerows(rows)
-    tmp.replace(path)
+    _rewrite_csv(path, fields, rows)
 
 
 class RunLogger:
