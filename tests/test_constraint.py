@@ -651,7 +651,7 @@ def test_bad_constraint_values_are_refused_naming_the_key(override, key):
 def test_on_a_cheap_budget_the_constrained_variant_keeps_the_envelope_where_the_docking_variant_breaks_it(tmp_path):
     """400 episodes of 40 s on the nominal plant, 8 minibatches per epoch (a quarter of the variants' 32),
     then the deterministic policy for 40 s. Measured with 400 episodes (seed 0, 2026-12-23; 80 s of CPU
-    for the two runs against ~120 s with 600): experiment=docking above the envelope for 30.5% of the
+    for the two runs against 115 s with 600): experiment=docking above the envelope for 30.5% of the
     steps, up to 2.8 mm/s over; ROUND3's safe_docking for none of them, >= 5.6 mm/s below, 1.11 m out at
     40 s (from 2.5 m); with the multiplier frozen (algo.constraint.lambda_lr=1e-12) 54.5% of the steps,
     17.5 mm/s over, which fails the test. With 600 episodes (2026-12-23): 26.0% and 3.6 mm/s; 0% and
