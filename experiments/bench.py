@@ -5,14 +5,15 @@ sim    simulator throughput: env-steps/s of the batched env at N = 1, 30, 1024, 
        stepping the single Gymnasium env N times in a Python loop. Pinned to one core; each
        figure is the best of 3 timed windows of ~0.5 s.
 train  training throughput at the paper settings (Table 4; env-steps/s including the PPO
-       updates) with 0, 2 and 30 rollout workers, and the paper run twice (paper): with the
-       one-process update and with the critics' epochs in a second process (update_processes
-       1 / 2), the rollouts' and the updates' shares, and a bare-maths stand-in of the update.
+       updates) with 0, 2 and 30 rollout workers, and the paper run three times (paper): with the
+       one-process update, with the critics' epochs in a second process waited for in each
+       iteration, and with them overlapping the next rollout (update_processes 1 / 2 / 2, the
+       default), the rollouts' and the updates' shares, and a bare-maths stand-in of the update.
 sb3    Stable-Baselines3 PPO (pip install -e '.[bench]') with matched hyperparameters on the
        same Gymnasium env for the same number of env steps as ours, side by side: wall-clock
        ratio and the final policies' success rates.
 
-Usage: python experiments/bench.py [sim] [train] [sb3] [--episodes N] [--sizes ...]
+Usage: python experiments/bench.py [sim] [train] [paper] [sb3] [--episodes N] [--sizes ...] [--experiment NAME]
 """
 
 from __future__ import annotations
@@ -131,13 +132,13 @@ class PeakMemory:
         self.peak = max(self.peak, tree_pss_mib())
 
 
-def paper_cfg(run_dir, *overrides: str) -> dict:
+def paper_cfg(run_dir, *overrides: str, experiment: str = "paper") -> dict:
     from hydra import compose, initialize_config_dir
     from omegaconf import OmegaConf
 
     conf = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "conf")
     with initialize_config_dir(config_dir=os.path.abspath(conf), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=["experiment=paper", "progress=false", f"run_dir={run_dir}", *overrides])
+        cfg = compose(config_name="config", overrides=[f"experiment={experiment}", "progress=false", f"run_dir={run_dir}", *overrides])
     return OmegaConf.to_container(cfg, resolve=True)
 
 
@@ -185,33 +186,39 @@ def bench_update_standin(iterations: int = 5, n: int = 30_000) -> float:
     return best
 
 
-def bench_paper_run() -> dict:
-    """experiment=paper with the one-process update and with the critics' epochs in a second
-    process (update_processes 1 and 2), one after the other in this run: wall-clock, the
-    rollouts' and the updates' shares, and the bare-maths stand-in of the update beside them."""
+def bench_paper_run(experiment: str = "paper") -> dict:
+    """experiment=paper (or ``experiment``) with the one-process update, with the critics' epochs in a second process
+    waited for in each iteration (as before 2026-12-24), and with them overlapping the next rollout
+    (update_processes 2, the default), one after the other in this run: wall-clock, the rollouts'
+    and the updates' shares, and the bare-maths stand-in of the update beside them."""
     import tempfile
 
-    from wsr_ppo.run.train import train
+    import wsr_ppo.run.train as trainer
 
+    arms = (("one", 1, False, "one process"), ("waited", 2, False, "2nd process, waited"), ("overlap", 2, True, "2nd process, overlapped"))
     out = {}
-    for procs in (1, 2):
+    for key, procs, overlap, _ in arms:
+        trainer.OVERLAP = overlap
         with tempfile.TemporaryDirectory() as d:
             t0 = time.perf_counter()
-            s = train(paper_cfg(d, f"update_processes={procs}"))
+            s = trainer.train(paper_cfg(d, f"update_processes={procs}", experiment=experiment))
             wall = time.perf_counter() - t0
-        out[procs] = {"wall_s": wall, **s}
+        out[key] = {"wall_s": wall, **s}
+    trainer.OVERLAP = True
     standin = bench_update_standin()
-    it = out[1]["iterations"]
-    print(f"# experiment=paper (4200 episodes, {it} iterations, in-process rollouts), the same run twice (bitwise the same: "
-          f"final return {out[1]['eval_deterministic']['return']:.6f} / {out[2]['eval_deterministic']['return']:.6f})")
+    it = out["one"]["iterations"]
+    returns = " / ".join(f"{out[k]['eval_deterministic']['return']:.6f}" for k, *_ in arms)
+    print(f"# experiment={experiment} ({out['one']['episodes']} episodes, {it} iterations, in-process rollouts), the same run three times (bitwise the same: "
+          f"final return {returns})")
     print(f"{'update':>26} {'wall [s]':>9} {'train [s]':>10} {'rollout [s]':>12} {'update [s]':>11} {'update share':>13} {'update / iteration':>19}")
-    for procs, name in ((1, "one process (before)"), (2, "critics in a 2nd process")):
-        o, sp = out[procs], out[procs]["train_time_split_s"]
+    for key, _, _, name in arms:
+        o, sp = out[key], out[key]["train_time_split_s"]
         print(f"{name:>26} {o['wall_s']:>9.0f} {o['train_time_s']:>10.0f} {sp['rollout']:>12.0f} {sp['update']:>11.0f} "
               f"{sp['update'] / o['train_time_s']:>13.0%} {sp['update'] / it:>17.2f} s")
     print(f"{'bare-maths stand-in':>26} {'':>9} {'':>10} {'':>12} {standin * it:>11.0f} {'':>13} {standin:>17.2f} s  (one process)")
-    print(f"# the second process: {out[2]['wall_s'] / out[1]['wall_s']:.2f}x the wall-clock, "
-          f"{out[2]['train_time_split_s']['update'] / out[1]['train_time_split_s']['update']:.2f}x the update's time", flush=True)
+    print(f"# the second process: {out['waited']['train_time_s'] / out['one']['train_time_s']:.2f}x the training time waited for, "
+          f"{out['overlap']['train_time_s'] / out['one']['train_time_s']:.2f}x overlapping the next rollout "
+          f"({out['overlap']['train_time_s'] / out['waited']['train_time_s']:.2f}x the waited one)", flush=True)
     return out
 
 
@@ -269,15 +276,16 @@ def main() -> None:
     ap.add_argument("what", nargs="*", default=["sim", "train", "sb3"], choices=["sim", "train", "paper", "sb3"])
     ap.add_argument("--sizes", type=int, nargs="+", default=[1, 30, 1024, 4096])
     ap.add_argument("--episodes", type=int, default=90, help="training budget of 'train' (per worker count)")
+    ap.add_argument("--experiment", default="paper", help="the run of 'paper' (e.g. safe_docking)")
     ap.add_argument("--sb3-episodes", type=int, default=4200, help="budget of the SB3 comparison (4200 = the paper run)")
     args = ap.parse_args()
     if "sim" in args.what:
         bench_sim(args.sizes)
     if "train" in args.what:
         bench_train(args.episodes)
-        bench_paper_run()
+        bench_paper_run(args.experiment)
     elif "paper" in args.what:
-        bench_paper_run()
+        bench_paper_run(args.experiment)
     if "sb3" in args.what:
         bench_sb3(args.sb3_episodes)
 

@@ -137,6 +137,54 @@ def test_a_run_and_its_resume_are_bitwise_the_same_with_one_or_two_processes(tmp
     assert split["rollout"] > 0 and split["update"] > 0 and split["rollout"] + split["update"] <= one["train_time_s"] + 0.02  # each rounded to 0.01 s
 
 
+def test_the_critics_overlapping_the_next_rollout_give_bitwise_the_one_process_run_and_its_resume(tmp_path, monkeypatch):
+    # PPO-Lagrangian with annealed learning rates (a schedule set before the critics' optimiser state
+    # came back would be overwritten by it), 6 iterations, checkpoints every 3: with 2 processes the
+    # critics of iterations 0, 1, 3 and 4 finish during the next rollout, those of 2 and 5 (checkpoints)
+    # and of 3 in the run stopped after 4 iterations are waited for at once
+    from wsr_ppo.algos import critic_process as cp
+    from wsr_ppo.rollout.episodes import Collector
+
+    events = []
+    for cls, name in ((Collector, "collect"), (cp.CriticProcess, "submit"), (cp.CriticProcess, "result")):
+        def spy(*args, _f=getattr(cls, name), _name=name, **kwargs):
+            events.append(_name)
+            return _f(*args, **kwargs)
+        monkeypatch.setattr(cls, name, spy)
+    common = ("algo=safe_docking", "algo.anneal_lr=true", "total_episodes=24", "checkpoint_every=3")
+    train(_cfg(tmp_path, "one", "update_processes=1", *common))
+    assert "submit" not in events
+    events.clear()
+    part = train(_cfg(tmp_path, "two", "update_processes=2", *common), stop_after_iterations=4)
+    assert part["stopped"] and part["iterations"] == 4
+    rows = (tmp_path / "two" / "iterations.csv").read_text().splitlines()
+    assert len(rows) == 1 + 4  # the stop waited for the last critics and wrote its row
+    # iterations 0 and 1 submit, the next rollout runs, then their result is read; 2 (a checkpoint)
+    # and 3 (the stop) read theirs at once
+    assert events == ["collect", "submit", "collect", "result", "submit", "collect", "result", "submit", "result",
+                      "collect", "submit", "result"]
+    train({"resume": str(tmp_path / "two")})
+    for name in ("episodes.csv", "iterations.csv"):
+        assert (tmp_path / "one" / name).read_bytes() == (tmp_path / "two" / name).read_bytes()
+    w1, w2 = (load(tmp_path / r / CHECKPOINT) for r in ("one", "two"))
+    for key in ("actor", "critic", "cost_critic", "opt_actor", "opt_critic", "opt_cost", "multiplier", "generator"):
+        _assert_same(w1[key], w2[key], key)
+
+
+def _assert_same(a, b, where: str) -> None:
+    """Nested state dicts equal to the last bit."""
+    if isinstance(a, dict):
+        assert a.keys() == b.keys(), where
+        for k in a:
+            _assert_same(a[k], b[k], f"{where}.{k}")
+    elif isinstance(a, (list, tuple)):
+        assert len(a) == len(b), where
+        for i, (x, y) in enumerate(zip(a, b)):
+            _assert_same(x, y, f"{where}[{i}]")
+    else:
+        assert torch.equal(a, b) if torch.is_tensor(a) else a == b, where
+
+
 def test_update_processes_other_than_1_or_2_is_refused_naming_the_key(tmp_path):
     with pytest.raises(ConfigError, match=r"^update_processes: .*1 or 2"):
         settings(_cfg(tmp_path, "bad", "update_processes=3"))

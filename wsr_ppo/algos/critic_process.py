@@ -7,6 +7,8 @@ two halves at once here: the small layers' Python overhead holds the interpreter
 make bench). A process can. Each iteration ships the critics (modules and optimiser states, ~0.1 MB
 each) and the batch's observations and targets to the worker, and loads what comes back, so the
 trainer's networks, checkpoints and resumes are those of the one-process update, bit for bit.
+The next rollout needs only the actor, so the trainer reads the critics' result after it
+(wsr_ppo.run.train.PPOAgent.iteration): the critics' epochs overlap the actor's and the rollout.
 
 The worker is a plain subprocess (``python -m wsr_ppo.algos.critic_process <torch threads>``), not
 a multiprocessing child: a job of a Hydra launcher may run inside a joblib/loky, submitit or Ray

@@ -13,6 +13,8 @@ two advantages of unit spread, whatever the cost's discount).
 
 from __future__ import annotations
 
+import functools
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import torch
@@ -23,7 +25,7 @@ from wsr_ppo.algos.hyperparams import PPOSettings
 from wsr_ppo.algos.losses import approx_kl, clip_fraction, clipped_surrogate, explained_variance, normalize, value_loss
 from wsr_ppo.rollout.episodes import Rollout
 
-__all__ = ["Batch", "PPOSettings", "anneal_lr", "critics_apart", "fit_critics", "make_batch", "update"]
+__all__ = ["Batch", "PPOSettings", "anneal_lr", "critics_apart", "fit_critics", "make_batch", "start_update", "update"]
 
 
 @dataclass
@@ -151,6 +153,15 @@ def update(actor, critic, opt_actor, opt_critic, batch: Batch, s: PPOSettings, g
     concurrently with the actor's here, on the same minibatches; the networks share no parameters,
     so every weight and statistic is bitwise that of the one-process update. Used only where the
     two halves are independent (per-network clipping, no KL early stop)."""
+    return start_update(actor, critic, opt_actor, opt_critic, batch, s, generator, where, cost, critic_process, standardize_cost_advantages)()
+
+
+def start_update(actor, critic, opt_actor, opt_critic, batch: Batch, s: PPOSettings, generator: torch.Generator, where: str = "update",
+                 cost: tuple | None = None, critic_process=None, standardize_cost_advantages: bool = False) -> Callable[[], dict[str, float]]:
+    """``update`` up to the critics' result: the actor's epochs (with one process the critics' too)
+    are done when it returns; the function it returns waits for the critic process, loads the critics'
+    new weights and gives ``update``'s metrics (once: the result is kept). Between the two the actor
+    is final and the critics are not, so a rollout may run while the critic process works."""
     n = len(batch)
     per_minibatch = s.normalize_advantages and s.adv_norm_scope == "minibatch"
     unbiased = s.adv_norm_std == "unbiased"
@@ -216,16 +227,21 @@ def update(actor, critic, opt_actor, opt_critic, batch: Batch, s: PPOSettings, g
         epochs_run += 1
         if s.target_kl is not None and epoch_kl.item() / len(chunks) > s.target_kl:
             break
-    if apart:
-        critic_losses = critic_process.result(critics)
-    for v_loss in critic_losses[0]:  # the sum in float32, in minibatch order
-        sums[1] += v_loss
-    out = {f"losses/{k}": v / count for k, v in zip(STATS, sums.tolist())}
-    out["losses/explained_variance"] = float(explained_variance(batch.values, batch.returns))
-    out["losses/epochs"] = epochs_run
-    out["losses/first_ratio_dev"] = first_ratio_dev  # |ratio - 1| on the first minibatch: must be ~0
-    out["charts/policy_std"] = actor.log_std.exp().mean().item()
-    if cost is not None:
-        out["losses/cost_value_loss"] = sum(float(c) for c in critic_losses[1]) / count
-        out["losses/cost_explained_variance"] = float(explained_variance(batch.cost_values, batch.cost_returns))
-    return out
+    policy_std = actor.log_std.exp().mean().item()  # now: the actor may change before the critics' result is read
+
+    @functools.cache
+    def finish() -> dict[str, float]:
+        losses = critic_process.result(critics) if apart else critic_losses
+        for v_loss in losses[0]:  # the sum in float32, in minibatch order
+            sums[1] += v_loss
+        out = {f"losses/{k}": v / count for k, v in zip(STATS, sums.tolist())}
+        out["losses/explained_variance"] = float(explained_variance(batch.values, batch.returns))
+        out["losses/epochs"] = epochs_run
+        out["losses/first_ratio_dev"] = first_ratio_dev  # |ratio - 1| on the first minibatch: must be ~0
+        out["charts/policy_std"] = policy_std
+        if cost is not None:
+            out["losses/cost_value_loss"] = sum(float(c) for c in losses[1]) / count
+            out["losses/cost_explained_variance"] = float(explained_variance(batch.cost_values, batch.cost_returns))
+        return out
+
+    return finish

@@ -2,6 +2,8 @@
 
 One iteration = one batch of ``algo.batch_episodes`` complete episodes (one per environment
 slot, stepped by the rollout backend) and the agent's learning on them -> log -> maybe checkpoint.
+With a critic process (``update_processes: 2``) an iteration's critics finish during the next
+rollout, and its row is logged then; a checkpoint waits for them.
 The agent is chosen by ``algo.kind``:
   ppo  WSR-E-PPO (Algorithm 1) and its ablations: collect, then GAE and K epochs of PPO;
   sac  Soft Actor-Critic: gradient steps interleaved with the collection (wsr_ppo/algos/sac.py).
@@ -25,6 +27,7 @@ environment index). Same seed and config give bitwise-identical runs for any rol
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import os
@@ -52,7 +55,7 @@ from wsr_ppo.run.provenance import versions
 from wsr_ppo.algos.networks import Actor, Critic
 from wsr_ppo.algos.residual import Residual
 from wsr_ppo.algos.saute import SafetyBudget
-from wsr_ppo.algos.ppo import anneal_lr, make_batch, update
+from wsr_ppo.algos.ppo import anneal_lr, make_batch, start_update
 from wsr_ppo.algos.pretrain import pretrain
 from wsr_ppo.rollout.backends import make_backend
 from wsr_ppo.rollout.episodes import Collector
@@ -147,6 +150,7 @@ class PPOAgent:
         self.actor, self.critic, self.opt_actor, self.opt_critic = build(s)
         self.collector = None
         self.critic_process = None  # set by the trainer: wsr_ppo.algos.critic_process.CriticProcess
+        self.finish = None  # the last iteration's metrics (iteration's second value): they wait for its critics
         self.constraint = c = s.algo.get("constraint")
         if c:  # built after the actor and critic, so their initialisation is that of the unconstrained run
             self.cost_critic = ppo_critic(s)
@@ -165,32 +169,49 @@ class PPOAgent:
                         self.s.ppo.gamma, self.s.top["seed"], gen, cost_gamma=c.get("cost_gamma"))
 
     def iteration(self, backend, seed: int, gen: torch.Generator, where: str, iteration: int = 0):
-        """Phase 1: B complete episodes; phases 2-3: advantages, K epochs of PPO."""
+        """Phase 1: B complete episodes; phases 2-3: advantages, K epochs of PPO. Returns the rollout
+        and the function that gives the iteration's metrics. With a critic process the critics' epochs
+        are still running when this returns: they overlap the next iteration's rollout, which needs
+        only the actor, and that iteration waits for them before its advantages (bitwise the same run,
+        ~20% less time on two free cores); the trainer calls the function before a checkpoint."""
         if self.collector is None:
             res, sa = self.s.algo.get("residual"), self.s.algo.get("saute")
             self.collector = Collector(backend, self.s.env.episode.max_steps, response_history(self.s), res and Residual(res, self.s.env),
                                        sa and SafetyBudget(sa["budget"], sa["unsafe_reward"]))
-        if self.s.algo["anneal_lr"]:
-            anneal_lr(self.opt_actor, self.opt_critic, self.s.algo, iteration, self.s.num_iterations)
         t0 = time.perf_counter()
         ro = self.collector.collect(self.actor, seed, gen)
         t1 = time.perf_counter()
+        if self.finish is not None:
+            self.finish()  # the last update's critics, which ran during this rollout: the advantages read them
+        t2 = time.perf_counter()
+        if self.s.algo["anneal_lr"]:
+            anneal_lr(self.opt_actor, self.opt_critic, self.s.algo, iteration, self.s.num_iterations)
+        extra = {}
         if not self.constraint:
             batch = make_batch(ro, self.actor, self.critic, self.s.ppo)
-            losses = update(self.actor, self.critic, self.opt_actor, self.opt_critic, batch, self.s.ppo, gen, where=where,
-                            critic_process=self.critic_process)
+            finish = start_update(self.actor, self.critic, self.opt_actor, self.opt_critic, batch, self.s.ppo, gen, where=where,
+                                  critic_process=self.critic_process)
         else:  # the multiplier first, from this batch's mean episode cost (OmniSafe's order)
             jc = float(ro.cost_returns.mean())
             lam = self.multiplier.update(jc)
             batch = make_batch(ro, self.actor, self.critic, self.s.ppo, self.cost_critic, self.constraint["cost_gamma"])
-            losses = update(self.actor, self.critic, self.opt_actor, self.opt_critic, batch, self.s.ppo, gen, where=where,
-                            cost=(self.cost_critic, self.opt_cost, lam), critic_process=self.critic_process,
-                            standardize_cost_advantages=self.constraint["cost_advantages"] == "standardize")
-            losses.update({"charts/episode_cost": jc, "charts/lagrange_multiplier": lam})
+            finish = start_update(self.actor, self.critic, self.opt_actor, self.opt_critic, batch, self.s.ppo, gen, where=where,
+                                  cost=(self.cost_critic, self.opt_cost, lam), critic_process=self.critic_process,
+                                  standardize_cost_advantages=self.constraint["cost_advantages"] == "standardize")
+            extra = {"charts/episode_cost": jc, "charts/lagrange_multiplier": lam}
         if ro.budget_left is not None:  # algo.saute: what the Lagrangian runs log, and the share of episodes within their budget
-            losses.setdefault("charts/episode_cost", float(ro.cost_returns.mean()))
-            losses["charts/budget_kept"] = float((ro.budget_left > 0.0).mean())
-        return ro, {**losses, "time/rollout_s": t1 - t0, "time/update_s": time.perf_counter() - t1}
+            extra.setdefault("charts/episode_cost", float(ro.cost_returns.mean()))
+            extra["charts/budget_kept"] = float((ro.budget_left > 0.0).mean())
+        update_s = time.perf_counter() - t2
+
+        @functools.cache
+        def metrics() -> dict:
+            t = time.perf_counter()
+            losses = finish()  # update_s: the batch, the actor's epochs and the wait for the critics, wherever it falls
+            return {**losses, **extra, "time/rollout_s": t1 - t0, "time/update_s": update_s + time.perf_counter() - t}
+
+        self.finish = metrics
+        return ro, metrics
 
     def state_dict(self) -> dict:
         state = {"actor": self.actor.state_dict(), "critic": self.critic.state_dict(),
@@ -223,7 +244,8 @@ class SACAgent(SAC):
     def iteration(self, backend, seed: int, gen: torch.Generator, where: str, iteration: int = 0):
         t0 = time.perf_counter()
         episodes, losses = self.collect(backend, self.max_steps, seed, gen, where)
-        return episodes, {**losses, "time/rollout_s": time.perf_counter() - t0}
+        metrics = {**losses, "time/rollout_s": time.perf_counter() - t0}
+        return episodes, lambda: metrics
 
     def load_state_dict(self, state: dict, what: str) -> None:
         try:
@@ -235,6 +257,10 @@ class SACAgent(SAC):
 def make_agent(s: Settings):
     return SACAgent(s) if s.algo["kind"] == "sac" else PPOAgent(s)
 
+
+#: with a critic process, whether an iteration's critics may finish during the next rollout (bitwise the
+#: same run either way; False waits for them in each iteration, as before 2026-12-24: make bench's baseline)
+OVERLAP = True
 
 #: the committed policies (policies/index.md): an actor and its config each, loadable by name
 POLICIES = Path(__file__).resolve().parents[2] / "policies"
@@ -347,32 +373,50 @@ def train(cfg, stop_after_iterations: int | None = None, overrides: list[str] | 
             logger.tb.add_scalar(key, value, 0)
         elapsed += time.perf_counter() - t0
     bar = tqdm(total=top["total_episodes"], initial=episodes, unit="ep", disable=not top["progress"], dynamic_ncols=True)
+    # with a critic process an iteration's critics finish during the next one's rollout (PPOAgent.iteration),
+    # so its row is written then; a checkpoint, the last iteration and an early stop wait for them at once
+    overlap = OVERLAP and getattr(agent, "critic_process", None) is not None
+    pending = None  # (iteration, rollout, first episode, episodes, env steps, elapsed, SPS, metrics) of the row not yet written
+
+    def write(it_, ro_, first_, episodes_, env_steps_, elapsed_, sps, finish) -> None:
+        losses = finish()
+        for key in phases:
+            phases[key] += losses.get(f"time/{key}", math.nan)  # SAC updates inside its rollout: no split
+        metrics = {"iteration": it_, "episodes": episodes_, "charts/env_steps": env_steps_, **batch_charts(ro_, dt), **losses,
+                   "charts/SPS": sps, "time/elapsed_s": elapsed_}
+        logger.iteration(episodes_, metrics)
+        logger.episodes(episode_rows(ro_, dt, first_, it_, costs=bool(agent_costs)))
+        bar.set_postfix(ret=f"{metrics['charts/episodic_return']:.0f}", success=f"{metrics['charts/success_rate']:.2f}")
+
     it = it0
     try:
         for it in range(it0, s.num_iterations):
             # --- B complete episodes and the agent's learning on them
             t0 = time.perf_counter()
-            ro, losses = agent.iteration(backend, iteration_seed(top["seed"], it), gen, where=f"iteration {it}", iteration=it)
+            ro, finish = agent.iteration(backend, iteration_seed(top["seed"], it), gen, where=f"iteration {it}", iteration=it)
+            stopping = stop_after_iterations is not None and it + 1 - it0 >= stop_after_iterations
+            sync = not overlap or (it + 1) % top["checkpoint_every"] == 0 or it + 1 == s.num_iterations or stopping
+            if sync:
+                finish()  # the critics of this update: the checkpoint holds them
             t2 = time.perf_counter()
 
             # --- bookkeeping and logs (step = episodes completed, the paper's x-axis)
+            if pending is not None:  # the last iteration's row: this one waited for its critics after its rollout
+                write(*pending)
             first = episodes
             episodes += B
             steps = int(ro.lengths.sum())
             env_steps += steps
             elapsed += t2 - t0
-            for key in phases:
-                phases[key] += losses.get(f"time/{key}", math.nan)  # SAC updates inside its rollout: no split
-            metrics = {"iteration": it, "episodes": episodes, "charts/env_steps": env_steps, **batch_charts(ro, dt), **losses,
-                       "charts/SPS": steps / (t2 - t0), "time/elapsed_s": elapsed}
-            logger.iteration(episodes, metrics)
-            logger.episodes(episode_rows(ro, dt, first, it, costs=bool(agent_costs)))
+            pending = (it, ro, first, episodes, env_steps, elapsed, steps / (t2 - t0), finish)
+            if sync:
+                write(*pending)
+                pending = None
             it += 1
             if it % top["checkpoint_every"] == 0 or it == s.num_iterations:
                 save_checkpoint()
             bar.update(B)
-            bar.set_postfix(ret=f"{metrics['charts/episodic_return']:.0f}", success=f"{metrics['charts/success_rate']:.2f}")
-            if stop_after_iterations is not None and it - it0 >= stop_after_iterations and it < s.num_iterations:
+            if stopping and it < s.num_iterations:
                 # like a kill: what was logged after the last checkpoint is redone on resume
                 return {"run_dir": str(run_dir), "iterations": it, "episodes": episodes, "stopped": True}
     finally:
