@@ -29,7 +29,8 @@ checkpoint_every: 10        # iterations between checkpoints (and always at the 
 torch_threads: 1            # intra-op threads. 2 made the update only ~7% faster here (small nets), and
                             # they would compete with rollout workers for the 2 cores
 # PPO only: 2 runs the critics' epochs of each update in a second process, concurrently with the
-# actor's (wsr_ppo/algos/critic_process.py): bitwise the same run, 0.71x the update's time
+# actor's and the next rollout (wsr_ppo/algos/critic_process.py): bitwise the same run, 0.71x the update's time
+# (experiment=safe_docking, two critics: 0.87x the training time of critics waited for in each iteration)
 # (make bench; for a critic process to pay, the machine must have a free core: two jobs at once on
 # the 2 cores, each with 2, trained 600 episodes in 36 s against 34 s with 1). 1: one process.
 update_processes: 2

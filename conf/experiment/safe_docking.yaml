@@ -14,6 +14,7 @@ defaults:
 # training, 4 min 01 s alone on 2 cores (update_processes: 2; measured 2026-12-17; 242 s before it). Round 9's
 # algorithm (conf/algo/safe_docking_standardized.yaml): 441 s and 418 s of training (7 min 33 s, 7 min 08 s)
 # alone on 2026-12-22's machine, where round 3's setting took 533 s (262 s on 2026-12-17's).
+# With the critics overlapping the next rollout (2026-12-24, bitwise the same run): 352 s (6 min 02 s).
 total_episodes: 4200
 env:
   reward:
