@@ -55,3 +55,12 @@ probes:
     change: "experiment=safe_docking with 5 update epochs and the actor's, critic's and cost critic's learning rates doubled (6e-4, 2e-3, 2e-3)"
     seeds: [0, 1]
     overrides: [experiment=safe_docking, algo.update_epochs=5, algo.actor_lr=6.0e-4, algo.critic_lr=2.0e-3, algo.constraint.cost_critic_lr=2.0e-3]
+# The probes by the rule (validation.csv, seeds 0 and 1, 2026-12-24), against safe_docking_seed0 and _seed1 (the
+# same rows as rounds 9-17): neither qualifies. Both dock on the nominal plant inside the envelope (0% of the steps
+# above it). probe_epochs5: nominal 1.271 and 1.180 x the bound (mean 1.225, +0.102: more than the 0.02 allowed),
+# x0 100% and 90% (pooled 95%, -5 points), compound 72.0% and 71.0% (71.5%, -2.0), tied 100% and 99.5% (+0.25);
+# force TV 3080 and 3179 N, largest step 110 and 82 N. probe_epochs5_lr2x: nominal 1.157 and 1.150 (mean 1.153,
+# +0.030: more than the 0.02 allowed), compound 76.0% and 75.5% (75.75%, +2.25: a gain by the 2 points), x0 and v0
+# 100%, tied 99.5% and 99.0% (99.25%, -0.25); force TV 3190 and 3243 N, largest step 53 and 75 N. Training, four at a
+# time on the 2 cores: 849-854 s each. No rung is added and experiment=safe_docking stays as committed; the
+# held-out draws are evaluated once, after this is committed.

@@ -559,6 +559,16 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     assert _compose("experiment=safe_docking")["algo"]["saute"] is None
     assert seventeenth["robustness"]["seed"] == "${heldout_round17.seed}" and seventeenth["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round17"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 17)))
+    # the eighteenth round: the same rung, half the update epochs, as they are and with the three learning rates doubled
+    eighteenth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round18.yaml"))
+    assert eighteenth["rungs"] == tenth["rungs"] and "export" not in eighteenth
+    lr2x = ["algo.actor_lr=6.0e-4", "algo.critic_lr=2.0e-3", "algo.constraint.cost_critic_lr=2.0e-3"]
+    assert [(p["seeds"], p["overrides"]) for p in eighteenth["probes"]] == [
+        ([0, 1], ["experiment=safe_docking", "algo.update_epochs=5"]), ([0, 1], ["experiment=safe_docking", "algo.update_epochs=5", *lr2x])]
+    fast = _compose(*eighteenth["probes"][1]["overrides"])["algo"]
+    assert (fast["update_epochs"], fast["actor_lr"], fast["critic_lr"], fast["constraint"]["cost_critic_lr"]) == (5, 6e-4, 2e-3, 2e-3)
+    assert eighteenth["robustness"]["seed"] == "${heldout_round18.seed}" and eighteenth["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round18"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 18)))
 
 
 def _ladder_module():
