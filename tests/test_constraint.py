@@ -728,13 +728,13 @@ def test_the_trainer_passes_the_cost_advantage_switch_to_the_update(tmp_path, mo
 
     import wsr_ppo.run.train as run_train
 
-    seen, real = [], run_train.update
+    seen, real = [], run_train.start_update
 
     def spy(*a, **k):
         seen.append(k.get("standardize_cost_advantages"))
         return real(*a, **k)
 
-    monkeypatch.setattr(run_train, "update", spy)
+    monkeypatch.setattr(run_train, "start_update", spy)
     for mode in ("center", "standardize"):
         run_train.train(OmegaConf.to_container(OmegaConf.create(_compose(
             "experiment=safe_docking", f"algo.constraint.cost_advantages={mode}", "total_episodes=4", "algo.batch_episodes=4",
