@@ -197,14 +197,16 @@ def bench_paper_run(experiment: str = "paper") -> dict:
 
     arms = (("one", 1, False, "one process"), ("waited", 2, False, "2nd process, waited"), ("overlap", 2, True, "2nd process, overlapped"))
     out = {}
-    for key, procs, overlap, _ in arms:
-        trainer.OVERLAP = overlap
-        with tempfile.TemporaryDirectory() as d:
-            t0 = time.perf_counter()
-            s = trainer.train(paper_cfg(d, f"update_processes={procs}", experiment=experiment))
-            wall = time.perf_counter() - t0
-        out[key] = {"wall_s": wall, **s}
-    trainer.OVERLAP = True
+    try:
+        for key, procs, overlap, _ in arms:
+            trainer.OVERLAP = overlap
+            with tempfile.TemporaryDirectory() as d:
+                t0 = time.perf_counter()
+                s = trainer.train(paper_cfg(d, f"update_processes={procs}", experiment=experiment))
+                wall = time.perf_counter() - t0
+            out[key] = {"wall_s": wall, **s}
+    finally:
+        trainer.OVERLAP = True
     standin = bench_update_standin()
     it = out["one"]["iterations"]
     returns = " / ".join(f"{out[k]['eval_deterministic']['return']:.6f}" for k, *_ in arms)

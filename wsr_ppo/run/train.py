@@ -172,8 +172,8 @@ class PPOAgent:
         """Phase 1: B complete episodes; phases 2-3: advantages, K epochs of PPO. Returns the rollout
         and the function that gives the iteration's metrics. With a critic process the critics' epochs
         are still running when this returns: they overlap the next iteration's rollout, which needs
-        only the actor, and that iteration waits for them before its advantages (bitwise the same run,
-        ~20% less time on two free cores); the trainer calls the function before a checkpoint."""
+        only the actor, and that iteration waits for them before its advantages (bitwise the same run;
+        experiment=safe_docking in 0.87x the time, make bench); the trainer calls the function before a checkpoint."""
         if self.collector is None:
             res, sa = self.s.algo.get("residual"), self.s.algo.get("saute")
             self.collector = Collector(backend, self.s.env.episode.max_steps, response_history(self.s), res and Residual(res, self.s.env),
@@ -394,8 +394,9 @@ def train(cfg, stop_after_iterations: int | None = None, overrides: list[str] | 
             # --- B complete episodes and the agent's learning on them
             t0 = time.perf_counter()
             ro, finish = agent.iteration(backend, iteration_seed(top["seed"], it), gen, where=f"iteration {it}", iteration=it)
+            checkpoint_due = (it + 1) % top["checkpoint_every"] == 0 or it + 1 == s.num_iterations
             stopping = stop_after_iterations is not None and it + 1 - it0 >= stop_after_iterations
-            sync = not overlap or (it + 1) % top["checkpoint_every"] == 0 or it + 1 == s.num_iterations or stopping
+            sync = not overlap or checkpoint_due or stopping
             if sync:
                 finish()  # the critics of this update: the checkpoint holds them
             t2 = time.perf_counter()
@@ -413,7 +414,7 @@ def train(cfg, stop_after_iterations: int | None = None, overrides: list[str] | 
                 write(*pending)
                 pending = None
             it += 1
-            if it % top["checkpoint_every"] == 0 or it == s.num_iterations:
+            if checkpoint_due:
                 save_checkpoint()
             bar.update(B)
             if stopping and it < s.num_iterations:
