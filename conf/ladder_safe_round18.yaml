@@ -10,8 +10,8 @@
 # with the critics overlapping the next rollout (2026-12-24, bitwise the same run) a run still took 352-404 s
 # alone on this day's machine. Measured before this file was written (seed 0, 300 episodes, alone, back to back,
 # 2026-12-24 00:40): the committed setting 27 s of training (update 20.7 s), algo.num_minibatches=16 23 s
-# (16.5 s: the arithmetic per sample dominates, 0.85x, not enough), algo.update_epochs=5 18 s (11.3 s, 0.67x:
-# ~250 s for the 4200 episodes). Probes: half the epochs as they are, and half the epochs with both networks'
+# (16.5 s: the arithmetic per sample dominates, 0.85x, not enough), algo.update_epochs=5 18 s (11.3 s: 0.67x the
+# training time, 0.55x the update's; the wording corrected 2026-12-24 after the round, the numbers unchanged). Probes: half the epochs as they are, and half the epochs with both networks'
 # (and the cost critic's) learning rates doubled, so that the Adam steps of an iteration move the weights about
 # as far as ten epochs did. The hope, not measured: the same policies in two thirds of the time.
 defaults:
@@ -34,7 +34,7 @@ validation:                 # what this round's choices are made on: seed 4242 a
 # and v0 100%, compound 73.5%, tied 99.5%). It qualifies if both its seeds dock on the nominal plant inside the
 # envelope (<= 0.5% of the steps above it, <= 0.5 mm/s over), pooled it loses no more than 2 points docked inside
 # the envelope on any of the four scenarios, and its mean nominal recovery is no more than 0.02 x the bound above
-# theirs; its gain is the update's time, 0.67x by the measurement above (both probes run the same number of
+# theirs; its gain is the run's time, 0.67x by the measurement above (both probes run the same number of
 # minibatch steps). If both qualify, the one with the larger pooled compound share goes on. The one that qualifies
 # becomes a rung whose seeds 2-4 are trained before anything else is decided, and experiment=safe_docking becomes
 # that rung only if, over its 5 seeds on the validation draws, it meets the same rule against the committed
