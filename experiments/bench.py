@@ -275,7 +275,7 @@ def bench_sb3(episodes: int, seed: int = 0) -> None:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("what", nargs="*", default=["sim", "train", "sb3"], choices=["sim", "train", "paper", "sb3"])
+    ap.add_argument("what", nargs="*", default=["sim", "train", "sb3"], choices=["sim", "train", "paper", "sb3", "bound"])
     ap.add_argument("--sizes", type=int, nargs="+", default=[1, 30, 1024, 4096])
     ap.add_argument("--episodes", type=int, default=90, help="training budget of 'train' (per worker count)")
     ap.add_argument("--experiment", default="paper", help="the run of 'paper' (e.g. safe_docking)")
@@ -290,6 +290,35 @@ def main() -> None:
         bench_paper_run(args.experiment)
     if "sb3" in args.what:
         bench_sb3(args.sb3_episodes)
+    if "bound" in args.what:
+        bench_bound()
+
+
+def bench_bound(draws: int = 200, repeats: int = 3) -> None:
+    """Seconds per solve of the time-optimal bound (wsr_ppo.controllers.time_optimal), best of
+    ``repeats``: the nominal start inside the envelope and without it, and ``draws`` compound draws
+    (what every comparison, validation and the frontier solve; its loop over the 4000 grid points is
+    the cost)."""
+    from envs import ArrestingGearVectorEnv, load_preset
+    from wsr_ppo.analysis.compare import with_scenario
+    from wsr_ppo.controllers import time_optimal
+    from wsr_ppo.controllers.model import PlantModel
+
+    p = load_preset("towing")
+    q = with_scenario(p, "compound")
+    env = ArrestingGearVectorEnv(draws, q, autoreset_mode="disabled")
+    env.reset(seed=3)
+    cases = {"nominal, in the envelope": (PlantModel.nominal(p), 2.5, 0.0, p, True),
+             "nominal, actuator limits alone": (PlantModel.nominal(p), 2.5, 0.0, p, False),
+             f"{draws} compound draws, in the envelope": (PlantModel.of_env(env), env.x, env.v, q, True)}
+    print("# time-optimal bound, seconds per solve (best of 3)")
+    for name, (model, x0, v0, params, envelope) in cases.items():
+        best = math.inf
+        for _ in range(repeats):
+            t = time.perf_counter()
+            time_optimal.solve(model, x0, v0, params, envelope=envelope)
+            best = min(best, time.perf_counter() - t)
+        print(f"{name:>40}: {best:.3f} s", flush=True)
 
 
 def bench_sim(sizes) -> None:

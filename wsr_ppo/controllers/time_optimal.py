@@ -44,11 +44,12 @@ def _pull(model: PlantModel, x, u):
     return -model.accel(x, v, T)
 
 
-def _brake(model: PlantModel, x, u):
+def _brake(model: PlantModel, x, u, before_dock: bool | None = None):
     """Largest deceleration -du/dt [m/s^2] of the approach: slack cable before the dock, full
-    pull past it (where the cable pulls back toward x = 0)."""
+    pull past it (where the cable pulls back toward x = 0). ``before_dock``: whether every x > 0,
+    if the caller knows it already."""
     v = -u
-    if np.all(x > 0.0):  # the common case: before the dock the cable goes slack
+    if np.all(x > 0.0) if before_dock is None else before_dock:  # the common case: before the dock the cable goes slack
         return model.hydro(v) / model.values["uuv.mass"]
     T = np.where(model.g(x) < 0.0, model.max_tension(x, v), 0.0)
     return model.accel(x, v, T)
@@ -151,31 +152,46 @@ def _dock_crossing(model: PlantModel, X, dx, v_dock: float):
 def _backward(model, X, dx, cap, Ef, cols, kx, kp, v_tol: float, store: bool = False):
     """Maximum braking backwards from each column's exit index kx; the time of min(F, B, caps)
     from the start up to index kp. Column c belongs to environment cols[c]. Returns (time (c,),
-    and with ``store`` the profiles min(F, B, caps) and min(B, caps), nan beyond the exit)."""
+    and with ``store`` the profiles min(F, B, caps) and min(B, caps), nan beyond the exit).
+
+    The hot loop of every bound: one step per grid point, so the number of array operations per
+    step is its cost. What does not change along the loop is computed once (2 dx, the exit's
+    energy, which rows lie before the dock), and a mask is applied only on the steps where it can
+    select anything (an exit at or above k; a column whose time stops below k): the same arithmetic
+    on every element, so the same bits."""
     grid = X.shape[0] - 1
-    dxc = dx[cols]
+    dxc, two_dxc = dx[cols], 2.0 * dx[cols]
+    e_exit = 0.5 * v_tol**2
+    before_dock = np.all(X[:, np.unique(cols)] > 0.0, axis=1)  # (K+1,) every column's x > 0 at row k
+    kx_min, kp_min, kp_max = (int(kx.min()), int(kp.min()), int(kp.max())) if cols.size else (grid, 0, 0)
+    exits = set(kx.tolist())
     Eb, T = np.full(cols.size, np.inf), np.zeros(cols.size)
     U = Ub = None
     if store:
         U, Ub = np.full((grid + 1, cols.size), np.nan), np.full((grid + 1, cols.size), np.nan)
-    u_next = None
-    for k in range(grid, -1, -1):
-        xk, capk = X[k, cols], cap[k, cols]
-        if k < grid:  # brake backwards from k + 1 to k (columns whose exit lies deeper than k)
-            live = k < kx
-            E0 = np.where(live, Eb, 0.0)
-            b0 = _brake(model, X[k + 1, cols], np.sqrt(2.0 * E0))
-            b1 = _brake(model, xk, np.sqrt(2.0 * np.maximum(E0 + b0 * dxc, 0.0)))
-            Eb = np.where(live, np.clip(Eb + 0.5 * (b0 + b1) * dxc, 0.0, capk), Eb)
-        Eb = np.where(k == kx, np.minimum(0.5 * v_tol**2, capk), np.where(k > kx, np.inf, Eb))
-        u = np.sqrt(2.0 * np.minimum(Eb, Ef[k, cols]))
-        if store:
-            U[k] = np.where(k <= kx, u, np.nan)
-            Ub[k] = np.where(k <= kx, np.sqrt(2.0 * np.minimum(Eb, capk)), np.nan)
-        if u_next is not None:  # time over [k, k + 1], up to the next shallower exit only
-            with np.errstate(divide="ignore"):
-                T += np.where(k < kp, 2.0 * dxc / (u + u_next), 0.0)
-        u_next = u
+    u_next = x_next = None
+    with np.errstate(divide="ignore"):
+        for k in range(grid, -1, -1):
+            xk, capk = X[k, cols], cap[k, cols]
+            if k < grid:  # brake backwards from k + 1 to k (columns whose exit lies deeper than k)
+                live = k < kx
+                E0 = np.where(live, Eb, 0.0) if k >= kx_min else Eb
+                b0 = _brake(model, x_next, np.sqrt(2.0 * E0), bool(before_dock[k + 1]))
+                b1 = _brake(model, xk, np.sqrt(2.0 * np.maximum(E0 + b0 * dxc, 0.0)), bool(before_dock[k]))
+                Eb_new = np.minimum(np.maximum(Eb + 0.5 * (b0 + b1) * dxc, 0.0), capk)  # np.clip's arithmetic
+                Eb = np.where(live, Eb_new, Eb) if k >= kx_min else Eb_new
+            if k in exits:
+                Eb = np.where(k == kx, np.minimum(e_exit, capk), Eb)
+            if k > kx_min:
+                Eb = np.where(k > kx, np.inf, Eb)
+            u = np.sqrt(2.0 * np.minimum(Eb, Ef[k, cols]))
+            if store:
+                U[k] = np.where(k <= kx, u, np.nan)
+                Ub[k] = np.where(k <= kx, np.sqrt(2.0 * np.minimum(Eb, capk)), np.nan)
+            if u_next is not None and k < kp_max:  # time over [k, k + 1], up to the next shallower exit only
+                dt = two_dxc / (u + u_next)
+                T += dt if k < kp_min else np.where(k < kp, dt, 0.0)
+            u_next, x_next = u, xk
     return T, U, Ub
 
 
