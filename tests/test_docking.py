@@ -281,7 +281,7 @@ def test_anneal_lr_falls_linearly_to_zero_and_is_off_by_default(tmp_path):
 # update_processes=1: the suite's two workers already fill both cores, so the critic process only adds its
 # start and its pipe (measured: 75 s of CPU against 60 s for one of these runs); the episodes are bitwise the
 # same either way (test_critic_process.py)
-CHEAP = ("total_episodes=300", "algo.batch_episodes=10", "env.episode.x0=1.0", "env.episode.max_steps=400",
+CHEAP = ("algo.batch_episodes=10", "env.episode.x0=1.0", "env.episode.max_steps=400",
          "eval.episodes=1", "checkpoint_every=1000", "progress=false", "update_processes=1")
 PLANT = {"episode.x0": 1.0, "episode.max_steps": 400, "episode.terminate_on_success": False}
 
@@ -294,13 +294,13 @@ def _final_state(policy, plant) -> dict[str, float]:
     return {k: float(m[k][0]) for k in ("final_abs_x_m", "overshoot_m", "return")}
 
 
-def _cheap_run(tmp_path: Path, experiment: str) -> dict[str, float]:
-    """Train ``experiment`` on the cheap budget; the deterministic policy's episode on the nominal plant."""
+def _cheap_run(tmp_path: Path, experiment: str, episodes: int) -> dict[str, float]:
+    """Train ``experiment`` for ``episodes`` on the cheap budget; the deterministic policy's episode on the nominal plant."""
     from wsr_ppo.analysis.evaluation import force_policy
     from wsr_ppo.run.train import load_actor, train
 
     with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
-        cfg = compose(config_name="config", overrides=[f"experiment={experiment}", f"run_dir={tmp_path / experiment}", *CHEAP])
+        cfg = compose(config_name="config", overrides=[f"experiment={experiment}", f"run_dir={tmp_path / experiment}", f"total_episodes={episodes}", *CHEAP])
     train(OmegaConf.to_container(cfg, resolve=True))
     actor, s = load_actor(tmp_path / experiment)
     return _final_state(force_policy(actor, s.env), load_preset("towing", **PLANT))
@@ -313,10 +313,13 @@ def test_on_a_cheap_budget_the_docking_variant_learns_to_approach_the_dock_and_t
     # dock. Untrained, either policy's mean is ~0 (out_gain 0.01), a constant 900 N: it ends 0.397 m
     # out. Measured (seed 0, 300 episodes): experiment=docking ends 0.118 m out without overshoot;
     # the paper's settings run 0.125 m past the dock and stay there. (On the paper's own Table 1
-    # reward the two are close: -2325 paper, -2355 docking.)
+    # reward the two are close: -2325 paper, -2355 docking.) The docking run gets half that budget
+    # (2026-12-24): after 150 episodes it ends 0.112, 0.112, 0.095 m out (seeds 0, 1, 2; 100 episodes:
+    # 0.141 and 0.102 m), never past the dock. The paper's settings need the 300: after 200 and 150
+    # episodes they still end 0.30 and 0.38 m out, not yet past it.
     plant = load_preset("towing", **PLANT)
     untrained = _final_state(lambda x, v: np.full(x.shape, 900.0), plant)
     assert untrained["final_abs_x_m"] == pytest.approx(0.397, abs=0.001) and untrained["overshoot_m"] == 0.0
-    dock, paper = _cheap_run(tmp_path, "docking"), _cheap_run(tmp_path, "paper")
+    dock, paper = _cheap_run(tmp_path, "docking", 150), _cheap_run(tmp_path, "paper", 300)
     assert dock["final_abs_x_m"] < 0.5 * untrained["final_abs_x_m"] and dock["overshoot_m"] < 0.02, dock  # closes in, never passes
     assert paper["overshoot_m"] > 0.1, paper  # rides the envelope past the dock

@@ -153,10 +153,10 @@ def test_an_optuna_search_stores_its_study_returns_the_validation_objective_and_
     db = tmp_path / "study.db"
     common = ["-m", "hparams_search=safe_docking_constraint", "experiment=smoke", "validation.episodes=6", "validation.horizon_s=30.0", f"hydra.sweeper.storage=sqlite:///{db}",
               "hydra/launcher=basic"]  # the trials one after another in this process: no worker pool to start
-    first = _script("train", *common, "hydra.sweeper.n_trials=3", f"hydra.sweep.dir={tmp_path / 'a'}", cwd=tmp_path)
+    first = _script("train", *common, "hydra.sweeper.n_trials=2", f"hydra.sweep.dir={tmp_path / 'a'}", cwd=tmp_path)  # one batch of n_jobs=2
     assert first.returncode == 0, first.stderr[-3000:]
     rows = read_report(tmp_path / "a")
-    assert [r["status"] for r in rows] == ["COMPLETED"] * 3
+    assert [r["status"] for r in rows] == ["COMPLETED"] * 2
     for r in rows:  # each trial's objective is its summary's validation score, on the validation seed
         v = json.loads((Path(r["run_dir"]) / "summary.json").read_text())["validation"]
         assert float(r["objective"]) == v["docked_in_envelope"] and v["seed"] == 4242 and v["episodes"] == 6
@@ -164,6 +164,6 @@ def test_an_optuna_search_stores_its_study_returns_the_validation_objective_and_
     again = _script("train", *common, "hydra.sweeper.n_trials=1", f"hydra.sweep.dir={tmp_path / 'b'}", cwd=tmp_path)
     assert again.returncode == 0, again.stderr[-3000:]
     study = optuna.load_study(study_name="safe_docking_constraint", storage=f"sqlite:///{db}")
-    assert len(study.trials) == 4 and all(t.state.name == "COMPLETE" for t in study.trials)  # resumed: the 4th trial joined the 3
-    assert {t.value for t in study.trials[:3]} == {float(r["objective"]) for r in rows}
+    assert len(study.trials) == 3 and all(t.state.name == "COMPLETE" for t in study.trials)  # resumed: the 3rd trial joined the 2
+    assert {t.value for t in study.trials[:2]} == {float(r["objective"]) for r in rows}
     assert (tmp_path / "b" / "optimization_results.yaml").is_file()
