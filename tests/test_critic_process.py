@@ -151,8 +151,11 @@ def test_the_critics_overlapping_the_next_rollout_give_bitwise_the_one_process_r
             events.append(_name)
             return _f(*args, **kwargs)
         monkeypatch.setattr(cls, name, spy)
-    common = ("algo=safe_docking", "algo.anneal_lr=true", "algo.num_minibatches=4", "algo.update_epochs=2", "total_episodes=24", "checkpoint_every=3",
-              "eval.episodes=1")  # 8 minibatch steps an update: what is checked is the order and the bits, not the learning
+    # 8 minibatch steps an update: what is checked is the order and the bits, not the learning; no stop-point feature, so
+    # that the run's TorchScript export compiles under mutmut too (its trampolines wrap the feature's forward, which
+    # TorchScript cannot compile), and make mutation's fast tier runs this test against the update's mutants
+    common = ("algo=safe_docking", "algo.features=null", "algo.anneal_lr=true", "algo.num_minibatches=4", "algo.update_epochs=2", "total_episodes=24",
+              "checkpoint_every=3", "eval.episodes=1")
     train(_cfg(tmp_path, "one", "update_processes=1", *common))
     assert "submit" not in events
     events.clear()
