@@ -49,7 +49,9 @@ def _brake(model: PlantModel, x, u, before_dock: bool | None = None):
     pull past it (where the cable pulls back toward x = 0). ``before_dock``: whether every x > 0,
     if the caller knows it already."""
     v = -u
-    if np.all(x > 0.0) if before_dock is None else before_dock:  # the common case: before the dock the cable goes slack
+    if before_dock is None:
+        before_dock = bool(np.all(x > 0.0))
+    if before_dock:  # the common case: before the dock the cable goes slack
         return model.hydro(v) / model.values["uuv.mass"]
     T = np.where(model.g(x) < 0.0, model.max_tension(x, v), 0.0)
     return model.accel(x, v, T)
