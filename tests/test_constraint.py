@@ -255,6 +255,44 @@ def test_standardized_cost_advantages_are_divided_by_their_std_and_the_reward_si
             assert torch.equal(x, y)
 
 
+def test_standardized_cost_advantages_take_the_std_the_reward_side_takes():
+    """adv_norm_std: unbiased divides both advantages by the n - 1 std (SB3's), not only the reward's."""
+    actor, critic, cc, b = _batch_with_costs(n=6)  # few samples: n - 1 and n differ by 20%
+    lam = 0.7
+    s = PPOSettings(update_epochs=1, num_minibatches=1, max_grad_norm=None, adv_norm_std="unbiased")
+    a, c, k = copy.deepcopy(actor), copy.deepcopy(critic), copy.deepcopy(cc)
+    o = _opts(a, c, k)
+    update(a, c, o[0], o[1], b, s, torch.Generator().manual_seed(0), cost=(k, o[2], lam), standardize_cost_advantages=True)
+    ac, ar = b.cost_advantages, b.advantages
+    adv = ((ar - ar.mean()) / (ar.std(unbiased=True) + 1e-8) - lam * (ac - ac.mean()) / (ac.std(unbiased=True) + 1e-8)) / (1.0 + lam)
+    a2, c2 = copy.deepcopy(actor), copy.deepcopy(critic)
+    b2 = Batch(obs=b.obs, actions=b.actions, logp=b.logp, advantages=adv, returns=b.returns, values=b.values)
+    update(a2, c2, *_opts(a2, c2), b2, PPOSettings(update_epochs=1, num_minibatches=1, max_grad_norm=None, normalize_advantages=False),
+           torch.Generator().manual_seed(0))
+    for x, y in zip(a.parameters(), a2.parameters()):
+        torch.testing.assert_close(x, y, rtol=0, atol=1e-7)
+
+
+def test_start_update_has_the_defaults_of_update():
+    """The trainer calls start_update (the critics may finish later); its defaults are update's: errors
+    located "at update", the cost advantages centred, not standardised."""
+    from wsr_ppo.algos.ppo import start_update
+
+    actor, critic, cc, b = _batch_with_costs()
+    s = PPOSettings(update_epochs=1, num_minibatches=1, max_grad_norm=None)
+    runs = []
+    for go in (lambda *a, **k: start_update(*a, **k)(), lambda *a, **k: update(*a, standardize_cost_advantages=False, **k)):
+        a, c, k = copy.deepcopy(actor), copy.deepcopy(critic), copy.deepcopy(cc)
+        o = _opts(a, c, k)
+        go(a, c, o[0], o[1], b, s, torch.Generator().manual_seed(0), cost=(k, o[2], 1.5))
+        runs.append(a)
+    assert all(torch.equal(x, y) for x, y in zip(runs[0].parameters(), runs[1].parameters()))
+    b.returns[0] = math.nan
+    a, c = copy.deepcopy(actor), copy.deepcopy(critic)
+    with pytest.raises(FloatingPointError, match=r"^non-finite value loss = nan at update, epoch 0, minibatch 0;"):
+        start_update(a, c, *_opts(a, c), b, s, torch.Generator().manual_seed(0))()
+
+
 def test_the_cost_advantages_are_centred_by_default_and_saved_runs_read_as_centred():
     from wsr_ppo.run.config import settings, with_later_keys
 

@@ -62,6 +62,8 @@ def test_an_unknown_feature_is_refused_by_name():
     assert feature_layer(None, P) == (None, 0)
     with pytest.raises(ValueError, match=rf"^unknown feature 'stop_pont' \(known: {__import__('re').escape(str(FEATURES))}\)$"):
         feature_layer("stop_pont", P)
+    with pytest.raises(ValueError, match=r"^stop_point_drift reads the drift estimate: give its pull_scale$"):
+        feature_layer("stop_point_drift", P)
 
 
 def test_stop_point_computes_in_float64_from_float32_states():

@@ -6,9 +6,9 @@
 "wsr_ppo.analysis.evaluation.evaluate: sto = run(params, force_policy(actor, params, None, gen), episodes, seed=seed)": "None is falsy like False: the stochastic policy either way"
 "wsr_ppo.analysis.evaluation.episode_metrics: t = np.arange(1, T + 2) * dt": "t is only indexed at 0..T-1; the extra last element is never read"
 "wsr_ppo.analysis.evaluation.episode_metrics: dF = np.abs(np.diff(force, axis=0)) if T > 1 else np.zeros((2, n))": "one-step episodes: the sum and the max of zeros are 0 for any number of zero rows"
-"wsr_ppo.algos.ppo.update: logp = dist.log_prob(batch.actions[idx]).sum(+1)": "the minibatch log-probs are (n, act_dim): dim 1 is dim -1"
-"wsr_ppo.algos.ppo.update: entropy = dist.entropy().sum(+1).mean()": "the minibatch entropies are (n, act_dim): dim 1 is dim -1"
-"wsr_ppo.algos.ppo.update: actor_loss = pg_loss - s.ent_coef * entropy if (s.ent_coef) or True else pg_loss": "with ent_coef = 0 the bonus 0 * H adds nothing to the loss or its gradient"
+"wsr_ppo.algos.ppo.start_update: logp = dist.log_prob(batch.actions[idx]).sum(+1)": "the minibatch log-probs are (n, act_dim): dim 1 is dim -1"
+"wsr_ppo.algos.ppo.start_update: entropy = dist.entropy().sum(+1).mean()": "the minibatch entropies are (n, act_dim): dim 1 is dim -1"
+"wsr_ppo.algos.ppo.start_update: actor_loss = pg_loss - s.ent_coef * entropy if (s.ent_coef) or True else pg_loss": "with ent_coef = 0 the bonus 0 * H adds nothing to the loss or its gradient"
 "envs.hydraulics.HydraulicZOH.build: a1 = 1.0 / np.asarray(tau_v, dtype=None)              # spool pole [1/s]": "tau_v is a float or a float array: asarray keeps float64"
 "envs.hydraulics.HydraulicZOH.build: a1 = 1.0 / np.asarray(tau_v, )              # spool pole [1/s]": "tau_v is a float or a float array: asarray keeps float64"
 "envs.hydraulics.HydraulicZOH.build: close = np.abs(da) <= 1e-9 * np.maximum(a1, a2)": "differs only when |a2 - a1| equals 1e-9 max(a1, a2) exactly, where both branches agree with the matrix exponential to 1e-7"
@@ -59,8 +59,8 @@
 'wsr_ppo.algos.critic_process.CriticProcess.result: code = self._proc.wait(timeout=None) if self._proc.poll() is None else self._proc.returncode': "the worker has exited (EOF on its stdout): wait returns at once, whatever its timeout"
 'wsr_ppo.algos.critic_process.CriticProcess.result: code = self._proc.wait(timeout=6.0) if self._proc.poll() is None else self._proc.returncode': "the worker has exited (EOF on its stdout): wait returns at once, whatever its timeout"
 'wsr_ppo.algos.critic_process.CriticProcess.result: code = self._proc.wait(timeout=5.0) if self._proc.poll() is not None else self._proc.returncode': "the worker has exited (EOF on its stdout): poll() reaped it, and wait returns the same exit code at once"
-'wsr_ppo.algos.ppo.update: opt.zero_grad(set_to_none=None)': 'gradients zeroed instead of freed: backward then writes the same values, the step is the same'
-'wsr_ppo.algos.ppo.update: opt.zero_grad(set_to_none=False)': 'gradients zeroed instead of freed: backward then writes the same values, the step is the same'
+'wsr_ppo.algos.ppo.start_update: opt.zero_grad(set_to_none=None)': 'gradients zeroed instead of freed: backward then writes the same values, the step is the same'
+'wsr_ppo.algos.ppo.start_update: opt.zero_grad(set_to_none=False)': 'gradients zeroed instead of freed: backward then writes the same values, the step is the same'
 'wsr_ppo.algos.ppo._clip: if s.grad_clip == "joint" and len(groups) >= 1:': 'joint clipping keeps the critics in this process (ppo.critics_apart), so _clip always gets two groups or more there'
 'wsr_ppo.algos.critic_process.CriticProcess.result: body = _read(out, _LEN.unpack(size)[0]) if tag in (b"K", b"E") or size else None': "the worker writes only b'K' or b'E' before a length; at EOF the tag is b'' and the size None, so the or is false where the and is"
 'wsr_ppo.analysis.evaluation.episode_metrics: docked = box[-1] & entered & (at_rest if (rest_v_tol is not None) or True else True)': 'without rest_v_tol, at_rest is |v| < success_v_tol at the end, which box[-1] already requires'
