@@ -311,7 +311,7 @@ def bench_bound(draws: int = 200, repeats: int = 3) -> None:
     cases = {"nominal, in the envelope": (PlantModel.nominal(p), 2.5, 0.0, p, True),
              "nominal, actuator limits alone": (PlantModel.nominal(p), 2.5, 0.0, p, False),
              f"{draws} compound draws, in the envelope": (PlantModel.of_env(env), env.x, env.v, q, True)}
-    print("# time-optimal bound, seconds per solve (best of 3)")
+    print(f"# time-optimal bound, seconds per solve (best of {repeats})")
     for name, (model, x0, v0, params, envelope) in cases.items():
         best = math.inf
         for _ in range(repeats):

@@ -137,6 +137,26 @@ def test_bound_equals_the_analytic_bang_bang_time(envelope):
 
 
 @pytest.mark.slow
+def test_a_draw_has_the_same_bound_alone_and_in_a_batch(towing):
+    """The backward pass skips its masks on the steps where no column of the batch needs them (by the batch's
+    shallowest exit and time limit): a draw's bound and profile may not depend on the draws solved beside it.
+    rtol 1e-12, not bits: another CPU's vector kernels may treat a batch's tail elements apart."""
+    q = towing.replace(**COMPOUND)
+    env = ArrestingGearVectorEnv(3, q, autoreset_mode="disabled")
+    env.reset(seed=5)
+    model = PlantModel.of_env(env)
+    batch = time_optimal.solve(model, env.x, env.v, q)
+    for i in range(3):
+        alone = time_optimal.solve(model.take(np.array([i])), env.x[i:i + 1], env.v[i:i + 1], q)
+        np.testing.assert_allclose(alone.time, batch.time[i:i + 1], rtol=1e-12)
+        np.testing.assert_allclose(alone.speed[:, 0], batch.speed[:, i], rtol=1e-12, equal_nan=True)
+        assert alone.k_exit[0] == batch.k_exit[i]
+    assert len({int(k) for k in batch.k_exit}) > 1  # the draws exit at different grid points: the skips differ by column
+    empty = time_optimal.solve(model.take(np.array([], dtype=int)), np.zeros(0), np.zeros(0), q)
+    assert empty.time.shape == (0,) and empty.speed.shape == (4001, 0)
+
+
+@pytest.mark.slow
 def test_bound_is_below_every_controller_and_a_brute_force_search():
     """On the nominal scenario and 12 compound draws: the bound (actuator limits alone) <= the
     first entry of every controller that docks; with the envelope, <= every controller that kept

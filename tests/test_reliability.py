@@ -36,7 +36,7 @@ TRAIN = [sys.executable, str(ROOT / "experiments" / "train.py")]
 FAULTY_TRAIN = [sys.executable, str(ROOT / "tests" / "fault_injection.py")]
 # 15 iterations of 4 episodes of up to 300 steps: long enough to be killed at chosen points. Two epochs of two
 # minibatches: what is checked is the bytes after kills and resumes, not learning, and Table 4's 10 x 32 small
-# minibatch steps were ~90% of each run (62 s for the kill test's six runs, 2026-12-24)
+# minibatch steps were 87% of each run's training (18.6 of 21.4 s; the kill test 62 s in the suite, 2026-12-24)
 KILLABLE = ("experiment=smoke", "progress=false", "total_episodes=60", "checkpoint_every=3", "env.episode.max_steps=300",
             "eval.episodes=2", "algo.update_epochs=2", "algo.num_minibatches=2")
 

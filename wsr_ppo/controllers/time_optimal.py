@@ -159,8 +159,8 @@ def _backward(model, X, dx, cap, Ef, cols, kx, kp, v_tol: float, store: bool = F
     The hot loop of every bound: one step per grid point, so the number of array operations per
     step is its cost. What does not change along the loop is computed once (2 dx, the exit's
     energy, which rows lie before the dock), and a mask is applied only on the steps where it can
-    select anything (an exit at or above k; a column whose time stops below k): the same arithmetic
-    on every element, so the same bits."""
+    select anything (a column whose exit lies at or above k; one whose time stops below k): the same
+    arithmetic on every element, so the same bits."""
     grid = X.shape[0] - 1
     dxc, two_dxc = dx[cols], 2.0 * dx[cols]
     e_exit = 0.5 * v_tol**2
@@ -182,10 +182,8 @@ def _backward(model, X, dx, cap, Ef, cols, kx, kp, v_tol: float, store: bool = F
                 b1 = _brake(model, xk, np.sqrt(2.0 * np.maximum(E0 + b0 * dxc, 0.0)), bool(before_dock[k]))
                 Eb_new = np.minimum(np.maximum(Eb + 0.5 * (b0 + b1) * dxc, 0.0), capk)  # np.clip's arithmetic
                 Eb = np.where(live, Eb_new, Eb) if k >= kx_min else Eb_new
-            if k in exits:
+            if k in exits:  # (above its exit a column's Eb is still the inf it started with: no step is live there)
                 Eb = np.where(k == kx, np.minimum(e_exit, capk), Eb)
-            if k > kx_min:
-                Eb = np.where(k > kx, np.inf, Eb)
             u = np.sqrt(2.0 * np.minimum(Eb, Ef[k, cols]))
             if store:
                 U[k] = np.where(k <= kx, u, np.nan)
