@@ -33,6 +33,12 @@ learned:                    # group -> committed policies (policies/index.md)
   safe_docking: [safe_docking_seed0, safe_docking_seed1, safe_docking_seed2, safe_docking_seed3, safe_docking_seed4]   # since round 9 (2026-12-22)
   safe_docking_round3: [safe_docking_round3_seed0, safe_docking_round3_seed1, safe_docking_round3_seed2, safe_docking_round3_seed3, safe_docking_round3_seed4]   # rounds 3-8
   safe_sensors: [safe_sensors_seed0, safe_sensors_seed1, safe_sensors_seed2, safe_sensors_seed3, safe_sensors_seed4]
+# paired.csv / paired.md: each learned group against each classical controller and against the ceiling on
+# the same draws (experiments/robustness.py, paired). The margin is issue 19's "within 2 points of the
+# in-envelope ceiling", set by the issue before any safe variant was trained, not chosen here.
+paired:
+  groups: [safe_docking]    # the learned groups paired.md lists (paired.csv holds every group)
+  ceiling_margin: 0.02      # rate: "within the margin" where the 95% interval of ceiling - group lies below it
 
 hydra:
   run:

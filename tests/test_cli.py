@@ -44,6 +44,7 @@ def _cases(tmp: Path):
         ("robustness", ["scenarios=[nope]", f"out_dir={tmp / 'rob'}"], r"scenarios: unknown scenario 'nope'"),
         ("robustness", ["classical=[pid]", f"out_dir={tmp / 'rob'}"], r"classical\.pid: not a controller of conf/compare\.yaml"),
         ("robustness", ["episodes=0", f"out_dir={tmp / 'rob'}"], r"episodes: must be an integer >= 1"),
+        ("robustness", ["paired.groups=[kedt_pid]", f"out_dir={tmp / 'rob'}"], r"paired\.groups: .kedt_pid. is not a learned group"),
         ("robustness", ["learned.docking=[no_such_policy]", f"out_dir={tmp / 'rob'}"], r"no_such_policy"),
         ("reproduce", ["stage=fly", f"out_dir={tmp / 'rep'}"], r"stage: must be 'all' or 'export'"),
         ("simulate", ["env.friction.mu_s=0.1"], r"env\.friction\.mu_s"),
