@@ -96,7 +96,7 @@ tune: $(STAMP) ## the classical controllers' tunings -> docs/results/tuning/: th
 
 # Every controller (committed policies, classical controllers in both tunings) on the same held-out
 # draws of every scenario, the sensor scenarios included; no training.
-robustness: $(STAMP) ## the fair robustness table, its headline and Fig 16 from the committed policies -> docs/results/robustness/ (27 min on 2026-12-23 with the three controllers held to nominal limits, one core, the other partly busy (a tuning, tests); 24 min with the load-cell trackers, the other core mostly idle; 22 min before them beside another job)
+robustness: $(STAMP) ## the fair robustness table, its headline, the per-draw outcomes and paired tests, and Fig 16 from the committed policies -> docs/results/robustness/ (27 min on 2026-12-23 with the three controllers held to nominal limits, one core, the other partly busy (a tuning, tests); 24 min with the load-cell trackers, the other core mostly idle; 22 min before them beside another job; 41 min on 2026-12-24 beside a mutation run on both cores, 64 s of it the paired tests)
 	$(PY) experiments/robustness.py
 	$(PY) experiments/figures.py
 

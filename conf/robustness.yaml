@@ -1,6 +1,6 @@
 # experiments/robustness.py: every controller on the same held-out draws of every scenario, the
 # sensor scenarios included (issue 24): the fair table, its headline and Fig 16. No training.
-#   python experiments/robustness.py                 # = make robustness (22 min, measured beside another job)
+#   python experiments/robustness.py                 # = make robustness (22-40 min, see the Makefile; no training)
 #   python experiments/robustness.py scenarios=[sensors] episodes=100 out_dir=/tmp/rob
 defaults:
   - env: towing

@@ -149,3 +149,28 @@ def test_robustness_writes_every_controller_and_the_pooled_rows_from_committed_p
     pairs = list(csv.DictReader(open(out / "paired.csv")))
     assert {(r["against"], r["measure"]) for r in pairs} == {(a, m) for a in ("ceiling", "kedt_pid") for m in ("docked_in_envelope", "docked")}
     assert "## docking" in (out / "paired.md").read_text()
+
+
+def test_the_committed_outcomes_add_up_to_the_committed_table_and_pairs():
+    """docs/results/robustness/: each controller's per-draw outcomes give robustness.csv's counts, and
+    paired.csv's rates and differences (an interval recomputed: the resamples are seeded)."""
+    res = ROOT / "docs" / "results" / "robustness"
+    draws = list(csv.DictReader(gzip.open(res / "outcomes.csv.gz", "rt")))
+    table = [r for r in csv.DictReader(open(res / "robustness.csv")) if r["member"] != "pooled"]
+    assert {r["scenario"] for r in draws} == {r["scenario"] for r in table} and len(draws) == 1000 * len({r["scenario"] for r in table})
+    by_scenario = {scen: [d for d in draws if d["scenario"] == scen] for scen in {r["scenario"] for r in table}}
+    for r in table:
+        mine = by_scenario[r["scenario"]]
+        assert int(r["count"]) == sum(int(d[r["member"]]) & robustness.CODE[r["measure"]] > 0 for d in mine), (r["scenario"], r["member"], r["measure"])
+        assert float(r["docking_possible"]) == sum(d["possible"] == "1" for d in mine) / len(mine)
+    pairs = {(r["scenario"], r["group"], r["against"], r["measure"]): r for r in csv.DictReader(open(res / "paired.csv"))}
+    comp = by_scenario["compound"]
+    seeds = np.array([[int(d[f"safe_docking_seed{k}"]) & 4 > 0 for d in comp] for k in range(5)])
+    matched = np.array([int(d["kedt_pid_robust_feasible_matched"]) & 4 > 0 for d in comp])
+    r = pairs["compound", "safe_docking", "kedt_pid_robust_feasible_matched", "docked_in_envelope"]
+    d = paired_difference(seeds, matched)
+    assert float(r["diff"]) == pytest.approx(d["diff"]) and float(r["rate"]) == pytest.approx(seeds.mean())
+    assert (float(r["ci_low"]), float(r["ci_high"])) == pytest.approx((d["ci_low"], d["ci_high"]))
+    assert float(r["mcnemar_p_max"]) == pytest.approx(max(mcnemar_exact(s, matched) for s in seeds))
+    possible = np.array([d["possible"] == "1" for d in comp])
+    assert float(pairs["compound", "safe_docking", "ceiling", "docked_in_envelope"]["diff"]) == pytest.approx(seeds.mean() - possible.mean())
