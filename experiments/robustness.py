@@ -183,6 +183,11 @@ def check_paired(c: dict, groups: dict[str, list[tuple[str, str]]]) -> float:
     return float(margin)
 
 
+def _p_range(r: dict) -> str:
+    lo, hi = f"{r['mcnemar_p_min']:.2g}", f"{r['mcnemar_p_max']:.2g}"
+    return lo if lo == hi else f"{lo} to {hi}"
+
+
 def paired_table(rows: list[dict], c: dict) -> str:
     """paired.md: the ``paired.groups``' rows, docked inside the envelope, pairs that differ on some draw."""
     margin = c["paired"]["ceiling_margin"]
@@ -208,7 +213,7 @@ def paired_table(rows: list[dict], c: dict) -> str:
                 continue
             out.append(f"| {r['scenario']} | {r['against']} | {r['tuning']} | {100 * r['rate']:.1f}% | {100 * r['against_rate']:.1f}% | "
                        f"{100 * r['diff']:+.1f} | [{100 * r['ci_low']:+.1f}, {100 * r['ci_high']:+.1f}] | {r['draws_above']} / {r['draws_below']} | "
-                       f"{r['mcnemar_p_min']:.2g}-{r['mcnemar_p_max']:.2g} | {r['verdict']} |")
+                       f"{_p_range(r)} | {r['verdict']} |")
         out += ["", f"{same} pairs equal on every draw (both 100% or the same draws) are not listed.", ""]
     return "\n".join(out)
 
