@@ -69,11 +69,12 @@ PART ?= algos loop plant-step plant-setup physics
 mutation: $(STAMP) ## mutation testing of the core modules with the fast tests -> docs/results/mutation/<part>/ (5 parts, PART=algos|loop|plant-step|plant-setup|physics)
 	$(PY) -m pip install -q -e ".[dev,mutation]"
 	rm -rf mutants
+	commit=$$(git rev-parse --short HEAD)$$(git diff --quiet HEAD -- || echo +dirty); \
 	status=0; for part in $(PART); do \
 	  globs=$$($(PY) experiments/mutation_report.py --part $$part --globs) || exit 2; \
 	  start=$$(date +%s); \
 	  OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(PY) -m mutmut run --max-children $(TEST_JOBS) $$globs || exit 1; \
-	  $(PY) experiments/mutation_report.py --part $$part --seconds $$(( $$(date +%s) - start )) --cores $(TEST_JOBS) || status=1; \
+	  $(PY) experiments/mutation_report.py --part $$part --seconds $$(( $$(date +%s) - start )) --cores $(TEST_JOBS) --commit $$commit || status=1; \
 	done; exit $$status
 
 bench: $(STAMP) ## simulator and training throughput, the paper run's wall-clock, ours vs Stable-Baselines3 (~25 min)

@@ -148,6 +148,8 @@ def main() -> int:
     ap.add_argument("--globs", action="store_true", help="print the part's mutant name globs for mutmut run, and stop")
     ap.add_argument("--seconds", type=float, help="the part's mutmut run, wall-clock [s] (make mutation measures it)")
     ap.add_argument("--cores", type=int, help="mutmut run --max-children of that run")
+    ap.add_argument("--commit", help="the commit the mutants were copied from (make mutation reads it before the part's run; "
+                                     "default: HEAD now, which a commit during a run would mislabel)")
     args = ap.parse_args()
     out = LISTS / args.part
     configured = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["mutmut"]["only_mutate"]
@@ -231,7 +233,7 @@ def main() -> int:
         lines += ["## Listed but not found (the code changed: review equivalent.yaml / slow_only.yaml)", ""] + [f"- `{k}`" for k in stale]
     (out / "report.md").write_text("\n".join(lines) + "\n")
     if args.seconds is not None:
-        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, cwd=ROOT).stdout.strip()
+        commit = args.commit or subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, cwd=ROOT).stdout.strip()
         (out / "run.json").write_text(json.dumps({"seconds": round(args.seconds), "cores": args.cores, "commit": commit or None}) + "\n")
     _index()
     print("\n".join(lines[5 : 7 + len(rows) + 1]))
