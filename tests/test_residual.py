@@ -125,6 +125,25 @@ def test_the_rollout_composes_as_the_evaluation_on_the_measured_state_and_pull()
     assert (ev["force_cmd"] < base["force_cmd"] - 100.0).mean() > 0.9  # the correction acted
 
 
+def test_a_stateful_base_and_a_history_actor_restart_with_each_batch_in_the_rollout_and_the_evaluation():
+    """KEDT+PID keeps an integrator per environment (its reset(n) sizes it): the rollout and the evaluation reset
+    the base with their batch's size, and a history actor's inputs with it, so a second batch flies as the first."""
+    kedt = {"kind": "kedt_pid", "v_c": 0.04, "x_b": 1.5, "kp": 1.0e5, "ki": 1.0e4, "kd": 1.0e5, "tf": 0.5}
+    p = P.replace(**{"episode.max_steps": 60})
+    spec = SPEC | {"base": kedt}
+    torch.manual_seed(0)
+    actor = Actor(obs_dim=4, history=5, residual=spec)  # 2 response inputs: x, v, mean acceleration, mean command
+    policy = force_policy(actor, p)
+    first, second, other = run(p, policy, 3, seed=5), run(p, policy, 3, seed=5), run(p, policy, 2, seed=6)
+    np.testing.assert_array_equal(first["force_cmd"], second["force_cmd"])  # the history and the integrator restarted
+    assert other["force_cmd"].shape[1] == 2
+    h = ResponseHistory(5, p.episode.dt, p.reward.v_max)
+    ro = Collector(make_backend(p, 3, 0), 60, h, Residual(spec, p)).collect(actor, 5, torch.Generator().manual_seed(0))
+    assert ro.actions.shape[1] == 3 and torch.isfinite(ro.rewards).all()
+    plain = force_policy(Actor(residual=spec), p)  # no history: a plain function under the residual, nothing of its own to reset
+    np.testing.assert_array_equal(run(p, plain, 2, seed=5)["force_cmd"], run(p, plain, 2, seed=5)["force_cmd"])
+
+
 def test_the_base_reads_no_pull_on_an_episodes_first_step_and_the_last_steps_after():
     p = P.replace(**{"episode.max_steps": 20})
     res = _residual(np.full(2, 900.0))

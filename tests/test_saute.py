@@ -99,6 +99,17 @@ def test_the_rollout_appends_the_budget_left_and_replaces_the_reward_once_it_is_
     assert not np.array_equal(ro.rewards.numpy(), plain.rewards.numpy())
 
 
+def test_the_reshaped_rewards_are_zero_past_each_episodes_end():
+    """Episodes of a batch that end at different steps (past the safe range's near edge, from a spread of starts):
+    the steps after an episode's end carry a reward of 0, as without the budget, never a non-finite one."""
+    p = load_preset("towing", **{"episode.max_steps": 200, "episode.x0": 0.3, "scenario.x0_range": 0.25, "episode.v0": -0.05,
+                                 "episode.safe_x_min": -0.05})
+    ro, _ = _rollout(p, SafetyBudget(30.0, -7.0))
+    valid = ro.valid.numpy()
+    assert len(set(ro.lengths.tolist())) > 1 and not valid.all()  # the case is not trivial: episodes of different lengths
+    assert np.isfinite(ro.rewards.numpy()).all() and (ro.rewards.numpy()[~valid] == 0.0).all()
+
+
 def test_the_evaluation_keeps_the_budget_the_rollout_kept():
     """force_policy of a Sauté actor appends the same z, step by step, as the training rollout on the same
     episodes: it spends the envelope cost of each state it reads, which is the env's cost where the sensors are exact."""
@@ -117,6 +128,11 @@ def test_the_evaluation_keeps_the_budget_the_rollout_kept():
     actor.seen.clear()
     run(p, policy, 3, steps=2, seed=3)
     np.testing.assert_array_equal(actor.seen[0][:, 2].numpy(), np.ones(3, dtype=np.float32))
+    # called directly, without a reset first (policy(x, v), as any controller): the first call has the whole budget
+    actor.seen.clear()
+    fresh = force_policy(actor, p)
+    fresh(np.array([2.5, 2.4]), np.array([-0.06, -0.01]))
+    np.testing.assert_array_equal(actor.seen[0][:, 2].numpy(), np.ones(2, dtype=np.float32))
 
 
 def test_the_saute_switch_is_off_everywhere_and_its_configs_are_refused_where_it_does_not_apply():
@@ -191,7 +207,7 @@ def test_the_collector_refuses_the_budget_beside_the_plant_response_inputs():
     p = load_preset("towing", **{"episode.max_steps": 10})
     backend = make_backend(p, 1, 0, 5.0, 30.0)
     try:
-        with pytest.raises(ValueError, match="does not combine with the plant-response inputs"):
+        with pytest.raises(ValueError, match=r"^saute: the safety budget does not combine with the plant-response inputs \(algo\.history\)$"):
             Collector(backend, 10, ResponseHistory(4, p.episode.dt, p.reward.v_max), saute=SafetyBudget(1.0, -1.0))
     finally:
         backend.close()

@@ -23,7 +23,6 @@
 : 'lambda_max None: clamp_(0, None) clamps at 0 only, the same as an upper bound of inf'
 ? 'wsr_ppo.algos.lagrange.Lagrange.update: self._lam.clamp_(0.0, self.lambda_max if self.lambda_max is not None else float("INF"))'
 : float('INF') is the same inf as float('inf')
-'wsr_ppo.rollout.episodes.Collector.__init__: self._obs = np.zeros((self.T + 2, B, 2 + (history.inputs if history else 0)), dtype=np.float32)': 'the buffer gets one row more; only obs[: T + 1] is ever written or returned'
 'wsr_ppo.run.bookkeeping.batch_charts: "charts/recovery_time": float(rec.mean()) if (rec.size) or True else math.nan,': the mean of no recovery times is nan (with numpy's warning), the same nan
 'wsr_ppo.algos.critic_process._fit: opt = opt_class(net.parameters(), )': "load_state_dict then restores every param-group setting (lr, eps, betas, fused) from the trainer's optimiser"
 'wsr_ppo.algos.critic_process._serve: return': 'the loop is the last statement of the function: return and break both end it'
@@ -111,12 +110,24 @@
 "envs.arresting_gear.ArrestingGearVectorEnv._refresh_derived: self._delta = 1.0 if np.all(None) else delta  # scalar 1.0: no pow in the hot path": "np.all(None) is False: delta is then kept as the array of ones, and x ** 1.0 is x exactly (IEEE pow), only the fast path is lost"
 "wsr_ppo.analysis.evaluation.force_policy: a, _ = actor.act(obs, deterministic=None, generator=generator)": "None is falsy: both actors' act test `if deterministic`, so None samples exactly as False does"
 "wsr_ppo.analysis.evaluation.force_policy: a, _ = actor.act(obs, generator=generator)": "deterministic defaults to False in both actors' act (Actor, SquashedGaussianActor): the same call"
-"wsr_ppo.analysis.evaluation.force_policy: if not getattr(actor, \"history\", None):": "None is falsy like 0: an actor without the attribute (SAC's, a test's) gets the stateless policy either way"
 'wsr_ppo.run.export.DeployedPolicy.__init__: self.history = bool(getattr(actor, "history", None))  # 4 inputs: + mean acceleration [m/s^2], mean command [N]': 'bool(None) is bool(0): an actor without the attribute exports its two-number state either way'
 'wsr_ppo.rollout.history.ResponseHistory.reset: self._v = np.repeat(obs[:, 1, None].astype(None), W + 1, axis=1)': "astype(None) is astype(float64), numpy's default dtype"
-'wsr_ppo.rollout.history.ResponseHistory.reset: self._k = self._j = 1': 'both rings are uniform after reset (every velocity the first one, every command -1), so where they start is immaterial (the commands mean up to the order of its float sum)'
 'wsr_ppo.rollout.history.ResponseHistory.step: self._j = (self._j - 1) % self._a.shape[1]': 'the commands enter only as the mean over the whole ring: the order they are written in changes only the order of its float sum (the last bit)'
 'wsr_ppo.run.export.DeployedPolicy.__init__: self.history = bool(getattr(actor, "history", 1))  # 4 inputs: + mean acceleration [m/s^2], mean command [N]': "only an actor without the attribute (SAC's, two inputs) meets the default, and for its two-column state the four-input path is the same: s[:, 2:3] and s[:, 3:4] are empty, so the cat is s / obs_scale"
 'wsr_ppo.run.export.DeployedPolicy.__init__: self.pull = self.history and bool(getattr(actor, "history_pull", None))  # 5: + drift estimate [m/s^2]': 'bool(None) is bool(False): an actor without the attribute does not read the pull either way'
 'wsr_ppo.analysis.evaluation.force_policy: mass = params.uuv.mass if getattr(actor, "history_pull", None) else None  # the nominal UUV''s, as in training': 'None is falsy like False: an actor without the attribute gets a history without the pull either way'
-'wsr_ppo.analysis.evaluation._HistoryPolicy.__call__: self.last = self.action(self.history.reset(obs) if first else self.history.step(self.last, obs, pull if (self.reads_pull) or True else None))': 'closed_loop.run passes a pull only to a policy whose reads_pull is true; any other is called policy(x, v), so pull is None and None is passed either way'
+? 'wsr_ppo.rollout.episodes.Collector.__init__: self._obs = np.zeros((self.T + 2, B, 2 + (history.inputs if history else 0) + (saute is not None)), dtype=np.float32)'
+: 'the buffer gets one row more; only obs[: T + 1] is ever written or returned'
+? 'wsr_ppo.rollout.episodes.Collector.__init__: self._z = np.zeros((self.T, B)) if (saute is not None) or True else None  # saute: the budget left after each step'
+: without saute the budget buffer is allocated and never read (every use is under sb is not None)
+'wsr_ppo.analysis.evaluation.force_policy: if getattr(actor, "history", None):': 'None is falsy like 0: an actor without the attribute has no history either way'
+? 'wsr_ppo.analysis.evaluation._HistoryPolicy.command: self.last = self.action(self.history.reset(obs) if first else self.history.step(self.last, obs, pull if (self.reads_pull) or True else None))'
+: closed_loop.run passes a pull only to a policy whose reads_pull is true; any other is called policy(x, v), so pull is None and None is passed either way
+'wsr_ppo.analysis.evaluation._ResidualPolicy.reset: self.actor_reset(None)': the actor's reset is _HistoryPolicy.reset, which ignores n (it only marks the next call as each episode's first)
+'wsr_ppo.analysis.evaluation._SautePolicy.__call__: x, v = np.asarray(x, dtype=None), np.asarray(v, dtype=np.float64)': 'closed_loop.run passes the plant''s float64 state: asarray keeps float64 either way'
+'wsr_ppo.analysis.evaluation._SautePolicy.__call__: x, v = np.asarray(x, ), np.asarray(v, dtype=np.float64)': 'closed_loop.run passes the plant''s float64 state: asarray keeps float64 either way'
+'wsr_ppo.analysis.evaluation._SautePolicy.__call__: x, v = np.asarray(x, dtype=np.float64), np.asarray(v, dtype=None)': 'closed_loop.run passes the plant''s float64 state: asarray keeps float64 either way'
+'wsr_ppo.analysis.evaluation._SautePolicy.__call__: x, v = np.asarray(x, dtype=np.float64), np.asarray(v, )': 'closed_loop.run passes the plant''s float64 state: asarray keeps float64 either way'
+? 'wsr_ppo.analysis.evaluation._SautePolicy.__init__: self.started = None  # False: the next call is each episode''s first step (the whole budget)'
+: 'None is falsy like False: the next call starts the budget either way'
+'wsr_ppo.analysis.evaluation._SautePolicy.reset: self.started = None': 'None is falsy like False: the next call starts the budget either way'
