@@ -143,8 +143,8 @@ def paired(outcomes: dict[str, dict[str, np.ndarray]], groups: dict[str, list[tu
     """paired.csv's rows: per scenario, learned group and measure (docked inside the envelope, docked), the
     group (its seeds averaged per draw) against the ceiling and each classical controller on the same draws.
     Verdict against a controller: "above" / "below" where the 95% interval of the difference excludes 0,
-    else "not distinguished"; against the ceiling: "within the margin" where the interval's upper end of
-    ceiling - group is below ``margin`` (issue 19: within 2 points), else "not within"."""
+    else "not distinguished"; against the ceiling: "within the margin" where the interval of group - ceiling
+    lies above ``-margin`` (issue 19: within 2 points), else "not within"."""
     classical = [(g, mems[0][1]) for g, mems in groups.items() if mems[0][1] != "learned"]
     rows = []
     for scen, codes in outcomes.items():
@@ -155,18 +155,15 @@ def paired(outcomes: dict[str, dict[str, np.ndarray]], groups: dict[str, list[tu
                 mine = np.stack([_hit(codes, name, measure) for name, _ in mems])
                 for against, tuning in [("ceiling", "ceiling"), *classical]:
                     other = _hit(codes, against, measure)
-                    if against == "ceiling":  # how far below the ceiling: ceiling - group
-                        d = paired_difference(other, mine)
-                        verdict = "within the margin" if d["ci_high"] < margin else "not within"
-                        d = {**d, "diff": -d["diff"], "ci_low": -d["ci_high"], "ci_high": -d["ci_low"], "draws_above": d["below"], "draws_below": d["above"]}
+                    d = paired_difference(mine, other)
+                    if against == "ceiling":  # group - ceiling <= 0: within the margin where all of its interval is above -margin
+                        verdict = "within the margin" if d["ci_low"] > -margin else "not within"
                     else:
-                        d = paired_difference(mine, other)
-                        d = {**d, "draws_above": d["above"], "draws_below": d["below"]}
                         verdict = "above" if d["ci_low"] > 0 else "below" if d["ci_high"] < 0 else "not distinguished"
                     p = [mcnemar_exact(seed, other) for seed in mine]
                     rows.append({"scenario": scen, "group": group, "against": against, "tuning": tuning, "measure": measure, "draws": d["draws"],
                                  "rate": float(mine.mean()), "against_rate": float(other.mean()), "diff": d["diff"], "ci_low": d["ci_low"],
-                                 "ci_high": d["ci_high"], "draws_above": d["draws_above"], "draws_below": d["draws_below"],
+                                 "ci_high": d["ci_high"], "draws_above": d["above"], "draws_below": d["below"],
                                  "mcnemar_p_min": min(p), "mcnemar_p_max": max(p), "verdict": verdict})
     return rows
 
