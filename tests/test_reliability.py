@@ -182,10 +182,36 @@ def _bad_inputs(tmp_path: Path) -> list[tuple[list[str], str]]:
     ]
 
 
+#: the cases whose refusal comes from Hydra (a group option, a key not in the config), from the resume or run-directory
+#: checks, and one value check: through the command line. The other value checks are what ``check`` refuses, which
+#: experiments/train.py calls first (and each entry point's command line is tested in test_cli.py): in-process, 0.1 s
+#: each instead of a 0.8 s start-up.
+def _through_the_cli(overrides: list[str]) -> bool:
+    return any(o.startswith(("resume=", "run_dir=", "env=", "algo=", "+unknown_key", "algo.clip_coef")) for o in overrides)
+
+
 def test_bad_configs_and_overrides_fail_before_any_work_naming_the_key_or_file(tmp_path):
+    from test_trainer import compose_cfg
+    from wsr_ppo.run.config import ConfigError
+    from wsr_ppo.run.jobs import check
+
     cases = _bad_inputs(tmp_path)
     covered = {o.lstrip("+").split("=")[0].split(".")[0] for overrides, _ in cases for o in overrides}
     assert covered >= {"algo", "rollout", "env", "eval", "seed", "total_episodes", "checkpoint_every", "progress", "resume", "run_dir"}
+    cli = [c for c in cases if _through_the_cli(c[0])]
+    assert 10 <= len(cli) < len(cases)
+    in_process = []
+    for overrides, pattern in cases:
+        if _through_the_cli(overrides):
+            continue
+        cfg = compose_cfg("experiment=smoke", "progress=false", *overrides, f"run_dir={tmp_path / 'never'}")
+        try:
+            check(cfg)
+            in_process.append((overrides, ["accepted"]))
+        except ConfigError as exc:
+            if not re.search(pattern, str(exc), re.S) or "\n" in str(exc):
+                in_process.append((overrides, [f"not one line with /{pattern}/: {exc}"]))
+    assert not (tmp_path / "never").exists()
 
     def run(case):
         overrides, pattern = case
@@ -203,7 +229,7 @@ def test_bad_configs_and_overrides_fail_before_any_work_naming_the_key_or_file(t
         return overrides, problems
 
     with ThreadPoolExecutor(2) as pool:
-        failures = [(o, pr) for o, pr in pool.map(run, cases) if pr]
+        failures = in_process + [(o, pr) for o, pr in pool.map(run, cli) if pr]
     assert not failures, "\n".join(f"{o}: {pr}" for o, pr in failures)
     assert _checkpoint_is_whole(tmp_path / "good") == 2  # the refused overwrite left the run alone
 

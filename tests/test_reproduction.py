@@ -69,8 +69,8 @@ def test_reproduce_collects_runs_into_the_result_files(tmp_path):
     from wsr_ppo.run.train import train
 
     runs = tmp_path / "runs"
-    for prefix, algo in (("wsr_e_ppo", "wsr_e_ppo"), ("sac", "sac")):
-        train(OmegaConf.to_container(compose_cfg("experiment=smoke", f"algo={algo}", "progress=false", f"run_dir={runs / (prefix + '_seed0')}"), resolve=True))
+    for prefix, experiment in (("wsr_e_ppo", "smoke"), ("sac", "smoke_sac")):
+        train(OmegaConf.to_container(compose_cfg(f"experiment={experiment}", "progress=false", f"run_dir={runs / (prefix + '_seed0')}"), resolve=True))
     out = tmp_path / "out"
     p = subprocess.run([sys.executable, str(ROOT / "experiments" / "reproduce.py"), f"runs_dir={runs}", f"out_dir={out}",
                         "agents.no_pbrs=[]", "agents.no_entropy=[]", "agents.vanilla_ppo=[]", "agents.dr_wsr_e_ppo=[]",

@@ -19,8 +19,7 @@ from wsr_ppo.algos.sac import SAC, SACSettings, actor_objective, critic_target, 
 from wsr_ppo.run.train import CHECKPOINT, load_actor, train
 from tests.test_trainer import compose_cfg
 
-SAC_SMOKE = ("experiment=smoke", "algo=sac", "progress=false", "algo.learning_starts=100", "algo.batch_size=32",
-             "algo.hidden=[16,16]", "algo.buffer_size=2000")
+SAC_SMOKE = ("experiment=smoke_sac", "progress=false", "algo.hidden=[16,16]", "algo.buffer_size=2000")
 
 
 def sac_cfg(tmp_path: Path, name: str, *extra: str) -> dict:

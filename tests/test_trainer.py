@@ -31,6 +31,7 @@ from wsr_ppo.run.train import CHECKPOINT, load_actor, train
 ROOT = Path(__file__).resolve().parent.parent
 EXPERIMENTS = sorted(p.stem for p in (ROOT / "conf" / "experiment").glob("*.yaml"))
 ALGOS = sorted(p.stem for p in (ROOT / "conf" / "algo").glob("*.yaml"))
+SMOKE_KIND = {"smoke": "ppo", "smoke_sac": "sac"}  # the trainer whose update keys each smoke budget sets
 
 
 def compose_cfg(*overrides: str):
@@ -54,6 +55,11 @@ def test_every_experiment_and_algo_composes_and_validates(experiment, algo):
     cfg = compose_cfg(f"experiment={experiment}", f"algo={algo}")
     if (experiment == "gym") != (algo == "cleanrl"):  # fixed-length rollouts vs complete episodes: refused, naming the key
         with pytest.raises(ConfigError, match=r"^(algo|env|rollout)\.[a-z_.]+: |^total_(episodes|steps): "):
+            settings(cfg)
+        return
+    if experiment in SMOKE_KIND and SMOKE_KIND[experiment] != cfg.algo.kind:  # a smoke budget names one trainer's keys
+        key = {"ppo": "(update_epochs|num_minibatches)", "sac": "(learning_starts|batch_size)"}[SMOKE_KIND[experiment]]
+        with pytest.raises(ConfigError, match=rf"^algo\.{key}: unknown key"):
             settings(cfg)
         return
     s = settings(cfg)

@@ -1,11 +1,16 @@
 # @package _global_
-# A few seconds: 2 iterations of 4 short episodes, for tests and a first look at the outputs.
-# It sets only keys every algo has, so `experiment=smoke algo=sac` works too (SAC then stays in
-# its uniform-random warm-up: 800 transitions < algo.learning_starts).
+# A few seconds: 2 iterations of 4 short episodes of a PPO algo (any of conf/algo/ but sac), for
+# tests and a first look at the outputs. SAC's is experiment=smoke_sac: the update keys below are
+# PPO's, so `experiment=smoke algo=sac` is refused, naming one of them.
 total_episodes: 8
 checkpoint_every: 1
 algo:
   batch_episodes: 4
+  # 2 epochs of 4 minibatches of ~100 transitions per update, not the algo's own (Table 4's 10 x 32
+  # would be minibatches of ~12 transitions here): a smoke run's two updates took 1.4 s of its 2.5 s
+  # (2026-12-24), ~100 smoke runs in the test suite
+  update_epochs: 2
+  num_minibatches: 4
 env:
   episode:
     max_steps: 100
