@@ -20,6 +20,7 @@ from envs import ConfigError, from_dict
 from wsr_ppo.analysis import compare
 from wsr_ppo import controllers
 from wsr_ppo.analysis.evaluation import fmt_time, force_policy
+from wsr_ppo.run.checkpoint import checkpoint_of
 from wsr_ppo.run.cli import clean_errors, load_actor, one_torch_thread, require_bool, require_int
 
 
@@ -45,6 +46,8 @@ def build_policies(cfg: dict, params):
         v = cfg.get(key)
         if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0):
             raise ConfigError(f"{key}: must be a number > 0 or null, got {v!r}")
+    for path in (cfg["policies"] or {}).values():
+        checkpoint_of(path)  # a missing one before the controllers' braking curves (~3 s)
     policies = {name: controllers.make(spec, params, f"controllers.{name}") for name, spec in (cfg["controllers"] or {}).items()}
     for name, path in (cfg["policies"] or {}).items():
         actor, s = load_actor(path)

@@ -24,6 +24,7 @@ from envs.closed_loop import run
 from wsr_ppo.analysis import compare, plots
 from wsr_ppo.analysis.evaluation import fmt_time, force_policy, summarize
 from wsr_ppo.run.cli import clean_errors, load_actor, require_bool, require_int
+from wsr_ppo.run.checkpoint import resolve_policy
 from envs import ConfigError
 
 
@@ -66,8 +67,6 @@ def main(cfg: DictConfig) -> None:
         raise ConfigError(f"scenario_draws: no conf/scenario/{scenario}.yaml")
     if horizon is not None and (isinstance(horizon, bool) or not isinstance(horizon, (int, float)) or not horizon > 0):
         raise ConfigError(f"horizon_s: must be a number > 0 or null, got {horizon!r}")
-    from wsr_ppo.run.train import resolve_policy  # here, not at the top: bad input is refused before torch is imported (wsr_ppo.run.cli)
-
     if not resolve_policy(c["checkpoint"]).exists():
         raise ConfigError(f"checkpoint: {c['checkpoint']} is neither a run directory, a checkpoint file nor a committed policy (policies/index.md)")
     outdir = Path(c["out_dir"] or Path("outputs") / "evaluate" / time.strftime("%Y-%m-%d_%H-%M-%S"))

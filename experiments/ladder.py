@@ -330,11 +330,10 @@ def _finished_runs(c: dict, runs_dir: Path, skip_missing: bool):
 def validate(c: dict, runs_dir: Path, out: Path) -> None:
     """stage=validation: every finished run on the nominal plant and the validation draws only
     (what variants are chosen on); the held-out draws are not computed. -> validation.csv"""
-    if not c.get("validation"):
-        raise ConfigError("validation: stage=validation needs validation draws (seed, episodes, scenarios)")
     params = from_dict(c["env"])
-    out.mkdir(parents=True, exist_ok=True)
     names, actors, info = _finished_runs(c, runs_dir, skip_missing=True)
+    one_torch_thread()
+    out.mkdir(parents=True, exist_ok=True)
     m, rob, _ = evaluate_all(names, actors, params, c, heldout=False)
     _write(out / "validation.csv", [{**info[n], **m[n]} for n in names])
     for n in names:
@@ -346,8 +345,9 @@ def validate(c: dict, runs_dir: Path, out: Path) -> None:
 
 def evaluate(c: dict, runs_dir: Path, out: Path) -> None:
     params = from_dict(c["env"])
+    names, actors, info = _finished_runs(c, runs_dir, skip_missing=False)  # a missing run before torch is imported
+    one_torch_thread()
     out.mkdir(parents=True, exist_ok=True)
-    names, actors, info = _finished_runs(c, runs_dir, skip_missing=False)
     if c.get("classical"):  # the classical controllers of conf/compare.yaml on the same held-out draws
         c = {**c, "_classical": OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "compare.yaml"))["controllers"]}
     m, rob, traj = evaluate_all(names, actors, params, c)
@@ -422,10 +422,10 @@ def main(cfg: DictConfig) -> dict | None:
         return train_job(c, runs_dir, c["job"])
     if c.get("job"):
         raise ConfigError("job: set by the training multirun only; stage=train trains every missing run")
+    if c["stage"] == "validation" and not c.get("validation"):
+        raise ConfigError("validation: stage=validation needs validation draws (seed, episodes, scenarios)")
     if c["stage"] in ("all", "train"):
         train(c, runs_dir, hc)
-    if c["stage"] in ("all", "validation", "evaluate"):
-        one_torch_thread()
     if c["stage"] == "validation":
         validate(c, runs_dir, out)
     if c["stage"] in ("all", "evaluate"):

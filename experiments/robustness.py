@@ -42,6 +42,7 @@ from wsr_ppo import controllers
 from wsr_ppo.analysis import compare
 from wsr_ppo.analysis.evaluation import force_policy
 from wsr_ppo.analysis.stats import mcnemar_exact, paired_difference, pooled_wilson_interval, wilson_interval
+from wsr_ppo.run.checkpoint import checkpoint_of
 from wsr_ppo.run.cli import clean_errors, load_actor, one_torch_thread, require_int
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -280,9 +281,11 @@ def main(cfg: DictConfig) -> None:
             raise ConfigError(f"scenarios: unknown scenario {scen!r} (conf/scenario/)")
     groups = members(c)
     margin = check_paired(c, groups)
-    for g in (c["learned"] or {}).values():
-        for name in g:
-            load_actor(name)  # a missing policy fails here, before any work
+    learned = [name for g in (c["learned"] or {}).values() for name in g]
+    for name in learned:
+        checkpoint_of(name)  # a missing policy fails here, before torch is imported
+    for name in learned:
+        load_actor(name)  # one that does not fit its config, before any work
     one_torch_thread()
     rows, outcomes = evaluate(c, params)
     out = Path(c["out_dir"])

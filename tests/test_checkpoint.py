@@ -56,3 +56,15 @@ def test_a_foreign_file_is_refused(tmp_path):
     torch.save({"iteration": 1}, tmp_path / "other.pt")  # no format key: not ours
     with pytest.raises(checkpoint.CheckpointError, match="not a wsr-ppo checkpoint"):
         checkpoint.load(tmp_path / "other.pt")
+
+
+def test_checkpoint_of_finds_a_run_a_file_or_a_committed_policy_and_names_a_missing_one(tmp_path):
+    run = tmp_path / "run"
+    checkpoint.save(run / checkpoint.IN_RUN, {"x": 1})
+    assert checkpoint.checkpoint_of(run) == run / checkpoint.IN_RUN
+    assert checkpoint.checkpoint_of(run / checkpoint.IN_RUN) == run / checkpoint.IN_RUN
+    assert checkpoint.checkpoint_of("safe_docking_seed0") == checkpoint.POLICIES / "safe_docking_seed0.pt"
+    for missing in (tmp_path / "nowhere", tmp_path / "nowhere.pt", "no_such_policy"):
+        ckpt = checkpoint.resolve_policy(missing)
+        with pytest.raises(checkpoint.CheckpointError, match=f"^checkpoint {ckpt / checkpoint.IN_RUN} does not exist$"):
+            checkpoint.checkpoint_of(missing)

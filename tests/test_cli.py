@@ -3,6 +3,7 @@ on stderr, exit code 2, no traceback, no work; and no entry point leaves a folde
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
@@ -15,9 +16,20 @@ pytestmark = pytest.mark.slow  # subprocesses and trainings: the whole file is l
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def _run(script: str, *args: str, cwd: Path):
+def _run(script: str, *args: str, cwd: Path, env: dict | None = None):
     return subprocess.run([sys.executable, str(ROOT / "experiments" / f"{script}.py"), *args], capture_output=True, text=True,
-                          cwd=cwd, timeout=300)
+                          cwd=cwd, timeout=300, env=env)
+
+
+#: a sitecustomize that makes importing torch fail: bad input is refused before torch is imported (~3 s of a start-up,
+#: and the controllers' braking curves or the committed policies are not built or loaded for a refusal either)
+NO_TORCH = """import sys
+class _NoTorch:
+    def find_spec(self, name, path, target=None):
+        if name == "torch" or name.startswith("torch."):
+            raise ImportError("torch imported before the bad input was refused")
+sys.meta_path.insert(0, _NoTorch())
+"""
 
 
 def _cases(tmp: Path):
@@ -63,8 +75,12 @@ def _cases(tmp: Path):
 
 def test_every_entry_point_reports_bad_input_in_one_line_with_exit_code_2(tmp_path):
     cases = _cases(tmp_path)
+    no_torch = tmp_path / "no_torch"
+    no_torch.mkdir()
+    (no_torch / "sitecustomize.py").write_text(NO_TORCH)
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in (str(no_torch), os.environ.get("PYTHONPATH")) if p)}
     with ThreadPoolExecutor(2) as pool:
-        procs = list(pool.map(lambda c: _run(c[0], *c[1], cwd=tmp_path), cases))
+        procs = list(pool.map(lambda c: _run(c[0], *c[1], cwd=tmp_path, env=env), cases))
     import re
 
     assert not (tmp_path / "outputs" / "evaluate").exists()  # a refused evaluation leaves no folder behind

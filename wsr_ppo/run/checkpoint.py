@@ -15,8 +15,30 @@ FORMAT = 1  # bump when the checkpoint layout changes
 IN_RUN = Path("checkpoints") / "last.pt"  # a training run's checkpoint, relative to its run directory
 
 
+#: the committed policies (policies/index.md): an actor and its config each, loadable by name
+POLICIES = Path(__file__).resolve().parents[2] / "policies"
+
+
 class CheckpointError(ValueError):
     """A checkpoint is missing, unreadable, foreign, or does not fit the networks of its run."""
+
+
+def resolve_policy(run_or_checkpoint: str | Path) -> Path:
+    """A run directory, a checkpoint file, or the name of a committed policy (policies/<name>.pt)."""
+    path = Path(run_or_checkpoint)
+    if not path.exists() and (POLICIES / f"{run_or_checkpoint}.pt").is_file():
+        return POLICIES / f"{run_or_checkpoint}.pt"
+    return path
+
+
+def checkpoint_of(run_or_checkpoint: str | Path) -> Path:
+    """The checkpoint file of a run directory, a checkpoint file or a committed policy's name;
+    CheckpointError if there is none (without importing torch: entry points refuse it in ~1 s)."""
+    path = resolve_policy(run_or_checkpoint)
+    ckpt = path if path.is_file() else path / IN_RUN
+    if not ckpt.is_file():
+        raise CheckpointError(f"checkpoint {ckpt} does not exist")
+    return ckpt
 
 
 def save(path: str | Path, state: dict) -> Path:

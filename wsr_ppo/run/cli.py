@@ -113,7 +113,10 @@ def one_torch_thread() -> None:
 
 def load_actor(run_or_policy):
     """wsr_ppo.run.train.load_actor, imported at the first call: the entry points import this one, so
-    they refuse bad input before torch is imported (~2.5 s of a 4 s start)."""
+    they refuse bad input before torch is imported (~2.5 s of a 4 s start), a missing checkpoint too."""
+    from wsr_ppo.run.checkpoint import checkpoint_of
+
+    checkpoint_of(run_or_policy)
     from wsr_ppo.run.train import load_actor as load
 
     return load(run_or_policy)

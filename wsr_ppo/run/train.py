@@ -41,7 +41,7 @@ from tqdm.auto import tqdm
 
 from wsr_ppo.run import checkpoint
 from wsr_ppo.analysis import plots
-from wsr_ppo.run.checkpoint import CheckpointError
+from wsr_ppo.run.checkpoint import POLICIES, CheckpointError, resolve_policy  # noqa: F401  (re-exported)
 from wsr_ppo.run.config import ConfigError, Settings, settings, to_container
 from wsr_ppo.run.resume import RESUME_MAY_CHANGE, resolve  # noqa: F401  (RESUME_MAY_CHANGE: re-exported)
 from wsr_ppo.analysis.evaluation import evaluate
@@ -262,23 +262,10 @@ def make_agent(s: Settings):
 #: same run either way; False waits for them in each iteration, as before 2026-12-24: make bench's baseline)
 OVERLAP = True
 
-#: the committed policies (policies/index.md): an actor and its config each, loadable by name
-POLICIES = Path(__file__).resolve().parents[2] / "policies"
-
-
-def resolve_policy(run_or_checkpoint: str | Path) -> Path:
-    """A run directory, a checkpoint file, or the name of a committed policy (policies/<name>.pt)."""
-    path = Path(run_or_checkpoint)
-    if not path.exists() and (POLICIES / f"{run_or_checkpoint}.pt").is_file():
-        return POLICIES / f"{run_or_checkpoint}.pt"
-    return path
-
-
 def load_actor(run_or_checkpoint: str | Path) -> tuple[Actor, Settings]:
     """The trained actor and settings of a run directory, a checkpoint file, or a committed
     policy's name (policies/<name>.pt, e.g. ``safe_docking_seed0``)."""
-    path = resolve_policy(run_or_checkpoint)
-    ckpt = path if path.is_file() else path / CHECKPOINT
+    ckpt = checkpoint.checkpoint_of(run_or_checkpoint)
     state = checkpoint.load(ckpt)
     s = settings(state["config"])
     a = s.algo
