@@ -387,7 +387,7 @@ def export(c: dict, runs_dir: Path) -> None:
     small committed policy, policies/<name>_seed<k>.pt and .ts, with its row in policies/index.md
     (what it is, the command that trained it, the commit; wsr_ppo.run.export.commit_policy)."""
     from wsr_ppo.run.export import commit_policy
-    from wsr_ppo.run.train import POLICIES
+    from wsr_ppo.run.checkpoint import POLICIES
 
     from wsr_ppo.run.provenance import git_commit
 

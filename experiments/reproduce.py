@@ -134,7 +134,7 @@ def export(c: dict, runs_dir: Path) -> None:
     every seed of ``agents``, as committed policies (policies/<name>_seed<k>; wsr_ppo.run.export)."""
     from wsr_ppo.run.export import commit_policy
     from wsr_ppo.run.provenance import git_commit
-    from wsr_ppo.run.train import POLICIES
+    from wsr_ppo.run.checkpoint import POLICIES
 
     head = git_commit(ROOT)
     for prefix, name in (c.get("export") or {}).items():

@@ -7,8 +7,8 @@ checkpoint_every: 1
 algo:
   batch_episodes: 4
   # 2 epochs of 4 minibatches of ~100 transitions per update, not the algo's own (Table 4's 10 x 32
-  # would be minibatches of ~12 transitions here): a smoke run's two updates took 1.4 s of its 2.5 s
-  # (2026-12-24), ~100 smoke runs in the test suite
+  # would be minibatches of ~12 transitions here): a smoke run's training took 1.07 s instead of 2.5 s
+  # (in-process, 2026-12-24); train() ran 114 times in one profiled run of the test suite
   update_epochs: 2
   num_minibatches: 4
 env:

@@ -41,7 +41,7 @@ from tqdm.auto import tqdm
 
 from wsr_ppo.run import checkpoint
 from wsr_ppo.analysis import plots
-from wsr_ppo.run.checkpoint import POLICIES, CheckpointError, resolve_policy  # noqa: F401  (re-exported)
+from wsr_ppo.run.checkpoint import CheckpointError
 from wsr_ppo.run.config import ConfigError, Settings, settings, to_container
 from wsr_ppo.run.resume import RESUME_MAY_CHANGE, resolve  # noqa: F401  (RESUME_MAY_CHANGE: re-exported)
 from wsr_ppo.analysis.evaluation import evaluate
