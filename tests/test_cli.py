@@ -10,6 +10,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pytest
+import forked  # tests/forked.py: an entry point in its own forked process
 
 pytestmark = pytest.mark.slow  # subprocesses and trainings: the whole file is left out of `make test-fast`
 
@@ -17,6 +18,9 @@ ROOT = Path(__file__).resolve().parent.parent
 
 
 def _run(script: str, *args: str, cwd: Path, env: dict | None = None):
+    """A forked entry point (tests/forked.py); with env, a fresh interpreter (its sitecustomize runs at start-up)."""
+    if env is None:
+        return forked.run(script, *args, cwd=cwd)
     return subprocess.run([sys.executable, str(ROOT / "experiments" / f"{script}.py"), *args], capture_output=True, text=True,
                           cwd=cwd, timeout=300, env=env)
 

@@ -5,7 +5,6 @@ from __future__ import annotations
 import csv
 import math
 import re
-import subprocess
 import sys
 from pathlib import Path
 
@@ -22,6 +21,7 @@ from wsr_ppo.controllers.kedt_pid import PID
 from wsr_ppo.controllers.model import PlantModel
 from wsr_ppo.controllers.tuning import grid_search, rank, robust_score, robust_search
 from wsr_ppo.analysis.evaluation import episode_metrics
+import forked  # tests/forked.py: an entry point in its own forked process
 
 ROOT = Path(__file__).resolve().parent.parent
 COMPARE = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "compare.yaml"))
@@ -402,13 +402,12 @@ def test_compare_cli_writes_one_deterministic_table_with_every_metric(tmp_path):
     from wsr_ppo.run.train import train
 
     policy = train(OmegaConf.to_container(compose_cfg("experiment=smoke", "progress=false", f"run_dir={tmp_path / 'ppo'}"), resolve=True))
-    cmd = [sys.executable, str(ROOT / "experiments" / "compare.py"), "episodes=3", "env.scenario.x0_range=0.2",
-           f"+policies.ppo={policy['run_dir']}"]
+    cmd = ["episodes=3", "env.scenario.x0_range=0.2", f"+policies.ppo={policy['run_dir']}"]
     # b: the same command with two of the classical controllers only. Each row is the same number in both (a
     # controller's row depends on its draws, never on which others ran), so b repeats a in a third of its time.
     keep = ("kedt_pid", "envelope_tracking_load_cell_robust_feasible")
     for out, extra in (("a", []), ("b", [f"~controllers.{n}" for n in COMPARE["controllers"] if n not in keep])):
-        p = subprocess.run([*cmd, *extra, f"out_dir={tmp_path / out}"], capture_output=True, text=True, timeout=300)
+        p = forked.run("compare", *cmd, *extra, f"out_dir={tmp_path / out}", timeout=300)
         assert p.returncode == 0, p.stderr
     a, b = ((tmp_path / d / "compare.csv").read_text() for d in ("a", "b"))
     rows, rows_b = list(csv.DictReader(a.splitlines())), list(csv.DictReader(b.splitlines()))
@@ -419,7 +418,7 @@ def test_compare_cli_writes_one_deterministic_table_with_every_metric(tmp_path):
     assert float(env_track["docked"]) == 1.0 and 1.0 <= float(env_track["recovery_over_bound"]) < 1.1
     for name in ("compare.md", "trajectories.csv", "trajectories.png"):
         assert (tmp_path / "a" / name).stat().st_size > 0
-    bad = subprocess.run([*cmd[:2], "+controllers.x.kind=lqr", f"out_dir={tmp_path / 'c'}"], capture_output=True, text=True, timeout=120)
+    bad = forked.run("compare", "+controllers.x.kind=lqr", f"out_dir={tmp_path / 'c'}", timeout=120)
     assert bad.returncode != 0 and "controllers.x.kind" in bad.stderr
 
 

@@ -1,8 +1,6 @@
 """The experiment entry points run and write what they promise."""
 
 import csv
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -11,6 +9,7 @@ from hydra import compose, initialize_config_dir
 
 from envs import ConfigError, from_dict
 from omegaconf import OmegaConf
+import forked  # tests/forked.py: an entry point in its own forked process
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -32,8 +31,7 @@ def test_hydra_override_of_a_bad_value_names_the_key():
 
 @pytest.mark.slow
 def test_simulate_main_job_writes_plot_and_csv(tmp_path):
-    r = subprocess.run([sys.executable, str(ROOT / "experiments" / "simulate.py"), f"hydra.run.dir={tmp_path}"],
-                       capture_output=True, text=True, timeout=120)
+    r = forked.run("simulate", f"hydra.run.dir={tmp_path}", timeout=120)
     assert r.returncode == 0, r.stderr
     for name in ("trajectories.png", "trajectories.csv", "trajectories_summary.csv"):
         assert (tmp_path / name).stat().st_size > 0

@@ -4,17 +4,15 @@ tensor; policy.onnx is one self-contained file."""
 from __future__ import annotations
 
 import shutil
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 import torch
 
 from envs import load_preset
-from test_trainer import ROOT
 from wsr_ppo.run.export import export_onnx, export_torchscript
 from wsr_ppo.algos.networks import Actor
+import forked  # tests/forked.py: an entry point in its own forked process
 
 P = load_preset("towing")
 
@@ -78,8 +76,8 @@ def test_onnx_is_one_file_that_runs_after_being_copied_alone(tmp_path):
 @pytest.mark.slow
 def test_onnx_export_prints_nothing(tmp_path):
     pytest.importorskip("onnxscript")
-    p = subprocess.run([sys.executable, str(ROOT / "experiments" / "train.py"), "experiment=smoke", "progress=false", "onnx=true",
-                        f"run_dir={tmp_path / 'run'}"], capture_output=True, text=True, cwd=tmp_path)
+    p = forked.run("train", "experiment=smoke", "progress=false", "onnx=true",
+                   f"run_dir={tmp_path / 'run'}", cwd=tmp_path)
     assert p.returncode == 0, p.stderr
     assert p.stderr.strip() == "", p.stderr
     assert [l.split()[0] for l in p.stdout.splitlines()] == ["starting", "trained", "outputs"]

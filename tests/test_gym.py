@@ -4,7 +4,6 @@ normalisation (statistics, checkpoint, resume, export), bad input, and a cheap l
 from __future__ import annotations
 
 import json
-import subprocess
 import sys
 from pathlib import Path
 
@@ -24,6 +23,7 @@ from wsr_ppo.algos.hyperparams import PPOSettings
 from wsr_ppo.rollout.normalization import EPS, ObsNormalizer, RewardNormalizer, RunningMeanStd
 from wsr_ppo.algos.ppo import make_batch
 from wsr_ppo.run.train import CHECKPOINT, train
+import forked  # tests/forked.py: an entry point in its own forked process
 
 ROOT = Path(__file__).resolve().parent.parent
 DATA = Path(__file__).resolve().parent / "data"
@@ -338,8 +338,7 @@ def test_experiment_paper_gives_the_episodes_of_the_trainer_before_the_gym_path_
     ("rollout.num_workers=3", r"^error: rollout\.num_workers: 0 \(SyncVectorEnv\) or env\.num_envs = 1"),
 ])
 def test_bad_gym_input_fails_in_one_line_naming_the_key(override, pattern, tmp_path):
-    p = subprocess.run([sys.executable, str(ROOT / "experiments" / "train.py"), "experiment=gym", override, f"run_dir={tmp_path / 'r'}"],
-                       capture_output=True, text=True, cwd=tmp_path, timeout=120)
+    p = forked.run("train", "experiment=gym", override, f"run_dir={tmp_path / 'r'}", cwd=tmp_path, timeout=120)
     lines = p.stderr.strip().splitlines()
     assert p.returncode == 2 and len(lines) == 1, p.stderr
     import re
@@ -490,8 +489,8 @@ def test_policy_onnx_of_a_gym_run_equals_policy_ts(tmp_path):
 def test_a_gym_seed_sweep_runs_through_the_multirun_and_reports_each_return(tmp_path):
     import csv
 
-    p = subprocess.run([sys.executable, str(ROOT / "experiments" / "train.py"), "-m", "experiment=gym", "total_steps=2048", "eval.episodes=1",
-                        "seed=0,1", "progress=false", f"hydra.sweep.dir={tmp_path / 'sweep'}"], capture_output=True, text=True, cwd=tmp_path, timeout=300)
+    p = forked.run("train", "-m", "experiment=gym", "total_steps=2048", "eval.episodes=1",
+                   "seed=0,1", "progress=false", f"hydra.sweep.dir={tmp_path / 'sweep'}", cwd=tmp_path, timeout=300)
     assert p.returncode == 0, p.stderr
     rows = list(csv.DictReader(open(tmp_path / "sweep" / "multirun_report.csv")))
     assert [r["status"] for r in rows] == ["COMPLETED", "COMPLETED"]

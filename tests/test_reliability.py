@@ -28,6 +28,7 @@ from wsr_ppo.run import checkpoint
 from wsr_ppo.run.train import CHECKPOINT, train
 
 from test_trainer import _alive, _is_worker_of, _run_files, _weights, smoke
+import forked  # tests/forked.py: an entry point in its own forked process
 
 pytestmark = pytest.mark.slow  # subprocesses and trainings: the whole file is left out of `make test-fast`
 
@@ -64,7 +65,7 @@ def _checkpoint_is_whole(run: Path) -> int | None:
 # ----------------------------------------------------------------------------- kill and resume
 def test_a_run_killed_at_random_points_and_during_a_checkpoint_write_resumes_to_the_uninterrupted_result(tmp_path):
     full, run = tmp_path / "full", tmp_path / "run"
-    subprocess.run([*TRAIN, *KILLABLE, f"run_dir={full}"], check=True, capture_output=True, cwd=tmp_path)
+    assert forked.run("train", *KILLABLE, f"run_dir={full}", cwd=tmp_path).returncode == 0
     rng = random.Random(6)
     kill_rows = sorted(rng.sample(range(1, 14), 3))  # three points, by iterations logged, and one mid-write
     kills = [("rows", r) for r in kill_rows[:1]] + [("write", 2)] + [("rows", r) for r in kill_rows[1:]]
@@ -89,7 +90,7 @@ def test_a_run_killed_at_random_points_and_during_a_checkpoint_write_resumes_to_
         last_iteration = it if it is not None else last_iteration
         if kind == "write":
             (tmp_path / "marker").unlink()
-    subprocess.run([*TRAIN, f"resume={run}"], check=True, capture_output=True, cwd=tmp_path)
+    assert forked.run("train", f"resume={run}", cwd=tmp_path).returncode == 0
     assert not list((run / "checkpoints").glob("*.tmp"))  # the cut write's leftover is cleaned
     assert _run_files(run) == _run_files(full)
     wf, wr = _weights(full), _weights(run)
@@ -217,8 +218,7 @@ def test_bad_configs_and_overrides_fail_before_any_work_naming_the_key_or_file(t
         overrides, pattern = case
         out = tmp_path / f"out{cases.index(case)}"
         extra = [] if any(o.startswith(("run_dir=", "resume=")) for o in overrides) else [f"run_dir={out}"]
-        p = subprocess.run([*TRAIN, "experiment=smoke", "progress=false", *overrides, *extra], capture_output=True, text=True,
-                           cwd=tmp_path, env=dict(os.environ, HYDRA_FULL_ERROR="0"))
+        p = forked.run("train", "experiment=smoke", "progress=false", *overrides, *extra, cwd=tmp_path, env={"HYDRA_FULL_ERROR": "0"})
         problems = []
         if p.returncode == 0:
             problems.append("exit code 0")
@@ -286,8 +286,7 @@ def test_simulator_state_stays_finite_over_full_episodes_for_parameter_draws(wid
 # ----------------------------------------------------------------------------- sweeps
 def test_a_multirun_with_a_failing_job_completes_the_others_and_reports_it(tmp_path):
     sweep = tmp_path / "sweep"
-    p = subprocess.run([*TRAIN, "-m", "experiment=smoke", "progress=false", "algo.clip_coef=0.2,5.0,0.1", f"hydra.sweep.dir={sweep}"],
-                       capture_output=True, text=True, cwd=tmp_path)
+    p = forked.run("train", "-m", "experiment=smoke", "progress=false", "algo.clip_coef=0.2,5.0,0.1", f"hydra.sweep.dir={sweep}", cwd=tmp_path)
     assert p.returncode != 0  # the sweep as a whole did not succeed
     with open(sweep / "multirun_report.csv", newline="") as f:
         rows = {int(r["job"]): r for r in csv.DictReader(f)}

@@ -15,6 +15,7 @@ from omegaconf import OmegaConf
 from wsr_ppo.run.config import settings
 from wsr_ppo.analysis.stats import pooled_seeds, t_interval, wilson_interval
 from tests.test_trainer import compose_cfg
+import forked  # tests/forked.py: an entry point in its own forked process
 
 ROOT = Path(__file__).resolve().parent.parent
 FIGURES = ["fig10_learning_curve.png", "fig11_14_wsr_e_ppo.png", "fig15_seeds.png", "fig16_robustness.png", "fig16_reproduction.png", "fig_sensors.png",
@@ -88,15 +89,13 @@ def test_reproduce_collects_runs_into_the_result_files(tmp_path):
     assert "Table 4" in (out / "tables.md").read_text()
     runs_rows = list(csv.DictReader((out / "runs.csv").open()))
     assert [(r["agent"], r["seed"]) for r in runs_rows] == [("wsr_e_ppo", "0"), ("sac", "0")]
-    missing = subprocess.run([sys.executable, str(ROOT / "experiments" / "reproduce.py"), f"runs_dir={runs}", f"out_dir={out}"],
-                             capture_output=True, text=True, timeout=300)
+    missing = forked.run("reproduce", f"runs_dir={runs}", f"out_dir={out}", timeout=300)
     assert missing.returncode != 0 and "wsr_e_ppo_seed1 is missing or unfinished" in missing.stderr
 
 
 @pytest.mark.slow
 def test_make_figures_regenerates_every_figure_from_the_committed_results(tmp_path):
-    p = subprocess.run([sys.executable, str(ROOT / "experiments" / "figures.py"), "--out", str(tmp_path)],
-                       capture_output=True, text=True, timeout=300)
+    p = forked.run("figures", "--out", str(tmp_path), timeout=300)
     assert p.returncode == 0, p.stderr[-3000:]
     assert sorted(f.name for f in tmp_path.glob("*.png")) == sorted(FIGURES)
     assert all((tmp_path / f).stat().st_size > 10_000 for f in FIGURES)

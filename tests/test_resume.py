@@ -3,20 +3,16 @@ refused naming the key, and the start line says whether a run starts or resumes.
 
 from __future__ import annotations
 
-import subprocess
-import sys
 
 import pytest
 import torch
 
 from envs import ConfigError
-from test_trainer import ROOT, _run_files, _weights, smoke
+from test_trainer import _run_files, _weights, smoke
 from wsr_ppo.run.train import train
+import forked  # tests/forked.py: an entry point in its own forked process
 
 pytestmark = pytest.mark.slow  # subprocesses and trainings: the whole file is left out of `make test-fast`
-
-TRAIN = [sys.executable, str(ROOT / "experiments" / "train.py")]
-
 
 def test_resume_to_more_episodes_equals_a_run_started_with_that_total(tmp_path):
     full = train(smoke(tmp_path, "full", "total_episodes=16"))
@@ -32,7 +28,7 @@ def test_resume_to_more_episodes_equals_a_run_started_with_that_total(tmp_path):
                                           ("env.reward.k1=6", "env.reward.k1"), ("algo=no_pbrs", "algo.")])
 def test_resume_refuses_any_other_override_naming_it(tmp_path, override, key):
     train(smoke(tmp_path, "run"))
-    p = subprocess.run([*TRAIN, f"resume={tmp_path / 'run'}", override], capture_output=True, text=True, cwd=tmp_path)
+    p = forked.run("train", f"resume={tmp_path / 'run'}", override, cwd=tmp_path)
     assert p.returncode == 2
     assert p.stderr.startswith(f"error: {key}") and "cannot be changed when resuming" in p.stderr and len(p.stderr.splitlines()) == 1
 
@@ -45,9 +41,9 @@ def test_resume_may_not_shorten_a_run(tmp_path):
 
 def test_the_first_line_says_starting_or_resuming(tmp_path):
     run = tmp_path / "run"
-    p = subprocess.run([*TRAIN, "experiment=smoke", "progress=false", f"run_dir={run}"], capture_output=True, text=True, cwd=tmp_path)
+    p = forked.run("train", "experiment=smoke", "progress=false", f"run_dir={run}", cwd=tmp_path)
     assert p.stdout.splitlines()[0] == f"starting {run}: 2 iterations of 4 episodes"
-    p = subprocess.run([*TRAIN, f"resume={run}", "total_episodes=12", "progress=false"], capture_output=True, text=True, cwd=tmp_path)
+    p = forked.run("train", f"resume={run}", "total_episodes=12", "progress=false", cwd=tmp_path)
     assert p.returncode == 0, p.stderr
     assert p.stdout.splitlines()[0] == f"resuming {run} from iteration 2 / episode 8 of 12"
 
@@ -59,16 +55,16 @@ def test_resume_refuses_an_override_whose_group_is_not_repeated_in_one_line(tmp_
     run = tmp_path / "run"
     args = (["experiment=gym", "env.id=Pendulum-v1", "total_steps=256", "rollout.num_steps=128", "eval.episodes=1"] if kind == "gym"
             else ["experiment=smoke"])
-    p = subprocess.run([*TRAIN, *args, "progress=false", f"run_dir={run}"], capture_output=True, text=True, cwd=tmp_path)
+    p = forked.run("train", *args, "progress=false", f"run_dir={run}", cwd=tmp_path)
     assert p.returncode == 0, p.stderr
     for extra in ([], ["experiment=gym"] if kind == "gym" else ["experiment=smoke"]):
-        p = subprocess.run([*TRAIN, f"resume={run}", *extra, "env.id=MountainCarContinuous-v0"], capture_output=True, text=True, cwd=tmp_path)
+        p = forked.run("train", f"resume={run}", *extra, "env.id=MountainCarContinuous-v0", cwd=tmp_path)
         assert p.returncode == 2, p.stderr
         lines = p.stderr.strip().splitlines()
         assert len(lines) == 1 and lines[0].startswith("error: env.id: cannot be changed when resuming"), p.stderr
     # repeating the saved value is no change (a re-entered sweep)
     same = "env.id=Pendulum-v1" if kind == "gym" else "env.reward.k1=5.0"
-    p = subprocess.run([*TRAIN, f"resume={run}", same, "progress=false"], capture_output=True, text=True, cwd=tmp_path)
+    p = forked.run("train", f"resume={run}", same, "progress=false", cwd=tmp_path)
     assert p.returncode == 0, p.stderr
 
 

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import csv
 import gzip
-import subprocess
 import sys
 from pathlib import Path
 
@@ -19,6 +18,7 @@ from wsr_ppo.analysis.stats import mcnemar_exact, paired_difference, pooled_wils
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "experiments"))
 import robustness  # noqa: E402
+import forked  # tests/forked.py: an entry point in its own forked process
 
 
 def test_groups_label_the_tunings_and_refuse_a_clash():
@@ -118,9 +118,8 @@ def test_the_paired_block_is_checked_naming_the_key():
 @pytest.mark.slow
 def test_robustness_writes_every_controller_and_the_pooled_rows_from_committed_policies(tmp_path):
     out = tmp_path / "rob"
-    p = subprocess.run([sys.executable, str(ROOT / "experiments" / "robustness.py"), "scenarios=[sensor_noise]", "episodes=3",
-                        "classical=[kedt_pid]", "~learned", "+learned={docking:[docking_seed0,docking_seed1]}", "paired.groups=[docking]", f"out_dir={out}"],
-                       capture_output=True, text=True, cwd=tmp_path, timeout=600)
+    p = forked.run("robustness", "scenarios=[sensor_noise]", "episodes=3", "classical=[kedt_pid]", "~learned",
+                   "+learned={docking:[docking_seed0,docking_seed1]}", "paired.groups=[docking]", f"out_dir={out}", cwd=tmp_path, timeout=600)
     assert p.returncode == 0, p.stderr
     assert sorted(x.name for x in out.iterdir()) == ["headline.md", "outcomes.csv.gz", "paired.csv", "paired.md", "robustness.csv", "table.md"]
     rows = list(csv.DictReader(open(out / "robustness.csv")))

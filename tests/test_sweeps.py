@@ -8,8 +8,6 @@ from __future__ import annotations
 import csv
 import json
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -18,6 +16,7 @@ from hydra.types import RunMode
 from omegaconf import OmegaConf
 
 from wsr_ppo.run.sweep import MultirunReport, planned_jobs, progress, read_report
+import forked  # tests/forked.py: an entry point in its own forked process
 
 ROOT = Path(__file__).resolve().parent.parent
 SMOKE = ["experiment=smoke", "progress=false"]
@@ -26,7 +25,7 @@ SMOKE = ["experiment=smoke", "progress=false"]
 # timeout: a hang guard for every script here, not a speed check. Ray's two-job sweep takes ~85 s beside the
 # suite on 2 cores, and once ran past 300 s on a clean clone beside another job
 def _script(name: str, *args: str, cwd: Path, timeout: int = 900):
-    return subprocess.run([sys.executable, str(ROOT / "experiments" / f"{name}.py"), *args], capture_output=True, text=True, cwd=cwd, timeout=timeout)
+    return forked.run(name, *args, cwd=cwd, timeout=timeout)
 
 
 # ----------------------------------------------------------------------------- the report (fast)

@@ -8,8 +8,6 @@ import json
 import os
 import re
 import signal
-import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -27,6 +25,7 @@ from wsr_ppo.algos.ppo import PPOSettings, make_batch, update
 from wsr_ppo.rollout.backends import RolloutWorkerError, WorkerPool, make_backend
 from wsr_ppo.rollout.episodes import Collector
 from wsr_ppo.run.train import CHECKPOINT, load_actor, train
+import forked  # tests/forked.py: an entry point in its own forked process
 
 ROOT = Path(__file__).resolve().parent.parent
 EXPERIMENTS = sorted(p.stem for p in (ROOT / "conf" / "experiment").glob("*.yaml"))
@@ -117,8 +116,8 @@ def test_unknown_keys_are_refused_with_and_without_hydra(tmp_path):
 @pytest.mark.slow
 def test_bad_override_fails_on_the_command_line_before_any_work(tmp_path):
     run = tmp_path / "run"
-    proc = subprocess.run([sys.executable, str(ROOT / "experiments" / "train.py"), "experiment=smoke", "algo.clip_coef=2",
-                           f"run_dir={run}"], capture_output=True, text=True, cwd=tmp_path)
+    proc = forked.run("train", "experiment=smoke", "algo.clip_coef=2",
+                      f"run_dir={run}", cwd=tmp_path)
     assert proc.returncode != 0 and "algo.clip_coef" in proc.stderr
     assert not (run / "config.yaml").exists()
 
@@ -363,8 +362,8 @@ def test_a_short_training_run_improves_the_return(tmp_path):
 def test_evaluate_entry_point_writes_the_trajectory(tmp_path):
     train(smoke(tmp_path, "run"))
     out = tmp_path / "eval"
-    proc = subprocess.run([sys.executable, str(ROOT / "experiments" / "evaluate.py"), f"checkpoint={tmp_path / 'run'}",
-                           "env_overrides={episode.x0: 2.3}", f"out_dir={out}"], capture_output=True, text=True, cwd=tmp_path)
+    proc = forked.run("evaluate", f"checkpoint={tmp_path / 'run'}",
+                      "env_overrides={episode.x0: 2.3}", f"out_dir={out}", cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     with open(out / "trajectory.csv", newline="") as f:
         rows = list(csv.DictReader(f))
@@ -388,8 +387,8 @@ def test_td_value_target_is_the_one_step_target_of_algorithm_1(x0):
 
 @pytest.mark.slow
 def test_seed_sweep_multirun_keeps_a_resolved_config_per_run(tmp_path):
-    proc = subprocess.run([sys.executable, str(ROOT / "experiments" / "train.py"), "-m", "experiment=smoke", "progress=false",
-                           "seed=0,1", f"hydra.sweep.dir={tmp_path / 'sweep'}"], capture_output=True, text=True, cwd=tmp_path)
+    proc = forked.run("train", "-m", "experiment=smoke", "progress=false",
+                      "seed=0,1", f"hydra.sweep.dir={tmp_path / 'sweep'}", cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     runs = sorted((tmp_path / "sweep").glob("*_wsr_e_ppo_seed*"))
     assert [r.name for r in runs] == ["0_wsr_e_ppo_seed0", "1_wsr_e_ppo_seed1"]
