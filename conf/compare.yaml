@@ -126,3 +126,6 @@ hydra:
   output_subdir: ${wsr.unless:${out_dir},.hydra}
   job:
     chdir: false
+  callbacks:
+    run_directory:          # a refused run takes back the folders Hydra made for it (wsr_ppo/run/cli.py)
+      _target_: wsr_ppo.run.cli.RunDirectory

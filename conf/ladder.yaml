@@ -112,5 +112,7 @@ hydra:
   job:
     chdir: false
   callbacks:
+    run_directory:          # a refused run takes back the folders Hydra made for it (wsr_ppo/run/cli.py)
+      _target_: wsr_ppo.run.cli.RunDirectory
     report:                 # multirun_report.csv (wsr_ppo/run/sweep.py)
       _target_: wsr_ppo.run.sweep.MultirunReport

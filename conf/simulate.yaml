@@ -12,3 +12,6 @@ hydra:
     dir: outputs/simulate/${now:%Y-%m-%d_%H-%M-%S}
   job:
     chdir: false
+  callbacks:
+    run_directory:          # a refused run takes back the folders Hydra made for it (wsr_ppo/run/cli.py)
+      _target_: wsr_ppo.run.cli.RunDirectory

@@ -207,6 +207,8 @@ hydra:
   job:
     chdir: false
   callbacks:
+    run_directory:          # a refused run takes back the folders Hydra made for it (wsr_ppo/run/cli.py)
+      _target_: wsr_ppo.run.cli.RunDirectory
     report:                               # multirun_report.csv (wsr_ppo/run/sweep.py)
       _target_: wsr_ppo.run.sweep.MultirunReport
 defaults:

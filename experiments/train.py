@@ -17,7 +17,7 @@ from hydra.types import RunMode
 from omegaconf import DictConfig, open_dict
 
 from wsr_ppo.run.checkpoint import CheckpointError
-from wsr_ppo.run.cli import fail  # also registers the resolvers conf/config.yaml uses
+from wsr_ppo.run.cli import fail, forget_run_dir  # also registers the resolvers conf/config.yaml uses
 from wsr_ppo.run.config import ConfigError
 from wsr_ppo.run.jobs import CONF, check, explicit_keys
 
@@ -49,6 +49,7 @@ def main(cfg: DictConfig) -> dict | float:
     except (ConfigError, CheckpointError) as exc:
         if multirun:
             raise  # the sweep records the failure and goes on with the other jobs
+        forget_run_dir()  # the folder Hydra made for this run, if nothing else is in it
         fail(str(exc))
     d = summary["eval_deterministic"]
     if summary.get("skipped"):

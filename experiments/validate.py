@@ -338,10 +338,10 @@ def _num(x: float) -> str:
 
 
 def collect(c: dict, tasks: list[dict], out_dir: Path) -> None:
-    out_dir.mkdir(parents=True, exist_ok=True)
     runs, curves = _read_runs(c, tasks, out_dir)
     if not runs:
         raise ConfigError(f"out_dir: no committed runs under {out_dir / 'runs'}; run experiments/validate.py (stage=all) first")
+    out_dir.mkdir(parents=True, exist_ok=True)
     _write(out_dir / "runs.csv", runs)
     _write(out_dir / "learning_curves.csv", curves)
     done = [t for t in tasks if any(r["task"] == t["name"] for r in runs)]

@@ -37,6 +37,7 @@ sys.meta_path.insert(0, _NoTorch())
 
 
 def _cases(tmp: Path):
+    # each case its own out_dir: two refusals side by side in one new folder could race on making and removing it
     return [
         ("evaluate", [], r"checkpoint: missing"),
         ("evaluate", [f"checkpoint={tmp / 'nowhere'}"], r"checkpoint: .*nowhere"),
@@ -44,36 +45,36 @@ def _cases(tmp: Path):
         ("evaluate", [f"checkpoint={tmp}", "deterministic=maybe"], r"deterministic: must be true or false"),
         ("evaluate", [f"checkpoint={tmp}", "scenario_draws=nope"], r"scenario_draws: no conf/scenario/nope\.yaml"),
         ("evaluate", [f"checkpoint={tmp}", "horizon_s=-1"], r"horizon_s: must be a number > 0 or null"),
-        ("compare", ["episodes=0"], r"episodes: must be an integer >= 1"),
-        ("compare", [f"+policies.x={tmp / 'nowhere'}"], r"checkpoint .*nowhere.* does not exist"),
-        ("compare", ["env.uuv.mass=-1"], r"env\.uuv\.mass"),
-        ("compare", ["horizon_s=-5"], r"horizon_s: must be a number > 0 or null"),
-        ("ladder", ["--config-name", "ladder_safe", "stage=validation", f"runs_dir={tmp / 'nowhere'}", "validation=null", f"out_dir={tmp / 'lad'}"],
+        ("compare", ["episodes=0", f"out_dir={tmp / 'cmp1'}"], r"episodes: must be an integer >= 1"),
+        ("compare", [f"+policies.x={tmp / 'nowhere'}", f"out_dir={tmp / 'cmp2'}"], r"checkpoint .*nowhere.* does not exist"),
+        ("compare", ["env.uuv.mass=-1", f"out_dir={tmp / 'cmp3'}"], r"env\.uuv\.mass"),
+        ("compare", ["horizon_s=-5", f"out_dir={tmp / 'cmp4'}"], r"horizon_s: must be a number > 0 or null"),
+        ("ladder", ["--config-name", "ladder_safe", "stage=validation", f"runs_dir={tmp / 'nowhere'}", "validation=null", f"out_dir={tmp / 'lad1'}"],
          r"validation: stage=validation needs validation draws"),
-        ("tune", ["seed=-1"], r"seed: must be an integer >= 0"),
-        ("tune", ["mode=fast"], r"mode: must be 'nominal' or 'robust'"),
-        ("tune", ["mode=robust", "robust.trials=0"], r"robust\.trials: must be an integer >= 1"),
-        ("tune", ["mode=robust", "+robust.searches.pid={controller:pid,space:{kp:[1,2]}}"], r"robust\.searches\.pid\.controller: not a tunable controller"),
-        ("tune", ["mode=robust", "robust.only=[nope]"], r"robust\.only: 'nope' is not a search"),
-        ("tune", ["mode=robust", "+robust.searches.kedt_pid.feasible=some"], r"robust\.searches\.kedt_pid\.feasible: must be .all. or .envelope., got .some."),
-        ("tune", ["mode=robust", "+robust.searches.kedt_pid.nominal_limits={speed:1}"], r"robust\.searches\.kedt_pid\.nominal_limits\.speed: not a limitable"),
-        ("robustness", ["scenarios=[nope]", f"out_dir={tmp / 'rob'}"], r"scenarios: unknown scenario 'nope'"),
-        ("robustness", ["classical=[pid]", f"out_dir={tmp / 'rob'}"], r"classical\.pid: not a controller of conf/compare\.yaml"),
-        ("robustness", ["episodes=0", f"out_dir={tmp / 'rob'}"], r"episodes: must be an integer >= 1"),
-        ("robustness", ["paired.groups=[kedt_pid]", f"out_dir={tmp / 'rob'}"], r"paired\.groups: .kedt_pid. is not a learned group"),
-        ("robustness", ["learned.docking=[no_such_policy]", f"out_dir={tmp / 'rob'}"], r"no_such_policy"),
-        ("reproduce", ["stage=fly", f"out_dir={tmp / 'rep'}"], r"stage: must be 'all' or 'export'"),
+        ("tune", ["seed=-1", f"out_dir={tmp / 'tun1'}"], r"seed: must be an integer >= 0"),
+        ("tune", ["mode=fast", f"out_dir={tmp / 'tun2'}"], r"mode: must be 'nominal' or 'robust'"),
+        ("tune", ["mode=robust", "robust.trials=0", f"out_dir={tmp / 'tun3'}"], r"robust\.trials: must be an integer >= 1"),
+        ("tune", ["mode=robust", "+robust.searches.pid={controller:pid,space:{kp:[1,2]}}", f"out_dir={tmp / 'tun4'}"], r"robust\.searches\.pid\.controller: not a tunable controller"),
+        ("tune", ["mode=robust", "robust.only=[nope]", f"out_dir={tmp / 'tun5'}"], r"robust\.only: 'nope' is not a search"),
+        ("tune", ["mode=robust", "+robust.searches.kedt_pid.feasible=some", f"out_dir={tmp / 'tun6'}"], r"robust\.searches\.kedt_pid\.feasible: must be .all. or .envelope., got .some."),
+        ("tune", ["mode=robust", "+robust.searches.kedt_pid.nominal_limits={speed:1}", f"out_dir={tmp / 'tun7'}"], r"robust\.searches\.kedt_pid\.nominal_limits\.speed: not a limitable"),
+        ("robustness", ["scenarios=[nope]", f"out_dir={tmp / 'rob1'}"], r"scenarios: unknown scenario 'nope'"),
+        ("robustness", ["classical=[pid]", f"out_dir={tmp / 'rob2'}"], r"classical\.pid: not a controller of conf/compare\.yaml"),
+        ("robustness", ["episodes=0", f"out_dir={tmp / 'rob3'}"], r"episodes: must be an integer >= 1"),
+        ("robustness", ["paired.groups=[kedt_pid]", f"out_dir={tmp / 'rob4'}"], r"paired\.groups: .kedt_pid. is not a learned group"),
+        ("robustness", ["learned.docking=[no_such_policy]", f"out_dir={tmp / 'rob5'}"], r"no_such_policy"),
+        ("reproduce", ["stage=fly", f"out_dir={tmp / 'rep1'}"], r"stage: must be 'all' or 'export'"),
         ("simulate", ["env.friction.mu_s=0.1"], r"env\.friction\.mu_s"),
-        ("reproduce", [f"runs_dir={tmp / 'nowhere'}", f"out_dir={tmp / 'rep'}"], r"runs_dir: run .*nowhere"),
-        ("ladder", ["stage=fly", f"out_dir={tmp / 'lad'}"], r"stage: must be"),
-        ("ladder", ["stage=evaluate", f"runs_dir={tmp / 'nowhere'}", f"out_dir={tmp / 'lad'}"], r"runs_dir: run .*nowhere"),
+        ("reproduce", [f"runs_dir={tmp / 'nowhere'}", f"out_dir={tmp / 'rep2'}"], r"runs_dir: run .*nowhere"),
+        ("ladder", ["stage=fly", f"out_dir={tmp / 'lad2'}"], r"stage: must be"),
+        ("ladder", ["stage=evaluate", f"runs_dir={tmp / 'nowhere'}", f"out_dir={tmp / 'lad3'}"], r"runs_dir: run .*nowhere"),
         ("figures", ["--results", str(tmp / "nowhere")], r"--results: .*nowhere"),
         ("validate", ["tasks=[nope]"], r"tasks: unknown task 'nope'"),
         ("validate", ["algos=[ours,rllib]"], r"algos: unknown algorithm 'rllib'"),
         ("validate", ["eval_episodes=0"], r"eval_episodes: must be an integer >= 1"),
-        ("frontier", ["shares=[0.5,1.5]", f"out_dir={tmp / 'fr'}"], r"shares: a list of numbers in \(0, 1\]"),
-        ("frontier", ["plants=initial_position", f"out_dir={tmp / 'fr'}"], r"plants: the frontier compares plants from one start"),
-        ("frontier", [f"robustness_csv={tmp / 'none.csv'}", f"out_dir={tmp / 'fr'}"], r"robustness_csv: .*none\.csv does not exist"),
+        ("frontier", ["shares=[0.5,1.5]", f"out_dir={tmp / 'fr1'}"], r"shares: a list of numbers in \(0, 1\]"),
+        ("frontier", ["plants=initial_position", f"out_dir={tmp / 'fr2'}"], r"plants: the frontier compares plants from one start"),
+        ("frontier", [f"robustness_csv={tmp / 'none.csv'}", f"out_dir={tmp / 'fr3'}"], r"robustness_csv: .*none\.csv does not exist"),
     ]
 
 
@@ -85,9 +86,15 @@ def test_every_entry_point_reports_bad_input_in_one_line_with_exit_code_2(tmp_pa
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in (str(no_torch), os.environ.get("PYTHONPATH")) if p)}
     with ThreadPoolExecutor(2) as pool:
         procs = list(pool.map(lambda c: _run(c[0], *c[1], cwd=tmp_path, env=env), cases))
+    # and in the default folder, outputs/<script>/<time>/ with Hydra's .hydra/: one at a time (two new runs side by
+    # side could each find the other's new outputs/ and leave it)
+    defaults = [("compare", ["episodes=0"], r"episodes: must be"), ("tune", ["seed=-1"], r"seed: must be")]
+    cases, procs = cases + defaults, procs + [_run(script, *args, cwd=tmp_path, env=env) for script, args, _ in defaults]
     import re
 
-    assert not (tmp_path / "outputs" / "evaluate").exists()  # a refused evaluation leaves no folder behind
+    # a refusal leaves no folder behind: not the out_dir= it was given (lad1/, rob1/, ...), nor outputs/<script>/<time>/
+    # (wsr_ppo.run.cli.RunDirectory), nor a default results folder under the working directory
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["no_torch"], sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*"))
     bad = []
     for (script, args, pattern), p in zip(cases, procs):
         lines = p.stderr.strip().splitlines()

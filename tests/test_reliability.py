@@ -226,6 +226,8 @@ def test_bad_configs_and_overrides_fail_before_any_work_naming_the_key_or_file(t
             problems.append(f"no /{pattern}/ in: {p.stderr.strip()[-400:]}")
         if (out / "tb").exists() or (out / CHECKPOINT).exists():
             problems.append("work was started")
+        elif out.exists():  # Hydra makes the run directory (and .hydra/) before train.py can refuse
+            problems.append(f"left {sorted(str(f.relative_to(out)) for f in out.rglob('*'))} in the refused run's folder")
         return overrides, problems
 
     with ThreadPoolExecutor(2) as pool:

@@ -7,8 +7,10 @@ import functools
 import os
 import sys
 import tempfile
+from pathlib import Path
 
-from omegaconf import OmegaConf
+from hydra.experimental.callback import Callback
+from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import ConfigAttributeError, ConfigKeyError, MissingMandatoryValue
 
 from envs.params import ConfigError
@@ -60,6 +62,56 @@ def fail(message: str) -> None:
     sys.exit(EXIT_USAGE)
 
 
+#: the folders of this run's Hydra run directory that did not exist when the run started, deepest first
+_MADE: list[Path] = []
+#: what Hydra writes to a run's output_subdir before the entry point runs
+_HYDRA_FILES = ("config.yaml", "hydra.yaml", "overrides.yaml")
+
+
+class RunDirectory(Callback):
+    """Notes which folders of Hydra's run directory this run is about to make (``on_run_start``
+    comes before Hydra makes them), so that a refused run removes them again (``clean_errors``)."""
+
+    def on_run_start(self, config: DictConfig, **kwargs) -> None:
+        _MADE.clear()
+        p = Path(os.path.abspath(config.hydra.run.dir))
+        while not p.exists():
+            _MADE.append(p)
+            p = p.parent
+
+
+def forget_run_dir() -> None:
+    """Undo what Hydra made for a refused run whose run directory is new and holds nothing else: the
+    three files of its output_subdir (.hydra/), then each folder the run made, deepest first, while it
+    is empty. A folder that existed before (a resumed run's), or that anything else has written to, is
+    left as it is."""
+    from hydra.core.hydra_config import HydraConfig
+
+    made, _MADE[:] = list(_MADE), []
+    hc = HydraConfig.get()
+    run_dir = Path(os.path.abspath(hc.runtime.output_dir))
+    ours = {Path(hc.output_subdir).parts[0]} if hc.output_subdir is not None else set()
+    if not made or made[0] != run_dir or not run_dir.is_dir() or {p.name for p in run_dir.iterdir()} - ours:
+        return
+    if hc.output_subdir is not None:
+        sub = run_dir / hc.output_subdir
+        for name in _HYDRA_FILES:
+            (sub / name).unlink(missing_ok=True)
+        while sub != run_dir and _rmdir(sub):
+            sub = sub.parent
+    for folder in made:
+        if not _rmdir(folder):
+            break
+
+
+def _rmdir(folder: Path) -> bool:
+    try:
+        folder.rmdir()
+        return True
+    except OSError:  # not empty, or gone
+        return False
+
+
 def clean_errors(fn):
     """Wrap an entry point's main (inside ``@hydra.main``) so that config and checkpoint errors
     end it with one line naming the key or file and exit code 2. A job of a multirun raises
@@ -72,6 +124,7 @@ def clean_errors(fn):
         except (ConfigError, CheckpointError, MissingMandatoryValue, ConfigKeyError, ConfigAttributeError) as exc:
             if _in_multirun():
                 raise
+            forget_run_dir()
             if isinstance(exc, MissingMandatoryValue):
                 fail(f"{exc.full_key}: missing (pass {exc.full_key}=...)")
             if isinstance(exc, (ConfigKeyError, ConfigAttributeError)):
