@@ -94,3 +94,18 @@ def test_a_resumed_log_of_a_version_with_fewer_columns_gets_the_new_header_and_k
     assert (tmp_path / "iterations.csv").read_text().splitlines() == ["iteration,charts/a,charts/b", "0,1.5,", "1,2.5,7.0"]
     with pytest.raises(CheckpointError, match=r"episodes\.csv: its columns \['cost'\] are not logged by this run's config"):
         RunLogger(tmp_path, {}, resume_episodes=3, resume_iteration=2)
+
+
+def test_a_refused_resume_leaves_hydras_record_of_the_run_as_it_was(tmp_path):
+    """Hydra writes .hydra/resumed/ before train.py can refuse: a refused first resume leaves none, a
+    refused later one leaves the last resume's record, not its own (wsr_ppo.run.cli.RunDirectory)."""
+    run = tmp_path / "run"
+    assert forked.run("train", "experiment=smoke", "progress=false", f"run_dir={run}", cwd=tmp_path).returncode == 0
+    shorter = forked.run("train", f"resume={run}", "total_episodes=4", cwd=tmp_path)
+    assert shorter.returncode == 2 and "not shorten it" in shorter.stderr, shorter.stderr
+    assert sorted(p.name for p in (run / ".hydra").iterdir()) == ["config.yaml", "hydra.yaml", "overrides.yaml"]
+    assert forked.run("train", f"resume={run}", "total_episodes=12", "progress=false", cwd=tmp_path).returncode == 0
+    record = {p.name: p.read_bytes() for p in (run / ".hydra" / "resumed").iterdir()}
+    assert b"total_episodes=12" in record["overrides.yaml"]
+    assert forked.run("train", f"resume={run}", "total_episodes=4", cwd=tmp_path).returncode == 2
+    assert {p.name: p.read_bytes() for p in (run / ".hydra" / "resumed").iterdir()} == record

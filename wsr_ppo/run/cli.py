@@ -62,43 +62,57 @@ def fail(message: str) -> None:
     sys.exit(EXIT_USAGE)
 
 
-#: the folders of this run's Hydra run directory that did not exist when the run started, deepest first
+#: the folders this run's Hydra output (run directory / output_subdir) needs that do not exist yet, deepest first
 _MADE: list[Path] = []
 #: what Hydra writes to a run's output_subdir before the entry point runs
 _HYDRA_FILES = ("config.yaml", "hydra.yaml", "overrides.yaml")
+#: those files as they were before this run, where its output_subdir exists (a resumed run's .hydra/resumed/)
+_BEFORE: dict[Path, bytes] = {}
 
 
 class RunDirectory(Callback):
-    """Notes which folders of Hydra's run directory this run is about to make (``on_run_start``
-    comes before Hydra makes them), so that a refused run removes them again (``clean_errors``)."""
+    """Notes which folders of Hydra's run directory and its output_subdir this run is about to make,
+    and the output_subdir's files where it exists (``on_run_start`` comes before Hydra writes them),
+    so that a refused run takes them back (``forget_run_dir``)."""
 
     def on_run_start(self, config: DictConfig, **kwargs) -> None:
+        hc = config.hydra
+        p = Path(os.path.abspath(hc.run.dir))
+        if hc.output_subdir is not None:
+            p = p / hc.output_subdir
         _MADE.clear()
-        p = Path(os.path.abspath(config.hydra.run.dir))
+        _BEFORE.clear()
+        if hc.output_subdir is not None and p.is_dir():
+            _BEFORE.update({p / n: (p / n).read_bytes() for n in _HYDRA_FILES if (p / n).is_file()})
         while not p.exists():
             _MADE.append(p)
             p = p.parent
 
 
 def forget_run_dir() -> None:
-    """Undo what Hydra made for a refused run whose run directory is new and holds nothing else: the
-    three files of its output_subdir (.hydra/), then each folder the run made, deepest first, while it
-    is empty. A folder that existed before (a resumed run's), or that anything else has written to, is
-    left as it is."""
+    """Undo what Hydra wrote for a refused run: the folders it made for this run (a new run's folder
+    and its .hydra/, or a first resume's .hydra/resumed/) with Hydra's three files in them, if they
+    hold nothing else; where the output_subdir existed, its files as they were (the last resume's
+    record). A folder that existed before, or anything another writer added, is left as it is."""
+    made, _MADE[:] = list(_MADE), []
+    before, _ = dict(_BEFORE), _BEFORE.clear()
+    for path, content in before.items():
+        path.write_bytes(content)
+    if not made:
+        return
     from hydra.core.hydra_config import HydraConfig
 
-    made, _MADE[:] = list(_MADE), []
     hc = HydraConfig.get()
-    run_dir = Path(os.path.abspath(hc.runtime.output_dir))
-    ours = {Path(hc.output_subdir).parts[0]} if hc.output_subdir is not None else set()
-    if not made or made[0] != run_dir or not run_dir.is_dir() or {p.name for p in run_dir.iterdir()} - ours:
-        return
+    deepest = Path(os.path.abspath(hc.runtime.output_dir))
+    files = set(_HYDRA_FILES) if hc.output_subdir is not None else set()
     if hc.output_subdir is not None:
-        sub = run_dir / hc.output_subdir
-        for name in _HYDRA_FILES:
-            (sub / name).unlink(missing_ok=True)
-        while sub != run_dir and _rmdir(sub):
-            sub = sub.parent
+        deepest = deepest / hc.output_subdir
+    only_ours = made[0] == deepest and all(
+        folder.is_dir() and {p.name for p in folder.iterdir()} <= (files if i == 0 else {made[i - 1].name}) for i, folder in enumerate(made))
+    if not only_ours:
+        return
+    for name in files:
+        (made[0] / name).unlink(missing_ok=True)
     for folder in made:
         if not _rmdir(folder):
             break
