@@ -95,7 +95,8 @@ def forget_run_dir() -> None:
     hold nothing else; where the output_subdir existed, its files as they were (the last resume's
     record). A folder that existed before, or anything another writer added, is left as it is."""
     made, _MADE[:] = list(_MADE), []
-    before, _ = dict(_BEFORE), _BEFORE.clear()
+    before = dict(_BEFORE)
+    _BEFORE.clear()
     for path, content in before.items():
         path.write_bytes(content)
     if not made:
@@ -103,19 +104,20 @@ def forget_run_dir() -> None:
     from hydra.core.hydra_config import HydraConfig
 
     hc = HydraConfig.get()
-    deepest = Path(os.path.abspath(hc.runtime.output_dir))
-    files = set(_HYDRA_FILES) if hc.output_subdir is not None else set()
+    sub = Path(os.path.abspath(hc.runtime.output_dir))
     if hc.output_subdir is not None:
-        deepest = deepest / hc.output_subdir
-    only_ours = made[0] == deepest and all(
-        folder.is_dir() and {p.name for p in folder.iterdir()} <= (files if i == 0 else {made[i - 1].name}) for i, folder in enumerate(made))
-    if not only_ours:
+        sub = sub / hc.output_subdir
+    if made[0] != sub:
         return
-    for name in files:
-        (made[0] / name).unlink(missing_ok=True)
-    for folder in made:
+    ours = set(_HYDRA_FILES) if hc.output_subdir is not None else set()
+    for folder in made:  # deepest first, up to the first that holds anything else
+        if not folder.is_dir() or {p.name for p in folder.iterdir()} - ours:
+            break
+        for name in ours:
+            (folder / name).unlink(missing_ok=True)
         if not _rmdir(folder):
             break
+        ours = set()  # a parent holds only the folder just removed
 
 
 def _rmdir(folder: Path) -> bool:
