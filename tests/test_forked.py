@@ -18,7 +18,8 @@ pytestmark = pytest.mark.slow  # subprocesses: left out of `make test-fast`
 
 CASES = [("train", ["experiment=smoke", "algo.clip_coef=2"]),    # a refusal of ours: one line, exit 2
          ("train", ["experiment=no_such_experiment"]),           # Hydra's: its message, exit 1
-         ("evaluate", ["checkpoint=missing_run"])]                # a relative path: read from the working directory
+         ("evaluate", ["checkpoint=missing_run"])]                # another entry point's refusal (the working
+                                                                  # directory: the smoke-run test below)
 
 
 @pytest.mark.parametrize("script,args", CASES)
