@@ -12,6 +12,13 @@ What a control engineer with the plant model would build (the paper's comparison
     get the drive force: friction compensation.
   * feedback: a_d = du_ref/dt + k (u_ref - u), k [1/s] the speed-error bandwidth.
 The controller knows only the nominal constants; perturbed plants see a mismatched model.
+
+Two switches shape the command as a PLC would before the valve (``CommandShaper``, both off by default):
+  * ``hold`` [m]: within hold of the dock (x < hold) the command is the full drive force. There the cable's
+    geometry leaves the drive little authority (g(x) -> 0); the law, asking for braking the cable cannot give,
+    cuts the drive to 0 and slams it to full at the dock (the learned policies ramp it up instead);
+  * ``slew`` [N/s]: each step's command lies within slew x dt of the last one (the first step is free): a ramp
+    on the set-point. Without it the law steps the full 1800 N where it saturates.
 """
 
 from __future__ import annotations
@@ -55,17 +62,45 @@ def track(model: PlantModel, fmax: float, k, x, v, u_ref, du_dx, H):
     return np.clip(drive, 0.0, fmax)
 
 
-class EnvelopeTracking:
-    PARAMS = {"margin": (lambda m: 0 < m <= 1, "in (0, 1]"), "k": (lambda k: k >= 0, ">= 0 [1/s]")}
+class CommandShaper:
+    """The trackers' ``hold`` [m] and ``slew`` [N/s] (module docstring); off (hold 0, slew inf): the
+    command passes unchanged. Parameters may be arrays broadcastable to the batch, as the trackers'."""
 
-    def __init__(self, params: EnvParams, margin: float = 0.95, k: float = 0.5):
+    PARAMS = {"slew": (lambda s: s > 0, "> 0 [N/s] (.inf: no limit)"), "hold": (lambda h: h >= 0, ">= 0 [m] (0: off)")}
+
+    def __init__(self, params: EnvParams, slew: float = np.inf, hold: float = 0.0):
+        self.max_step = np.asarray(slew, dtype=float) * params.episode.dt  # N per step
+        self.hold = np.asarray(hold, dtype=float)
+        self.fmax = params.drive.force_max
+        self.on = bool(np.isfinite(self.max_step).any() or (self.hold > 0).any())
+        self._last = None  # the last command [N] per environment; None: the next step is an episode's first
+
+    def reset(self) -> None:
+        self._last = None
+
+    def __call__(self, force, x):
+        """The command [N] (n,) for the law's ``force`` [N] at positions ``x`` [m]."""
+        if not self.on:
+            return force
+        force = np.where(x < self.hold, self.fmax, force)
+        if self._last is not None:
+            force = np.clip(force, self._last - self.max_step, self._last + self.max_step)
+        self._last = force
+        return force
+
+
+class EnvelopeTracking:
+    PARAMS = {"margin": (lambda m: 0 < m <= 1, "in (0, 1]"), "k": (lambda k: k >= 0, ">= 0 [1/s]"), **CommandShaper.PARAMS}
+
+    def __init__(self, params: EnvParams, margin: float = 0.95, k: float = 0.5, slew: float = np.inf, hold: float = 0.0):
         self.margin, self.k = np.asarray(margin, dtype=float), np.asarray(k, dtype=float)
         self.fmax = params.drive.force_max
         self.model = PlantModel.nominal(params, 1)
         self._x, self._u, self._du = _braking_curve(params, self.model)
+        self.shape = CommandShaper(params, slew, hold)
 
     def reset(self, n: int) -> None:
-        pass
+        self.shape.reset()
 
     def reference(self, x):
         """(u_ref [m/s], du_ref/dx [1/s]) at positions x [m] (0 past the curve's end)."""
@@ -76,4 +111,4 @@ class EnvelopeTracking:
     def __call__(self, x, v):
         x, v = np.asarray(x, dtype=float), np.asarray(v, dtype=float)
         u_ref, du_dx = self.reference(x)
-        return track(self.model, self.fmax, self.k, x, v, u_ref, du_dx, self.model.hydro(v))
+        return self.shape(track(self.model, self.fmax, self.k, x, v, u_ref, du_dx, self.model.hydro(v)), x)

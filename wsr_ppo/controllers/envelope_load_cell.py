@@ -16,6 +16,7 @@ nominal plant's b = 100 N). The controller is the nominal tracker with A_hat in 
   * feedback: a_d = du_ref/dt + k (u_ref - u), as the nominal tracker's.
 Until W steps have passed it is the nominal tracker (the window holds no measurement yet). Only the
 offset of H is measured: the drag's shape, the mass, the drive and the friction stay nominal.
+``hold`` and ``slew`` shape the command as the nominal tracker's do (wsr_ppo.controllers.envelope).
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ import numpy as np
 
 from envs.params import EnvParams
 from wsr_ppo.controllers import time_optimal
-from wsr_ppo.controllers.envelope import EnvelopeTracking, track
+from wsr_ppo.controllers.envelope import CommandShaper, EnvelopeTracking, track
 from wsr_ppo.controllers.model import PlantModel
 from wsr_ppo.rollout.history import ResponseHistory
 
@@ -61,8 +62,9 @@ class EnvelopeLoadCell:
     PARAMS = {**EnvelopeTracking.PARAMS, "window": (lambda w: w >= 1 and float(w).is_integer(), "an integer >= 1 [steps]")}
     reads_pull = True  # envs.closed_loop.run passes the arresting force of each step
 
-    def __init__(self, params: EnvParams, margin: float = 1.0, k: float = 2.0, window: float = 40):
+    def __init__(self, params: EnvParams, margin: float = 1.0, k: float = 2.0, window: float = 40, slew: float = np.inf, hold: float = 0.0):
         self.margin, self.k = np.asarray(margin, dtype=float), np.asarray(k, dtype=float)
+        self.shape = CommandShaper(params, slew, hold)
         w = np.unique(np.asarray(window, dtype=float))  # a tuning grid passes arrays: one window per batch
         if w.size != 1:
             raise ValueError(f"window: one value per batch of environments, got {sorted(w)}")
@@ -77,12 +79,14 @@ class EnvelopeLoadCell:
 
     def reset(self, n: int) -> None:
         self._t = None
+        self.shape.reset()
 
     def estimate(self, x, v, pull):
         """A_hat [N] per environment, the net force at rest the load cell reads (A_nom until W steps)."""
         obs = np.stack((x, v), axis=1) / self._scale
         if self._t is None or pull is None:
             inputs, self._t = self.history.reset(obs), 0
+            self.shape.reset()  # a new batch: its first command is free
         else:
             inputs, self._t = self.history.step(np.zeros(x.shape[0]), obs, pull), self._t + 1
         if self._t < self.window:
@@ -110,4 +114,4 @@ class EnvelopeLoadCell:
         A = self.estimate(x, v, pull)
         u_ref, du_dx = self.reference(x, A)
         # the nominal tracker's law with the measured offset on the nominal shape of H
-        return track(self.model, self.fmax, self.k, x, v, u_ref, du_dx, self.model.hydro(v) + (A - self.A_nom))
+        return self.shape(track(self.model, self.fmax, self.k, x, v, u_ref, du_dx, self.model.hydro(v) + (A - self.A_nom)), x)

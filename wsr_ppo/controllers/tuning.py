@@ -91,7 +91,7 @@ def robust_search(kind: str, space: dict, fixed: dict, start: dict | None, param
     """Optuna's TPE search of ``kind``'s parameters in ``space`` (name -> [low, high(, log)]),
     with ``fixed`` (name -> value) held, over ``draws`` episodes of the scenario of ``params``
     (seeded by ``seed``; the same draws for every trial) run for the whole episode. ``start``,
-    if given, is the first trial (the nominal tuning). Returns one row per trial in trial order:
+    if given, is the first trial (the nominal tuning; parameters of ``space`` it lacks are drawn). Returns one row per trial in trial order:
     the parameters, the rates, the mean recovery / bound, the score; deterministic for a given
     ``sampler_seed`` (trials run one after another). ``nominal_limits`` (metric of NOMINAL_LIMITS ->
     largest value): the constraint of the module docstring, flown on ``nominal`` (the nominal plant
@@ -131,6 +131,6 @@ def robust_search(kind: str, space: dict, fixed: dict, start: dict | None, param
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     study = optuna.create_study(direction="maximize", sampler=optuna.samplers.TPESampler(seed=sampler_seed, multivariate=True))
     if start:
-        study.enqueue_trial({k: float(start[k]) for k in space})
+        study.enqueue_trial({k: float(start[k]) for k in space if k in start})  # a parameter start lacks: drawn by the sampler
     study.optimize(objective, n_trials=trials)
     return rows
