@@ -116,6 +116,26 @@ controllers:
     ki: 4685.984801088059       # N/m
     kd: 1760.5458741167581      # N s^2/m
     tf: 0.5                     # s (fixed)
+  # The envelope tracker with its command shaped (wsr_ppo.controllers.envelope.CommandShaper: full drive within
+  # `hold` of the dock, a ramp of at most `slew`; 2026-12-24), tuned as kedt_pid_robust_feasible_matched was
+  # (conf/tune.yaml: robust.searches.envelope_tracking_feasible_matched_smooth): reads (x, v) alone, as
+  # safe_docking does, and flies the nominal plant no slower and no rougher than safe_docking's worst seed.
+  envelope_tracking_robust_feasible_matched_smooth: # robust_envelope_tracking_feasible_matched_smooth.csv trial 191: 99% docked, 70% inside, nominal 1.203 x bound, TV 3415 N, largest step 69 N
+    kind: envelope              #   (44 of 200 trials within the limits)
+    margin: 0.8038737652952641  # -
+    k: 0.21426379463280398      # 1/s
+    slew: 691.8945809085515     # N/s
+    hold: 0.10163589372672835   # m
+  # The same with the load cell (robust.searches.envelope_tracking_load_cell_feasible_matched_smooth): more
+  # information than safe_docking reads, the same nominal terms.
+  envelope_tracking_load_cell_robust_feasible_matched_smooth: # robust_envelope_tracking_load_cell_feasible_matched_smooth.csv trial 138: 98% docked, 87% inside, nominal 1.232 x bound, TV 3426 N, largest step 69 N
+    kind: envelope_load_cell    #   (45 of 200 trials within the limits)
+    margin: 0.8076228266045706  # -
+    k: 0.10198970319554679      # 1/s
+    slew: 685.6097570355455     # N/s
+    hold: 0.09649955688975931   # m
+    window: 40                  # steps (fixed)
+  # _targets_smooth (1.05 x, TV <= 3528 N, largest step <= 99 N): no trial of either shaped tracker (conf/tune.yaml)
 
 policies: {}                # name: a run directory or checkpoint of experiments/train.py
 

@@ -26,7 +26,9 @@ classical: [kedt_pid, kedt_pid_robust, kedt_pid_robust_feasible, envelope_tracki
             envelope_tracking_load_cell, envelope_tracking_load_cell_robust_feasible,
             # held to issue 19's nominal targets for the learned controller (conf/tune.yaml, nominal_limits; 2026-12-23)
             envelope_tracking_load_cell_robust_feasible_cap105, envelope_tracking_load_cell_robust_feasible_cap102,
-            kedt_pid_robust_feasible_matched]
+            kedt_pid_robust_feasible_matched,
+            # the envelope tracker with its command shaped, held to the same limits (conf/tune.yaml; 2026-12-24)
+            envelope_tracking_robust_feasible_matched_smooth, envelope_tracking_load_cell_robust_feasible_matched_smooth]
 learned:                    # group -> committed policies (policies/index.md)
   paper: [paper_seed0, paper_seed1, paper_seed2, paper_seed3, paper_seed4]
   docking: [docking_seed0, docking_seed1, docking_seed2, docking_seed3, docking_seed4]

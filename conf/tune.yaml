@@ -184,6 +184,91 @@ robust:
         margin: [0.3, 1.0]
         k: [0.0, 40.0]
       fixed: {}
+    # The trackers with their command shaped (2026-12-24, wsr_ppo.controllers.envelope.CommandShaper): full drive
+    # within `hold` of the dock and a ramp of at most `slew` on the set-point. Unshaped, no trial of either tracker
+    # met a force-quality limit (their law cuts the drive to 0 near the dock and slams it to full there: steps of
+    # >= 903 N). The same draws, trials and objective as the searches above, the matched and the target limits;
+    # the first trial is the nominal tuning's margin and k with slew and hold drawn by the sampler (the nominal
+    # tuning has neither). _first: the wide space (slew 50-2000 N/s log, 5-200 N per 0.1 s step; hold 0-0.5 m),
+    # run for three of the four (not for the load-cell tracker's targets, stopped for time once the others had
+    # shown the wide space's failure); none of their trials met the limits: TPE went for the compound share with
+    # slow ramps (slew 50-80 N/s) and long holds (0.3-0.4 m), which do not dock the nominal plant inside the
+    # envelope within the limits. Measured then on the nominal plant alone (a grid of 6048: margin 0.6-1.0, k 0-0.5
+    # /s, slew 150-990 N/s, hold 0-0.3 m), the matched limits are met by 105 points of the tracker's grid (104 of
+    # the load-cell tracker's), all with margin 0.78-1.0, k 0.05-0.2 /s, slew 150-600 N/s and hold 0.05-0.15 m; the target
+    # limits by none (the fastest flight inside the envelope within their force quality: 1.066 x). The second
+    # searches (no suffix) draw from around that region: margin 0.6-1.0, k 0-2 /s (2: the nominal tuning's, the
+    # first trial), slew from 100 N/s to the step limit (740 or 990 N/s), hold 0-0.3 m.
+    envelope_tracking_feasible_matched_smooth_first:
+      controller: envelope_tracking
+      feasible: envelope
+      nominal_limits: {recovery_over_bound: 1.240, force_tv_N: 3431, force_max_step_N: 74}
+      space:
+        margin: [0.3, 1.0]
+        k: [0.0, 40.0]
+        slew: [50.0, 2000.0, log]   # N/s
+        hold: [0.0, 0.5]            # m
+      fixed: {}
+    envelope_tracking_feasible_matched_smooth:
+      controller: envelope_tracking
+      feasible: envelope
+      nominal_limits: {recovery_over_bound: 1.240, force_tv_N: 3431, force_max_step_N: 74}
+      space:
+        margin: [0.6, 1.0]
+        k: [0.0, 2.0]
+        slew: [100.0, 740.0]
+        hold: [0.0, 0.3]
+      fixed: {}
+    envelope_tracking_feasible_targets_smooth_first:
+      controller: envelope_tracking
+      feasible: envelope
+      nominal_limits: {recovery_over_bound: 1.05, force_tv_N: 3528, force_max_step_N: 99}
+      space:
+        margin: [0.3, 1.0]
+        k: [0.0, 40.0]
+        slew: [50.0, 2000.0, log]
+        hold: [0.0, 0.5]
+      fixed: {}
+    envelope_tracking_feasible_targets_smooth:
+      controller: envelope_tracking
+      feasible: envelope
+      nominal_limits: {recovery_over_bound: 1.05, force_tv_N: 3528, force_max_step_N: 99}
+      space:
+        margin: [0.6, 1.0]
+        k: [0.0, 2.0]
+        slew: [100.0, 990.0]
+        hold: [0.0, 0.3]
+      fixed: {}
+    envelope_tracking_load_cell_feasible_matched_smooth_first:
+      controller: envelope_tracking_load_cell
+      feasible: envelope
+      nominal_limits: {recovery_over_bound: 1.240, force_tv_N: 3431, force_max_step_N: 74}
+      space:
+        margin: [0.3, 1.0]
+        k: [0.0, 40.0]
+        slew: [50.0, 2000.0, log]
+        hold: [0.0, 0.5]
+      fixed: {window: 40}
+    envelope_tracking_load_cell_feasible_matched_smooth:
+      controller: envelope_tracking_load_cell
+      feasible: envelope
+      nominal_limits: {recovery_over_bound: 1.240, force_tv_N: 3431, force_max_step_N: 74}
+      space:
+        margin: [0.6, 1.0]
+        k: [0.0, 2.0]
+        slew: [100.0, 740.0]
+        hold: [0.0, 0.3]
+      fixed: {window: 40}
+    envelope_tracking_load_cell_feasible_targets_smooth:
+      controller: envelope_tracking_load_cell
+      feasible: envelope
+      nominal_limits: {recovery_over_bound: 1.05, force_tv_N: 3528, force_max_step_N: 99}
+      space:
+        margin: [0.6, 1.0]
+        k: [0.0, 2.0]
+        slew: [100.0, 990.0]
+        hold: [0.0, 0.3]
+      fixed: {window: 40}
     kedt_pid_feasible_matched:
       controller: kedt_pid
       feasible: envelope

@@ -273,6 +273,9 @@ def test_robust_search_starts_from_the_nominal_tuning_and_repeats_itself(towing)
         assert r["score"] == robust_score(round(3 * r["docked_in_envelope"]), round(3 * r["docked"]), r["recovery_over_bound"], 3)
     with pytest.raises(ConfigError, match="k: expected"):
         robust_search("envelope", {"k": [5.0, 1.0]}, {}, None, p, draws=1, seed=0, trials=1, sampler_seed=0)
+    # a parameter the start lacks (the shaped tracker's slew against the plain nominal tuning) is drawn in its range
+    shaped = robust_search("envelope", {**space, "slew": [100.0, 740.0]}, {}, start, p, draws=3, seed=5, trials=2, sampler_seed=1)
+    assert (shaped[0]["margin"], shaped[0]["k"]) == (0.9, 2.0) and all(100.0 <= r["slew"] <= 740.0 for r in shaped)
 
 
 def test_a_search_with_nominal_limits_admits_only_what_meets_them_on_the_nominal_plant(towing):
@@ -314,7 +317,10 @@ def _base_feasible_limits(name: str) -> tuple[str, str, dict | None]:
 
 
 def _searches_of(name: str) -> dict:
-    """The robust searches behind one of ROBUST: its controller's, on its plants, under its limits."""
+    """The robust searches behind one of ROBUST: its controller's, on its plants (a name of a search with
+    nominal_limits: that search alone; two may share limits, as the shaped trackers' and the plain ones')."""
+    if name in LIMITED:
+        return dict([LIMITED[name]])
     base, feasible, limits = _base_feasible_limits(name)
     return {k: v for k, v in TUNE["robust"]["searches"].items()
             if v["controller"] == base and v.get("feasible", "all") == feasible and v.get("nominal_limits") == limits}
@@ -333,7 +339,8 @@ def test_robustly_tuned_controllers_are_the_best_trial_of_their_committed_search
     for search, spec in searches.items():
         mine = list(csv.DictReader(open(ROOT / "docs" / "results" / "tuning" / f"robust_{search}.csv")))
         assert len(mine) == TUNE["robust"]["trials"], search
-        assert all(float(mine[0][k]) == nominal[k] for k in spec["space"]), search  # each search started from the nominal tuning
+        # each search started from the nominal tuning (a parameter it lacks, as the shaped trackers' slew and hold: drawn)
+        assert all(float(mine[0][k]) == nominal[k] for k in spec["space"] if k in nominal), search
         rows += mine
     best = max(filter(_admissible, rows), key=lambda r: float(r["score"]))  # over every search of the controller
     for key in list(spec["space"]) + list(spec["fixed"]):
