@@ -91,13 +91,13 @@ validate: $(STAMP) ## our PPO vs Stable-Baselines3, paired seeds, TOST and rliab
 	$(PY) -m pip install -q -e ".[dev,validate]"
 	$(PY) experiments/validate.py $(LAUNCH) $(VALIDATE_ARGS)
 
-tune: $(STAMP) ## the classical controllers' tunings -> docs/results/tuning/: the nominal grid (~10 s), the fifteen robust Optuna searches of conf/tune.yaml (14.5 min for the five on every plant, 5.5 min for two on the feasible plants; the seven with nominal_limits, three at a time on the 2 cores: the load-cell tracker's 15-21 min each, the others' 4-7 min)
+tune: $(STAMP) ## the classical controllers' tunings -> docs/results/tuning/: the nominal grid (~10 s), the twenty-two robust Optuna searches of conf/tune.yaml (14.5 min for the five on every plant, 5.5 min for two on the feasible plants; the seven with nominal_limits, three at a time on the 2 cores: the load-cell tracker's 15-21 min each, the others' 4-7 min; the seven of the shaped trackers, two at a time: the envelope tracker's 3-4 min, the load-cell tracker's 7-9 min)
 	$(PY) experiments/tune.py out_dir=docs/results/tuning
 	$(PY) experiments/tune.py mode=robust out_dir=docs/results/tuning
 
 # Every controller (committed policies, classical controllers in both tunings) on the same held-out
 # draws of every scenario, the sensor scenarios included; no training.
-robustness: $(STAMP) ## the fair robustness table, its headline, the per-draw outcomes and paired tests, and Fig 16 from the committed policies -> docs/results/robustness/ (27 min on 2026-12-23 with the three controllers held to nominal limits, one core, the other partly busy (a tuning, tests); 24 min with the load-cell trackers, the other core mostly idle; 22 min before them beside another job; 41 min on 2026-12-24 beside a mutation run on both cores, 64 s of it the paired tests)
+robustness: $(STAMP) ## the fair robustness table, its headline, the per-draw outcomes and paired tests, and Fig 16 from the committed policies -> docs/results/robustness/ (27 min on 2026-12-23 with the three controllers held to nominal limits, one core, the other partly busy (a tuning, tests); 24 min with the load-cell trackers, the other core mostly idle; 22 min before them beside another job; 41 min on 2026-12-24 beside a mutation run on both cores, 64 s of it the paired tests; 18 min later that day with the two shaped trackers, the other core busy with tunings and plots)
 	$(PY) experiments/robustness.py
 	$(PY) experiments/figures.py
 

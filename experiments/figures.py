@@ -386,7 +386,12 @@ FAIR = {"paper": ("WSR-E-PPO, paper's settings", "C0"), "docking": ("docking var
         # with no admissible trial give no controller, so no entry)
         "envelope_tracking_load_cell_robust_feasible_cap105": ("load-cell tracker, robust, nominal <= 1.05 x bound", "olive"),
         "envelope_tracking_load_cell_robust_feasible_cap102": ("load-cell tracker, robust, nominal <= 1.02 x bound", "tan"),
-        "kedt_pid_robust_feasible_matched": ("KEDT+PID, robust, matched to safe docking", "maroon")}
+        "kedt_pid_robust_feasible_matched": ("KEDT+PID, robust, matched to safe docking", "maroon"),
+        # the trackers with their command shaped (hold and slew), held to the same limits (2026-12-24)
+        "envelope_tracking_robust_feasible_matched_smooth": ("envelope tracking, shaped, matched to safe docking", "teal"),
+        "envelope_tracking_load_cell_robust_feasible_matched_smooth": ("load-cell tracker, shaped, matched to safe docking", "slateblue"),
+        "envelope_tracking_load_cell_robust_feasible_targets_smooth": ("load-cell tracker, shaped, issue 19's nominal targets", "orchid"),
+        "envelope_tracking_robust_feasible_targets_smooth": ("envelope tracking, shaped, issue 19's nominal targets", "turquoise")}
 
 
 def fair_robustness_figures(rob: Path, out: Path) -> None:
