@@ -607,6 +607,16 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     assert (fast["update_epochs"], fast["actor_lr"], fast["critic_lr"], fast["constraint"]["cost_critic_lr"]) == (5, 6e-4, 2e-3, 2e-3)
     assert eighteenth["robustness"]["seed"] == "${heldout_round18.seed}" and eighteenth["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round18"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 18)))
+    # the nineteenth round: the same rung, two residual probes on the shaped load-cell tracker (its bound 0.25 and 0.5), round 15's margin
+    nineteenth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round19.yaml"))
+    assert nineteenth["rungs"] == tenth["rungs"] and "export" not in nineteenth
+    shaped = ["experiment=safe_docking", "algo=safe_docking_residual_shaped"]
+    assert [(p["seeds"], p["overrides"]) for p in nineteenth["probes"]] == [
+        ([0, 1], [*shaped, "env.reward.cost_margin=0.001"]), ([0, 1], [*shaped, "algo.residual.scale=0.5", "env.reward.cost_margin=0.001"])]
+    base = _compose(*shaped)["algo"]["residual"]["base"]  # the shaped load-cell tracker of conf/compare.yaml, copied
+    assert base == OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "compare.yaml"))["controllers"]["envelope_tracking_load_cell_robust_feasible_matched_smooth"]
+    assert nineteenth["robustness"]["seed"] == "${heldout_round19.seed}" and nineteenth["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round19"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 19)))
 
 
 def _ladder_module():
