@@ -48,6 +48,17 @@ rungs:
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"
     policies: safe_docking_seed{seed}
     overrides: [experiment=safe_docking]
+# The probes by the rule (validation.csv, seeds 0 and 1, 2026-12-24), against safe_docking_seed0 and _seed1 (the
+# same rows as rounds 9-18): neither qualifies, on time alone. Both dock on the nominal plant without leaving the
+# envelope (0% of the steps) and keep x0 and v0 at 100%. probe_residual_shaped_025: nominal 1.226 and 1.221 x the
+# bound (mean 1.224, +0.101: more than the 0.02 allowed), compound 76.0% and 75.5% (pooled 75.75%, +2.25 points: a
+# gain), tied 99.0% and 98.0% (98.5%, -1.0: within the 2 allowed). probe_residual_shaped_05: nominal 1.205 and 1.268
+# (mean 1.237, +0.114), compound 76.0% and 83.0% (79.5%, +6.0), tied 99.0% and 100.0% (99.5%, +0.0). Force quality,
+# unlike rounds 13-16's residuals, as the committed policies': TV 3517 and 3654 N, largest step 74 and 69 N (0.25);
+# 3287 and 3424 N, 74 and 73 N (0.5); the committed 3431 and 3359 N, 55 and 63 N. Unlike round 13's residual on the
+# unshaped tracker (0.08 x the bound faster than its base), these fly the nominal plant about as their base does
+# (1.232 x). Training, four at a time on the 2 cores: 832-841 s each. No rung is added and experiment=safe_docking
+# stays as committed; the held-out draws are evaluated once, after this is committed.
 probes:
   - name: probe_residual_shaped_025
     change: "experiment=safe_docking's algorithm as a residual policy on the shaped load-cell tracker matched to safe_docking's nominal terms (algo=safe_docking_residual_shaped), the correction bounded by +-0.25 (+-225 N), speeds within 1 mm/s under the envelope counted as cost (env.reward.cost_margin=0.001)"
