@@ -91,8 +91,9 @@ def robust_search(kind: str, space: dict, fixed: dict, start: dict | None, param
     """Optuna's TPE search of ``kind``'s parameters in ``space`` (name -> [low, high(, log)]),
     with ``fixed`` (name -> value) held, over ``draws`` episodes of the scenario of ``params``
     (seeded by ``seed``; the same draws for every trial) run for the whole episode. ``start``,
-    if given, is the first trial (the nominal tuning; parameters of ``space`` it lacks are drawn). Returns one row per trial in trial order:
-    the parameters, the rates, the mean recovery / bound, the score; deterministic for a given
+    if given, is the first trial (the nominal tuning; a parameter of ``space`` it lacks is drawn).
+    Returns one row per trial in trial order: the parameters, the rates, the mean recovery / bound,
+    the score; deterministic for a given
     ``sampler_seed`` (trials run one after another). ``nominal_limits`` (metric of NOMINAL_LIMITS ->
     largest value): the constraint of the module docstring, flown on ``nominal`` (the nominal plant
     and start, the same horizon); each row then also has ``nominal_<metric>`` (nan where it did not
