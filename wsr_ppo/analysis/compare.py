@@ -258,11 +258,13 @@ def write_trajectories(runs: dict, sol: time_optimal.Solution, params: EnvParams
             data.append(np.interp(data[0], tb, series, right=np.nan))
     np.savetxt(csv_path, np.column_stack(data), delimiter=",", header=",".join(cols), comments="", fmt="%.8g")
 
-    fig, axes = plt.subplots(3, 1, figsize=(9, 10), sharex=True)
-    for name, out in runs.items():
+    fig, axes = plt.subplots(3, 1, figsize=(12.5, 10), sharex=True)
+    colors = plt.get_cmap("tab20").colors  # 20 distinct colours (the default cycle repeats after 10), then dashed
+    for i, (name, out) in enumerate(runs.items()):
         t = np.arange(1, out["x"].shape[0] + 1) * dt
+        style = {"color": colors[i % len(colors)], "ls": "-" if i < len(colors) else "--"}
         for ax, key in zip(axes, ("x", "v", "force_cmd")):
-            ax.plot(t, out[key][:, index], label=name, lw=1.2)
+            ax.plot(t, out[key][:, index], label=name, lw=1.2, **style)
     if np.isfinite(tb[-1]):
         axes[0].plot(tb, xb, "k--", lw=1, label=f"time-optimal motion (bound {sol.time[index]:.1f} s)")
         axes[1].plot(tb, vb, "k--", lw=1)
@@ -272,9 +274,9 @@ def write_trajectories(runs: dict, sol: time_optimal.Solution, params: EnvParams
     for ax, label in zip(axes, ("position x [m]", "velocity v [m/s]", "command force [N]")):
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=8)
+    axes[0].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))  # outside the axes: no curve hidden
     axes[-1].set_xlabel("time [s]")
     fig.suptitle(title)
     fig.tight_layout()
-    fig.savefig(png_path, dpi=110)
+    fig.savefig(png_path, dpi=110, bbox_inches="tight")  # the legend outside the axes kept whole
     plt.close(fig)
