@@ -91,7 +91,7 @@ validate: $(STAMP) ## our PPO vs Stable-Baselines3, paired seeds, TOST and rliab
 	$(PY) -m pip install -q -e ".[dev,validate]"
 	$(PY) experiments/validate.py $(LAUNCH) $(VALIDATE_ARGS)
 
-tune: $(STAMP) ## the classical controllers' tunings -> docs/results/tuning/: the nominal grid (~10 s), the twenty-two robust Optuna searches of conf/tune.yaml (14.5 min for the five on every plant, 5.5 min for two on the feasible plants; the seven with nominal_limits, three at a time on the 2 cores: the load-cell tracker's 15-21 min each, the others' 4-7 min; the seven of the shaped trackers, two at a time: the envelope tracker's 3-4 min, the load-cell tracker's 7-9 min)
+tune: $(STAMP) ## the classical controllers' tunings -> docs/results/tuning/: the nominal grid (~10 s), the twenty-two robust Optuna searches of conf/tune.yaml (14.5 min for the five on every plant, 5.5 min for two on the feasible plants; the seven with nominal_limits, three at a time on the 2 cores: the load-cell tracker's 15-21 min each, the others' 4-7 min; the seven of the shaped trackers, two at a time: the envelope tracker's 2.7-3.7 min, the load-cell tracker's 7-9 min)
 	$(PY) experiments/tune.py out_dir=docs/results/tuning
 	$(PY) experiments/tune.py mode=robust out_dir=docs/results/tuning
 

@@ -389,9 +389,7 @@ FAIR = {"paper": ("WSR-E-PPO, paper's settings", "C0"), "docking": ("docking var
         "kedt_pid_robust_feasible_matched": ("KEDT+PID, robust, matched to safe docking", "maroon"),
         # the trackers with their command shaped (hold and slew), held to the same limits (2026-12-24)
         "envelope_tracking_robust_feasible_matched_smooth": ("envelope tracking, shaped, matched to safe docking", "teal"),
-        "envelope_tracking_load_cell_robust_feasible_matched_smooth": ("load-cell tracker, shaped, matched to safe docking", "slateblue"),
-        "envelope_tracking_load_cell_robust_feasible_targets_smooth": ("load-cell tracker, shaped, issue 19's nominal targets", "orchid"),
-        "envelope_tracking_robust_feasible_targets_smooth": ("envelope tracking, shaped, issue 19's nominal targets", "turquoise")}
+        "envelope_tracking_load_cell_robust_feasible_matched_smooth": ("load-cell tracker, shaped, matched to safe docking", "slateblue")}
 
 
 def fair_robustness_figures(rob: Path, out: Path) -> None:

@@ -111,14 +111,14 @@ def figure(front: list[dict], pts: list[dict], path: Path) -> None:
     ax.plot([r["nominal_over_bound"] for r in f], [100 * r["kept_in_envelope"] for r in f], "k-", lw=1.5, label="frontier: one coast curve for every plant")
     ax.axhline(100 * pts[0]["docking_possible"], color="0.5", ls="--", lw=1, label="ceiling: possible inside the envelope")
     markers = {"learned": "o", "nominal": "s", "robust": "D"}
-    colors = iter(plt.get_cmap("tab20").colors)  # 20 distinct colours: the default cycle's 10 repeat beyond 10 points
-    for p in pts:
+    colors = plt.get_cmap("tab20").colors  # 20 distinct colours: the default cycle's 10 repeat beyond 10 points
+    for i, p in enumerate(pts):
         if not math.isfinite(p["nominal_over_bound_median"]):
             continue
         y = 100 * p["docked_in_envelope"]
         hollow = p["group"].endswith("_feasible")  # tuned on the feasible plants: often on top of the all-plant tuning
         ax.errorbar(p["nominal_over_bound_median"], y, yerr=[[y - 100 * p["wilson_lo"]], [100 * p["wilson_hi"] - y]], fmt=markers[p["tuning"]],
-                    ms=11 if hollow else 7, mfc="none" if hollow else None, mew=1.6 if hollow else None, capsize=3, color=next(colors),
+                    ms=11 if hollow else 7, mfc="none" if hollow else None, mew=1.6 if hollow else None, capsize=3, color=colors[i % len(colors)],
                     label=f"{p['group']} ({p['tuning']})")
     ax.axvline(1.05, color="tab:red", ls=":", lw=1, label="target: 1.05 x bound")
     ax.set_xlabel("nominal recovery / in-envelope time-optimal bound")
