@@ -22,7 +22,7 @@ LAUNCH_ARGS ?=
 LAUNCH := hydra/launcher=$(LAUNCHER) $(LAUNCH_ARGS)
 
 .DEFAULT_GOAL := help
-.PHONY: help install run smoke test test-fast mutation bench validate model-figures simulate tune robustness frontier compare figures ladder ladder-safe reproduce clean
+.PHONY: help install run smoke test test-fast mutation bench validate model-figures simulate tune robustness frontier lost-plants compare figures ladder ladder-safe reproduce clean
 
 help: ## list the targets
 	@grep -E '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | awk 'BEGIN {FS = ":.*## "}; {printf "  make %-14s %s\n", $$1, $$2}'
@@ -104,6 +104,11 @@ robustness: $(STAMP) ## the fair robustness table, its headline, the per-draw ou
 # The robust frontier on the compound held-out draws with every controller of the robustness table on it
 frontier: $(STAMP) ## the robust frontier of (x, v) controllers, every controller placed on it -> docs/results/safe_docking/frontier.* (2 min; needs make robustness)
 	$(PY) experiments/frontier.py
+
+# Which held-out compound plants every controller loses, by the water's push at the dock speed, and the
+# load-cell tracker told that push (privileged: an instrument, not a controller of record)
+lost-plants: $(STAMP) ## every controller's compound draws by the plant's push at the dock speed -> docs/results/safe_docking/lost_plants.* (1.5 min; needs make robustness)
+	$(PY) experiments/lost_plants.py
 
 # Trained agents of the committed results live in RUNS/<algo>_seed<k> (ignored). Each is trained
 # once with the paper's settings (experiment=paper), as a Hydra multirun through LAUNCHER (SWEEP

@@ -75,6 +75,12 @@ def _cases(tmp: Path):
         ("frontier", ["shares=[0.5,1.5]", f"out_dir={tmp / 'fr1'}"], r"shares: a list of numbers in \(0, 1\]"),
         ("frontier", ["plants=initial_position", f"out_dir={tmp / 'fr2'}"], r"plants: the frontier compares plants from one start"),
         ("frontier", [f"robustness_csv={tmp / 'none.csv'}", f"out_dir={tmp / 'fr3'}"], r"robustness_csv: .*none\.csv does not exist"),
+        ("lost_plants", ["edges=[0,100,50]", f"out_dir={tmp / 'lp1'}"], r"edges: an ascending list of at least two numbers"),
+        ("lost_plants", ["told.base=kedt_pid", f"out_dir={tmp / 'lp2'}"], r"told\.base: not a load-cell tracker"),
+        ("lost_plants", ["told.margins=[0.9,1.2]", f"out_dir={tmp / 'lp3'}"], r"told\.margins: a list of numbers in \(0, 1\]"),
+        ("lost_plants", ["figure=[nope]", f"out_dir={tmp / 'lp4'}"], r"figure: 'nope' is not a group of the robustness table"),
+        ("lost_plants", [f"outcomes_csv={tmp / 'none.csv.gz'}", f"out_dir={tmp / 'lp5'}"], r"outcomes_csv: .*none\.csv\.gz does not exist"),
+        ("lost_plants", ["plants=initial_position", f"out_dir={tmp / 'lp6'}"], r"plants: 'compound' or 'compound_tied'"),
     ]
 
 
@@ -142,7 +148,7 @@ def test_a_multirun_job_with_its_own_run_dir_writes_hydra_files_there(tmp_path):
     assert [r["status"] for r in csv.DictReader(open(tmp_path / "sweep2" / "multirun_report.csv"))] == ["SKIPPED"]
 
 
-@pytest.mark.parametrize("script", ["train", "evaluate", "compare", "tune", "robustness", "simulate", "reproduce", "ladder", "validate", "figures", "bench", "model_figures", "frontier"])
+@pytest.mark.parametrize("script", ["train", "evaluate", "compare", "tune", "robustness", "simulate", "reproduce", "ladder", "validate", "figures", "bench", "model_figures", "frontier", "lost_plants"])
 def test_every_entry_point_has_help(script, tmp_path):
     args = ["--help"]
     p = _run(script, *args, cwd=tmp_path)
