@@ -5,13 +5,16 @@ true state unless a sensor switch of ``env.scenario`` is on) to command forces [
 controllers, trained actors (wsr_ppo.analysis.evaluation) and open-loop profiles all fit it. A policy
 with a ``reset(n)`` method (a stateful controller) is reset before the first step; one with
 ``reads_pull`` true (a load cell on the cable) is called ``policy(x, v, pull)`` with the arresting
-force [N] of the step just taken (None at the first step).
+force [N] of the step just taken (None at the first step); one with a ``tell(push)`` method is told
+each plant's true water force at the dock speed [N] (envs.scenarios.dock_push) after the reset: a
+privileged input (algo.told_push), for diagnostics only.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from envs import scenarios
 from envs.arresting_gear import INFO_KEYS, ArrestingGearVectorEnv
 from envs.params import EnvParams
 from envs.reward import velocity_limit
@@ -29,6 +32,8 @@ def run(params: EnvParams, policy, n: int, steps: int | None = None, seed: int =
     steps = steps or params.episode.max_steps
     if hasattr(policy, "reset"):
         policy.reset(n)
+    if hasattr(policy, "tell"):  # a policy told each plant's true push at the dock speed (algo.told_push: privileged)
+        policy.tell(scenarios.dock_push(params, env.values))
     fmax = params.drive.force_max
     done = np.zeros(n, dtype=bool)
     end = np.full(n, -1)

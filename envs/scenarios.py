@@ -56,15 +56,26 @@ def perturbed_values(p: EnvParams, factors: dict[str, float], tied: bool | None 
     return vals
 
 
+def dock_push(p: EnvParams, vals: dict):
+    """The water's net force on a plant with constants ``vals`` (floats or per-environment arrays) at the
+    envelope's dock speed, H(-v_min) [N] (envs.hydrodynamics; > 0: outward, braking; the nominal plant's
+    169 N): near the dock the cable cannot brake, so the last decimetres are a coast braked by it alone."""
+    return net_hydro_force(-p.reward.v_min, vals["hydro.thrust"], vals["hydro.drag_coeff"], vals["hydro.rel_water_speed"], vals["hydro.bias"],
+                           p.hydro.mode == "towing")
+
+
+def nominal_dock_push(p: EnvParams) -> float:
+    """``dock_push`` of the nominal plant [N]: the unit of ``algo.told_push``'s input."""
+    return float(dock_push(p, nominal_values(p)))
+
+
 def dockable_in_envelope(p: EnvParams, vals: dict[str, float]) -> bool:
     """Whether a plant with constants ``vals`` can dock inside the velocity envelope: its water still
     brakes it at the envelope's dock speed, H(-v_min) > 0. Near the dock the cable cannot brake
     (g -> 0) and cannot push, so a plant with a net inward push there crosses the dock faster than
     v_min whatever the controller does (wsr_ppo.controllers.time_optimal; it agrees with the
     in-envelope bound on 997 of 1000 compound draws, the 3 others impossible for other reasons)."""
-    v = -p.reward.v_min
-    return bool(net_hydro_force(v, vals["hydro.thrust"], vals["hydro.drag_coeff"], vals["hydro.rel_water_speed"], vals["hydro.bias"],
-                                p.hydro.mode == "towing") > 0.0)
+    return bool(dock_push(p, vals) > 0.0)
 
 
 def draw_plant(p: EnvParams, rng: np.random.Generator) -> tuple[float, float, dict[str, float]]:

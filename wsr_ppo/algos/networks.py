@@ -51,12 +51,15 @@ class Actor(nn.Module):
     same inputs; ``residual``: algo.residual (the base controller the actor's output corrects,
     wsr_ppo.algos.residual; None: the output is the command), kept so that an evaluation composes the same;
     ``saute``: algo.saute (the observation's last input is the safety budget left, wsr_ppo.algos.saute;
-    None: off), kept so that an evaluation keeps the same budget."""
+    None: off), kept so that an evaluation keeps the same budget; ``told_push``: algo.told_push (the
+    observation's third input is the plant's true water force at the dock speed over the nominal plant's,
+    envs.scenarios.dock_push: privileged), kept so that an evaluation tells it the same."""
 
     def __init__(self, obs_dim: int = 2, act_dim: int = 1, hidden=(128, 128), log_std_init: float = 0.0, features: nn.Module | None = None, extra: int = 0,
                  ortho_init: bool = True, history: int = 0, history_pull: bool = False, history_response: bool = True,
-                 history_pull_scale: float = 1.0e-3, residual: dict | None = None, saute: dict | None = None):
+                 history_pull_scale: float = 1.0e-3, residual: dict | None = None, saute: dict | None = None, told_push: bool = False):
         super().__init__()
+        self.told_push = bool(told_push)
         self.residual = None if residual is None else dict(residual)
         self.saute = None if saute is None else dict(saute)
         self.history, self.history_pull, self.history_response = int(history), bool(history_pull), bool(history_response)

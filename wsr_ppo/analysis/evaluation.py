@@ -49,6 +49,10 @@ def force_policy(actor, params: EnvParams, deterministic: bool = True, generator
     def policy(x, v):
         return (command(x, v) + 1.0) * (0.5 * fmax)
 
+    if getattr(actor, "told_push", False):  # nothing else with it (wsr_ppo.run.config)
+        from envs.scenarios import nominal_dock_push
+
+        return _ToldPushPolicy(observe, action, nominal_dock_push(params), fmax)
     if getattr(actor, "saute", None) is not None:  # no history, no residual with it (wsr_ppo.run.config)
         return _SautePolicy(observe, action, actor.saute, params, fmax)
     if getattr(actor, "history", 0):
@@ -85,6 +89,30 @@ class _HistoryPolicy:
     def __call__(self, x, v, pull=None):
         """Command force [N] at (x [m], v [m/s]); ``pull``: the arresting force [N] of the step just taken."""
         return (self.command(x, v, pull) + 1.0) * (0.5 * self.fmax)
+
+
+class _ToldPushPolicy:
+    """force_policy of an actor told each plant's true water force at the dock speed (``algo.told_push``:
+    privileged): envs.closed_loop.run tells it the batch's pushes [N] after each reset; the observation's third
+    input is push / ``scale`` (the nominal plant's), as in its training rollouts."""
+
+    def __init__(self, observe, action, scale: float, fmax: float):
+        self.observe, self.action, self.scale, self.fmax = observe, action, float(scale), fmax
+        self.push = None
+
+    def reset(self, n: int) -> None:
+        self.push = None
+
+    def tell(self, push) -> None:
+        self.push = np.asarray(push, dtype=np.float64)
+
+    def __call__(self, x, v):
+        """Command force [N] at (x [m], v [m/s])."""
+        if self.push is None or self.push.shape != np.shape(x):
+            raise ValueError("algo.told_push: the policy reads each plant's push at the dock speed; run it through envs.closed_loop.run, "
+                             "which tells it")
+        obs = np.concatenate((self.observe(x, v), (self.push / self.scale).astype(np.float32)[:, None]), axis=1)
+        return (self.action(obs) + 1.0) * (0.5 * self.fmax)
 
 
 class _SautePolicy:

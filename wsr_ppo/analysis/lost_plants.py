@@ -6,7 +6,7 @@ brakes there is the net hydrodynamic force at the envelope's dock speed,
 
     push = H(-v_min) = F_P + b - c (u_w - v_min)|u_w - v_min|   [N], > 0: outward (braking)
 
-(envs.hydrodynamics; 169 N on the nominal plant). A plant with push <= 0 cannot dock inside the
+(envs.scenarios.dock_push; 169 N on the nominal plant). A plant with push <= 0 cannot dock inside the
 envelope (envs.scenarios.dockable_in_envelope); one with a small positive push can, but its coast
 is long, so its braking must end early and slowly. ``by_push`` tabulates each controller's draws
 docked inside the envelope by that push.
@@ -26,18 +26,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from envs import scenarios
 from envs.arresting_gear import ArrestingGearVectorEnv
-from envs.hydrodynamics import net_hydro_force
 from envs.params import EnvParams
-from envs.scenarios import nominal_values
 from wsr_ppo.controllers.envelope_load_cell import A_GRID, EnvelopeLoadCell
 
 __all__ = ["ToldPushTracker", "by_push", "dock_push", "nominal_push"]
-
-
-def _push(params: EnvParams, values: dict) -> np.ndarray:
-    return net_hydro_force(-params.reward.v_min, values["hydro.thrust"], values["hydro.drag_coeff"], values["hydro.rel_water_speed"],
-                           values["hydro.bias"], params.hydro.mode == "towing")
 
 
 def dock_push(params: EnvParams, episodes: int, seed: int) -> np.ndarray:
@@ -45,12 +39,12 @@ def dock_push(params: EnvParams, episodes: int, seed: int) -> np.ndarray:
     the draws that ``envs.closed_loop.run(params, ..., episodes, seed=seed)`` makes (the same env reset)."""
     env = ArrestingGearVectorEnv(episodes, params, autoreset_mode="disabled")
     env.reset(seed=seed)
-    return np.asarray(_push(params, env.values), dtype=float)
+    return np.asarray(scenarios.dock_push(params, env.values), dtype=float)
 
 
 def nominal_push(params: EnvParams) -> float:
     """H(-v_min) [N] of the nominal plant."""
-    return float(_push(params, nominal_values(params)))
+    return scenarios.nominal_dock_push(params)
 
 
 def by_push(push: np.ndarray, possible: np.ndarray, kept: dict[str, np.ndarray], edges) -> list[dict]:

@@ -45,16 +45,21 @@ class Rollout:
 class Collector:
     """Runs the actor on a backend for one batch of complete episodes (one per environment)."""
 
-    def __init__(self, backend, max_steps: int, history: ResponseHistory | None = None, residual=None, saute=None):
+    def __init__(self, backend, max_steps: int, history: ResponseHistory | None = None, residual=None, saute=None, told_push: float | None = None):
         """``history``: the plant-response inputs appended to each observation (``algo.history``);
         ``residual``: the base controller the actor corrects (``algo.residual``, wsr_ppo.algos.residual);
         ``saute``: the safety budget appended to each observation, its reward replaced where the budget
-        is spent (``algo.saute``, wsr_ppo.algos.saute.SafetyBudget; the episode statistics keep the env's)."""
+        is spent (``algo.saute``, wsr_ppo.algos.saute.SafetyBudget; the episode statistics keep the env's);
+        ``told_push``: the unit [N] of a third input, each plant's true water force at the dock speed
+        (``algo.told_push``, privileged: the worker's ``push`` row, envs.scenarios.dock_push), alone."""
         if saute is not None and history is not None:
             raise ValueError("saute: the safety budget does not combine with the plant-response inputs (algo.history)")
+        if told_push is not None and (history is not None or residual is not None or saute is not None):
+            raise ValueError("told_push: the told push is implemented without algo.history, algo.residual and algo.saute")
         self.backend, self.T, self.history, self.residual, self.saute = backend, int(max_steps), history, residual, saute
+        self.told_push = None if told_push is None else float(told_push)
         B = backend.block.shape[1]
-        self._obs = np.zeros((self.T + 1, B, 2 + (history.inputs if history else 0) + (saute is not None)), dtype=np.float32)
+        self._obs = np.zeros((self.T + 1, B, 2 + (history.inputs if history else 0) + (saute is not None) + (told_push is not None)), dtype=np.float32)
         self._z = np.zeros((self.T, B)) if saute is not None else None  # saute: the budget left after each step
         self._act = np.zeros((self.T, B), dtype=np.float32)
         self._out = np.zeros((self.T, len(ROWS) - ROW["reward"], B))
@@ -69,6 +74,9 @@ class Collector:
             if sb is not None:  # the observation carries the budget's share left, z (wsr_ppo.algos.saute)
                 state = lambda: np.concatenate((blk[ROW["obs_x"] : ROW["obs_v"] + 1].T, sb.observed()[:, None]), axis=1)  # noqa: E731
                 sb.reset(B)
+            if self.told_push is not None:  # the plant's push at the dock speed, set by the reset (privileged)
+                scale = self.told_push
+                state = lambda: np.concatenate((blk[ROW["obs_x"] : ROW["obs_v"] + 1].T, blk[ROW["push"], :, None] / scale), axis=1)  # noqa: E731
             obs[0] = state() if h is None else h.reset(state())
             if res is not None:
                 res.reset(B)

@@ -28,11 +28,13 @@ import traceback
 
 import numpy as np
 
+from envs import scenarios
 from envs.arresting_gear import ArrestingGearVectorEnv
 from envs.params import EnvParams, from_dict
 
 #: rows of the shared block, in order
-ROWS = ("action", "obs_x", "obs_v", "reward", "terminated", "truncated", "success", "r_base", "r_pbrs", "r_final", "cost", "arresting_force")
+ROWS = ("action", "obs_x", "obs_v", "reward", "terminated", "truncated", "success", "r_base", "r_pbrs", "r_final", "cost", "arresting_force",
+        "push")  # push: each plant's water force at the dock speed [N], set at reset (algo.told_push reads it)
 ROW = {name: i for i, name in enumerate(ROWS)}
 
 
@@ -50,6 +52,7 @@ class EnvSlice:
         b = self.block[:, self.lo : self.hi]
         b[ROW["obs_x"]], b[ROW["obs_v"]] = obs[:, 0], obs[:, 1]
         b[ROW["reward"] :] = 0.0
+        b[ROW["push"]] = scenarios.dock_push(self.env.params, self.env.values)  # the episode's plant: constant until the next reset
 
     def step(self) -> None:
         b = self.block[:, self.lo : self.hi]

@@ -39,6 +39,7 @@ import torch
 from omegaconf import OmegaConf
 from tqdm.auto import tqdm
 
+from envs.scenarios import nominal_dock_push
 from wsr_ppo.run import checkpoint
 from wsr_ppo.analysis import plots
 from wsr_ppo.run.checkpoint import CheckpointError
@@ -101,7 +102,7 @@ def _features(s: Settings) -> dict:
     and the fixed features of ``algo.features``."""
     features, extra = feature_layer(s.algo.get("features"), s.env, s.algo.get("history_pull_scale", ACCEL_SCALE))
     h = response_history(s)
-    return {"obs_dim": 2 + (h.inputs if h else 0) + bool(s.algo.get("saute")), "features": features, "extra": extra}
+    return {"obs_dim": 2 + (h.inputs if h else 0) + bool(s.algo.get("saute")) + bool(s.algo.get("told_push")), "features": features, "extra": extra}
 
 
 def ppo_actor(s: Settings) -> Actor:
@@ -110,7 +111,7 @@ def ppo_actor(s: Settings) -> Actor:
     return _history_init(s, Actor(hidden=tuple(a["actor_hidden"]), log_std_init=a["log_std_init"], ortho_init=a["ortho_init"],
                                   history=a.get("history") or 0, history_pull=bool(a.get("history") and a.get("history_pull")),
                                   history_response=a.get("history_response", True), history_pull_scale=a.get("history_pull_scale", ACCEL_SCALE),
-                                  residual=a.get("residual"), saute=a.get("saute"), **_features(s)))
+                                  residual=a.get("residual"), saute=a.get("saute"), told_push=bool(a.get("told_push")), **_features(s)))
 
 
 def ppo_critic(s: Settings) -> Critic:
@@ -177,7 +178,8 @@ class PPOAgent:
         if self.collector is None:
             res, sa = self.s.algo.get("residual"), self.s.algo.get("saute")
             self.collector = Collector(backend, self.s.env.episode.max_steps, response_history(self.s), res and Residual(res, self.s.env),
-                                       sa and SafetyBudget(sa["budget"], sa["unsafe_reward"]))
+                                       sa and SafetyBudget(sa["budget"], sa["unsafe_reward"]),
+                                       nominal_dock_push(self.s.env) if self.s.algo.get("told_push") else None)
         t0 = time.perf_counter()
         ro = self.collector.collect(self.actor, seed, gen)
         t1 = time.perf_counter()
@@ -417,12 +419,14 @@ def train(cfg, stop_after_iterations: int | None = None, overrides: list[str] | 
 
     # --- the end: export, evaluate, plot, summarise
     try:
-        if getattr(actor, "residual", None) is None and getattr(actor, "saute", None) is None:
+        if getattr(actor, "residual", None) is None and getattr(actor, "saute", None) is None and not getattr(actor, "told_push", False):
             export_torchscript(actor, p, run_dir / "policy.ts")
             if top["onnx"]:
                 export_onnx(actor, p, run_dir / "policy.onnx")
         else:  # a residual actor's output is a correction: its command needs the base controller; a Sauté actor reads its budget
             why = ("algo.residual's command is the base controller's (numpy) plus the actor's" if getattr(actor, "residual", None) is not None
+                   else "algo.told_push's actor reads the plant's true push at the dock speed (privileged), which no sensor gives"
+                   if getattr(actor, "told_push", False)
                    else "algo.saute's actor reads the safety budget it has left, which the policy keeps from the costs of its readings")
             print(f"policy.ts / policy.onnx: not written: {why}; "
                   "load the run with wsr_ppo.run.cli.load_actor and wsr_ppo.analysis.evaluation.force_policy", flush=True)
