@@ -617,6 +617,14 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     assert base == OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "compare.yaml"))["controllers"]["envelope_tracking_load_cell_robust_feasible_matched_smooth"]
     assert nineteenth["robustness"]["seed"] == "${heldout_round19.seed}" and nineteenth["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round19"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 19)))
+    # the twentieth round: the same rung told the push at the dock speed (privileged), at the cost discounts 0.999 and 0.99
+    twentieth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round20.yaml"))
+    assert twentieth["rungs"] == tenth["rungs"] and "export" not in twentieth
+    told = ["experiment=safe_docking", "algo.told_push=true"]
+    assert [(p["seeds"], p["overrides"]) for p in twentieth["probes"]] == [([0, 1], told), ([0, 1], [*told, "algo.constraint.cost_gamma=0.99"])]
+    assert _compose(*told)["algo"]["told_push"] is True and _compose(*told)["algo"]["constraint"]["cost_gamma"] == 0.999
+    assert twentieth["robustness"]["seed"] == "${heldout_round20.seed}" and twentieth["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round20"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 20)))
 
 
 def _ladder_module():
