@@ -45,10 +45,9 @@ validation:                 # what this round's choices are made on: seed 4242 a
 # compound 63.5% and 57.0% (pooled 60.25%, -13.25 points: more than the 2 allowed), tied 100% and 100% (+0.5);
 # force TV 3005 and 3226 N, largest step 14 and 37 N. probe_told_push_099: seed 0 stops short on the nominal plant
 # (rests at x = 0.195 m: not docked; x0 and v0 0%, compound 5.0%, tied 0%: safe and useless, as round 11's seed 0
-# at 0.999), seed 1 1.141 x, compound 72.0%, tied 100%. Where the told policies lose (the validation compound draws
-# by push, /tmp analysis, not a choice): they keep 73-77% of the 50-100 N plants (safe_docking_seed0 9%) and lose
-# high-push ones (300 N and more: 7-21% inside the envelope; 21% not docked, past the dock). Training: 1352-1361 s
-# each, four at a time on the 2 cores. No rung is added; the held-out draws are evaluated once, after this is committed.
+# at 0.999), seed 1 1.141 x, compound 72.0%, tied 100%. Where the told policies lose, by push (round20/lost_plants.md,
+# after the choice): they keep more of the plants that push 50-150 N than safe_docking and far fewer of those that
+# push 300 N and more. Training: 1352-1361 s each, four at a time on the 2 cores. No rung is added; the held-out draws are evaluated once, after this is committed.
 rungs:
   - name: safe_docking
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"

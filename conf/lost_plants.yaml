@@ -20,3 +20,6 @@ told:
 figure: [docking, safe_docking, safe_docking_round3, envelope_tracking_robust_feasible, kedt_pid_robust_feasible_matched,
          envelope_tracking_robust_feasible_matched_smooth, envelope_tracking_load_cell_robust_feasible,
          envelope_tracking_load_cell_robust_feasible_matched_smooth]
+# learned policies the robustness table does not hold (a ladder round's probes), flown here on the same draws:
+# {group: [run directory or committed policy, ...]}; make ladder-safe passes round 20's (out_dir .../round20)
+runs: null

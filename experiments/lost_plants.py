@@ -8,7 +8,14 @@ hydrodynamic force at the envelope's dock speed (wsr_ppo/analysis/lost_plants.py
 share of the draws docked inside the envelope by that push. Then it flies the load-cell tracker
 ``told.base`` (conf/compare.yaml) on the same draws at each margin of ``told.margins``, once as it is
 and once told each draw's true push (ToldPushTracker: privileged, an instrument, not a controller of
-record; no margin is tuned or chosen here), beside each margin's nominal recovery / bound. Writes to out_dir:
+record; no margin is tuned or chosen here), beside each margin's nominal recovery / bound. ``runs``
+({group: [run directory or committed policy, ...]}, none by default) adds learned policies that the
+robustness table does not hold (a ladder round's probes), flown here on the same draws:
+
+    python experiments/lost_plants.py out_dir=docs/results/safe_docking/round20 \
+        'runs={told_push_0999: [outputs/ladder_safe/probe_told_push_0999_seed0, outputs/ladder_safe/probe_told_push_0999_seed1]}'
+
+Writes to out_dir:
   lost_plants.csv   one row per push bin: its draws, those possible inside the envelope, every share
   lost_plants.md    that table, and the told tracker's margins: nominal recovery, the draws kept
   lost_plants.png   the figure (the groups of ``figure``, the told tracker, the draws per bin)
@@ -137,7 +144,7 @@ def nominal_ratios(c: dict, params, groups: dict) -> dict[str, float]:
 
     spec = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "compare.yaml"))["controllers"]
     out = {}
-    for group in c["figure"]:
+    for group in [*c["figure"], *(c.get("runs") or {})]:
         pols = {n: force_policy(load_actor(n)[0], params) if t == "learned" else controllers.make(spec[n], params, f"controllers.{n}") for n, t in groups[group]}
         rows = compare.compare(params, pols, 1, 0, c["horizon_s"], c["rest_v_tol"], keep_runs=False)[0]
         out[group] = float(np.median([r["recovery_over_bound"] if r["docked"] == 1.0 else math.inf for r in rows]))
@@ -154,7 +161,10 @@ def figure(bins: list[dict], told: list[dict], ratios: dict[str, float], c: dict
     cols = [k for k in bins[0] if k.startswith(("load_cell_m", "told_m"))]
     first, last = cols[0], cols[-1]  # the base at its own margin, told at the slowest
     fast, fast_told, slow = (told[i][f"nominal_over_bound_{k}"] for i, k in ((0, "load_cell"), (0, "told"), (-1, "told")))
-    series = [(g, "-", "o", f"{g} ({ratios[g]:.3f} x)") for g in c["figure"]] + [
+    def label(g):
+        return f"{g} ({ratios[g]:.3f} x)" if math.isfinite(ratios[g]) else f"{g} (half its seeds or more not docked nominally)"
+
+    series = [(g, "-", "o", label(g)) for g in c["figure"]] + [(g, "-.", "s", label(g)) for g in c.get("runs") or {}] + [
         (first, "--", "^", f"{c['told']['base'].replace('envelope_tracking_load_cell_robust_feasible', 'load-cell tracker')} ({fast:.3f} x)"),
         (first.replace("load_cell", "told"), "--", "v", f"the same told the push (privileged; {fast_told:.3f} x)"),
         (last.replace("load_cell", "told"), ":", "v", f"told the push, margin {told[-1]['margin']:.2f} ({slow:.3f} x)")]
@@ -201,11 +211,32 @@ def check(c: dict) -> dict:
     unknown = [g for g in c["figure"] if g not in groups]
     if unknown:
         raise ConfigError(f"figure: {unknown[0]!r} is not a group of the robustness table (known: {sorted(groups)})")
-    for group in c["figure"]:
+    runs = c.get("runs") or {}
+    if not isinstance(runs, dict) or any(not isinstance(v, list) or not v for v in runs.values()):
+        raise ConfigError(f"runs: a mapping of group -> a list of run directories or committed policies, got {runs!r}")
+    clash = [g for g in runs if g in groups]
+    if clash:
+        raise ConfigError(f"runs.{clash[0]}: the name is a group of the robustness table")
+    groups = {**groups, **{g: [(str(n), "learned") for n in names] for g, names in runs.items()}}
+    for group in [*c["figure"], *runs]:
         for name, tuning in groups[group]:
             if tuning == "learned":
                 checkpoint_of(name)  # a missing policy fails here, before torch is imported
     return groups
+
+
+def fly_runs(c: dict, plants, solved, groups: dict) -> dict[str, np.ndarray]:
+    """{group of ``runs``: (members, draws) bool} docked inside the envelope, flown on the draws."""
+    from wsr_ppo.analysis.evaluation import force_policy
+    from wsr_ppo.run.cli import load_actor
+
+    out = {}
+    for group in c.get("runs") or {}:
+        pols = {n: force_policy(load_actor(n)[0], plants) for n, _ in groups[group]}
+        pe: dict = {}
+        compare.compare(plants, pols, c["episodes"], c["seed"], None, c["rest_v_tol"], per_episode=pe, solved=solved, keep_runs=False)
+        out[group] = np.stack([pe[n]["docked"] & compare.keeps_envelope(pe[n]) for n in pols])
+    return out
 
 
 @hydra.main(config_path="../conf", config_name="lost_plants", version_base="1.3")
@@ -215,7 +246,8 @@ def main(cfg: DictConfig) -> None:
     groups = check(c)
     one_torch_thread()
     codes = read_outcomes(ROOT / c["outcomes_csv"], c["plants"], c["episodes"])
-    kept = kept_by_group(codes, groups)
+    runs = list(c.get("runs") or {})
+    kept = kept_by_group(codes, {g: m for g, m in groups.items() if g not in runs})
     params = from_dict(c["env"])
     plants = compare.horizon_params(compare.scenario_params(params, c["plants"]), c["horizon_s"])
     push = dock_push(plants, c["episodes"], c["seed"])
@@ -223,6 +255,7 @@ def main(cfg: DictConfig) -> None:
     possible = solved[0] <= plants.episode.max_steps * plants.episode.dt
     if not np.array_equal(possible, codes["possible"] > 0):
         raise ConfigError(f"outcomes_csv: its 'possible' column is not that of these draws (seed {c['seed']}, {c['episodes']} episodes)")
+    kept.update(fly_runs(c, plants, solved, groups))
     told, told_kept = told_runs(c, params, plants, push, solved)
     bins = by_push(push, possible, {**kept, **told_kept}, c["edges"])
     out = Path(c["out_dir"])

@@ -81,6 +81,9 @@ def _cases(tmp: Path):
         ("lost_plants", ["figure=[nope]", f"out_dir={tmp / 'lp4'}"], r"figure: 'nope' is not a group of the robustness table"),
         ("lost_plants", [f"outcomes_csv={tmp / 'none.csv.gz'}", f"out_dir={tmp / 'lp5'}"], r"outcomes_csv: .*none\.csv\.gz does not exist"),
         ("lost_plants", ["plants=initial_position", f"out_dir={tmp / 'lp6'}"], r"plants: 'compound' or 'compound_tied'"),
+        ("lost_plants", ["runs={safe_docking: [safe_docking_seed0]}", f"out_dir={tmp / 'lp7'}"], r"runs\.safe_docking: the name is a group"),
+        ("lost_plants", ["runs={probe: []}", f"out_dir={tmp / 'lp8'}"], r"runs: a mapping of group -> a list"),
+        ("lost_plants", [f"runs={{probe: [{tmp / 'nowhere'}]}}", f"out_dir={tmp / 'lp9'}"], r"nowhere"),
     ]
 
 
