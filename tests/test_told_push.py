@@ -22,7 +22,7 @@ class _Constant(torch.nn.Module):
 
     def __init__(self, a: float, told_push: bool = False):
         super().__init__()
-        self.a, self.told_push, self.seen = a, told_push, []
+        self.a, self.told_push, self.saute, self.seen = a, told_push, None, []
 
     def sample(self, obs, generator=None):
         self.seen.append(obs.clone())
@@ -64,14 +64,14 @@ def test_the_worker_writes_each_plants_push_at_reset_and_the_steps_keep_it(worke
     assert np.ptp(push) > 30.0  # the draws differ
 
 
-def _rollout(p, told, a=-0.4):
+def _rollout(p, told, a=-0.4, saute=None):
     from wsr_ppo.rollout.backends import make_backend
     from wsr_ppo.rollout.episodes import Collector
 
     backend = make_backend(p, 4, 0, 5.0, 30.0)
     try:
         actor = _Constant(a)
-        ro = Collector(backend, p.episode.max_steps, told_push=nominal_dock_push(p) if told else None).collect(actor, 3, torch.Generator().manual_seed(0))
+        ro = Collector(backend, p.episode.max_steps, saute=saute, told_push=nominal_dock_push(p) if told else None).collect(actor, 3, torch.Generator().manual_seed(0))
     finally:
         backend.close()
     return ro
@@ -104,6 +104,24 @@ def test_the_evaluation_is_told_what_the_rollout_read():
         force_policy(actor, p)(np.array([2.5]), np.array([0.0]))  # called without closed_loop.run: nobody told it
 
 
+def test_with_saute_the_budget_left_follows_the_push_in_the_rollout_and_in_the_evaluation():
+    from envs.closed_loop import run
+    from wsr_ppo.algos.saute import SafetyBudget
+    from wsr_ppo.analysis.evaluation import force_policy
+
+    p = load_preset("towing", **{"episode.max_steps": 50, "episode.v0": -0.055, **COMPOUND})
+    both, saute, told = _rollout(p, True, saute=SafetyBudget(30.0, -7.0)), _rollout(p, False, saute=SafetyBudget(30.0, -7.0)), _rollout(p, True)
+    torch.testing.assert_close(both.obs[..., :3], told.obs, rtol=0, atol=0)  # x, v, push
+    torch.testing.assert_close(both.obs[..., 3], saute.obs[..., 2], rtol=0, atol=0)  # the budget left, as without the push
+    torch.testing.assert_close(both.rewards, saute.rewards, rtol=0, atol=0)
+    assert both.obs[-1, :, 3].max() < 1.0  # the budget was spent: the case is not trivial
+    actor = _Constant(-0.4, told_push=True)
+    actor.saute = {"budget": 30.0, "unsafe_reward": -7.0}
+    run(p, force_policy(actor, p), 4, steps=both.actions.shape[0], seed=3)
+    seen = torch.stack(actor.seen)
+    torch.testing.assert_close(seen, both.obs[: seen.shape[0]], rtol=0, atol=0)
+
+
 def test_the_switch_is_off_everywhere_and_refused_where_it_does_not_apply(tmp_path):
     from hydra import compose, initialize_config_dir
     from omegaconf import OmegaConf
@@ -118,12 +136,14 @@ def test_the_switch_is_off_everywhere_and_refused_where_it_does_not_apply(tmp_pa
     for exp in ("paper", "docking", "safe_docking", "domain_randomization", "smoke"):
         assert cfg(f"experiment={exp}")["algo"]["told_push"] is False, exp
     assert settings(cfg("experiment=safe_docking", "algo.told_push=true")).algo["told_push"] is True
-    for override in ("algo.history=40", "algo=safe_docking_saute", "algo=safe_docking_residual"):
+    told_saute = settings(cfg("experiment=safe_docking", "algo=safe_docking_saute", "algo.told_push=true")).algo
+    assert told_saute["told_push"] is True and told_saute["saute"] == {"budget": 1.0, "unsafe_reward": -12.5}
+    for override in ("algo.history=40", "algo=safe_docking_residual"):
         with pytest.raises(ConfigError, match=r"algo\.told_push: the told push is the observation's third input"):
             settings(cfg("experiment=safe_docking", "algo.told_push=true", override))
     with pytest.raises(ConfigError, match=r"algo\.told_push"):
         settings(cfg("experiment=safe_docking", "algo.told_push=maybe"))
-    with pytest.raises(ValueError, match="told_push: the told push is implemented without"):
+    with pytest.raises(ValueError, match="told_push: the told push is implemented without algo.history and algo.residual"):
         Collector(None, 10, history=object(), told_push=169.0)
 
 

@@ -53,7 +53,8 @@ saute: null                 # null | Sauté RL: the safety budget's share left i
 told_push: false            # true: a diagnostic, not a deployable controller: the observation's third input is the plant's
                             # TRUE water force at the dock speed over the nominal plant's (169 N; envs.scenarios.dock_push), which
                             # no sensor gives (privileged; docs/reproduction.md, "Which compound plants are lost"); not with
-                            # history, residual, saute or pretrain; no policy.ts (the input has no reading to come from)
+                            # history, residual or pretrain (with saute: [x, v, push, budget left]); no policy.ts (the input
+                            # has no reading to come from)
 # Conventions of CleanRL / Stable-Baselines3 (conf/algo/cleanrl.yaml sets them, for the matched
 # validation of make validate); the values here are the paper trainer's own:
 adv_norm_scope: batch       # batch: normalise the advantages once over the batch | minibatch: per minibatch

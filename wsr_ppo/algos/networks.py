@@ -53,7 +53,8 @@ class Actor(nn.Module):
     ``saute``: algo.saute (the observation's last input is the safety budget left, wsr_ppo.algos.saute;
     None: off), kept so that an evaluation keeps the same budget; ``told_push``: algo.told_push (the
     observation's third input is the plant's true water force at the dock speed over the nominal plant's,
-    envs.scenarios.dock_push: privileged), kept so that an evaluation tells it the same."""
+    envs.scenarios.dock_push: privileged; with ``saute`` the budget left follows it), kept so that an evaluation
+    tells it the same."""
 
     def __init__(self, obs_dim: int = 2, act_dim: int = 1, hidden=(128, 128), log_std_init: float = 0.0, features: nn.Module | None = None, extra: int = 0,
                  ortho_init: bool = True, history: int = 0, history_pull: bool = False, history_response: bool = True,

@@ -49,12 +49,15 @@ def force_policy(actor, params: EnvParams, deterministic: bool = True, generator
     def policy(x, v):
         return (command(x, v) + 1.0) * (0.5 * fmax)
 
-    if getattr(actor, "told_push", False):  # nothing else with it (wsr_ppo.run.config)
+    told = None
+    if getattr(actor, "told_push", False):  # no history, no residual with it (wsr_ppo.run.config)
         from envs.scenarios import nominal_dock_push
 
-        return _ToldPushPolicy(observe, action, nominal_dock_push(params), fmax)
+        told = _ToldPush(observe, nominal_dock_push(params))
+        if getattr(actor, "saute", None) is None:
+            return _ToldPushPolicy(told, action, fmax)
     if getattr(actor, "saute", None) is not None:  # no history, no residual with it (wsr_ppo.run.config)
-        return _SautePolicy(observe, action, actor.saute, params, fmax)
+        return _SautePolicy(told or observe, action, actor.saute, params, fmax, told)
     if getattr(actor, "history", 0):
         mass = params.uuv.mass if getattr(actor, "history_pull", False) else None  # the nominal UUV's, as in training
         response, scale = getattr(actor, "history_response", True), getattr(actor, "history_pull_scale", ACCEL_SCALE)
@@ -91,28 +94,37 @@ class _HistoryPolicy:
         return (self.command(x, v, pull) + 1.0) * (0.5 * self.fmax)
 
 
-class _ToldPushPolicy:
-    """force_policy of an actor told each plant's true water force at the dock speed (``algo.told_push``:
-    privileged): envs.closed_loop.run tells it the batch's pushes [N] after each reset; the observation's third
-    input is push / ``scale`` (the nominal plant's), as in its training rollouts."""
+class _ToldPush:
+    """The observation of an actor told each plant's true water force at the dock speed (``algo.told_push``:
+    privileged): (x, v) and push / ``scale`` (the nominal plant's), as in its training rollouts. envs.closed_loop.run
+    tells the policy the batch's pushes [N] after each reset."""
 
-    def __init__(self, observe, action, scale: float, fmax: float):
-        self.observe, self.action, self.scale, self.fmax = observe, action, float(scale), fmax
-        self.push = None
-
-    def reset(self, n: int) -> None:
-        self.push = None
+    def __init__(self, observe, scale: float):
+        self.observe, self.scale, self.push = observe, float(scale), None
 
     def tell(self, push) -> None:
         self.push = np.asarray(push, dtype=np.float64)
 
     def __call__(self, x, v):
-        """Command force [N] at (x [m], v [m/s])."""
         if self.push is None or self.push.shape != np.shape(x):
             raise ValueError("algo.told_push: the policy reads each plant's push at the dock speed; run it through envs.closed_loop.run, "
                              "which tells it")
-        obs = np.concatenate((self.observe(x, v), (self.push / self.scale).astype(np.float32)[:, None]), axis=1)
-        return (self.action(obs) + 1.0) * (0.5 * self.fmax)
+        return np.concatenate((self.observe(x, v), (self.push / self.scale).astype(np.float32)[:, None]), axis=1)
+
+
+class _ToldPushPolicy:
+    """force_policy of an actor told the push (``_ToldPush``) and nothing else."""
+
+    def __init__(self, told: _ToldPush, action, fmax: float):
+        self.told, self.action, self.fmax = told, action, fmax
+        self.tell = told.tell
+
+    def reset(self, n: int) -> None:
+        self.told.push = None
+
+    def __call__(self, x, v):
+        """Command force [N] at (x [m], v [m/s])."""
+        return (self.action(self.told(x, v)) + 1.0) * (0.5 * self.fmax)
 
 
 class _SautePolicy:
@@ -120,15 +132,20 @@ class _SautePolicy:
     budget spent step by step by the envelope cost of the state each call reads (envs.reward.envelope_cost,
     the env's own cost of that state), appended to the observation as in its training rollouts."""
 
-    def __init__(self, observe, action, saute: dict, params: EnvParams, fmax: float):
+    def __init__(self, observe, action, saute: dict, params: EnvParams, fmax: float, told: _ToldPush | None = None):
         from wsr_ppo.algos.saute import SafetyBudget
 
         self.observe, self.action, self.reward_params, self.fmax = observe, action, params.reward, fmax
         self.budget = SafetyBudget(saute["budget"], saute["unsafe_reward"])
         self.started = False  # False: the next call is each episode's first step (the whole budget)
+        self.told = told  # algo.told_push as well: ``observe`` is it, and the budget's share follows the push
+        if told is not None:
+            self.tell = told.tell
 
     def reset(self, n: int) -> None:
         self.started = False
+        if self.told is not None:
+            self.told.push = None
 
     def __call__(self, x, v, pull=None):
         """Command force [N] at (x [m], v [m/s])."""

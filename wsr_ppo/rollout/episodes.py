@@ -51,11 +51,12 @@ class Collector:
         ``saute``: the safety budget appended to each observation, its reward replaced where the budget
         is spent (``algo.saute``, wsr_ppo.algos.saute.SafetyBudget; the episode statistics keep the env's);
         ``told_push``: the unit [N] of a third input, each plant's true water force at the dock speed
-        (``algo.told_push``, privileged: the worker's ``push`` row, envs.scenarios.dock_push), alone."""
+        (``algo.told_push``, privileged: the worker's ``push`` row, envs.scenarios.dock_push); with ``saute``
+        the budget's share follows it: [x, v, push, z]."""
         if saute is not None and history is not None:
             raise ValueError("saute: the safety budget does not combine with the plant-response inputs (algo.history)")
-        if told_push is not None and (history is not None or residual is not None or saute is not None):
-            raise ValueError("told_push: the told push is implemented without algo.history, algo.residual and algo.saute")
+        if told_push is not None and (history is not None or residual is not None):
+            raise ValueError("told_push: the told push is implemented without algo.history and algo.residual")
         self.backend, self.T, self.history, self.residual, self.saute = backend, int(max_steps), history, residual, saute
         self.told_push = None if told_push is None else float(told_push)
         B = backend.block.shape[1]
@@ -68,15 +69,16 @@ class Collector:
         with torch.no_grad():
             blk, obs, act, out = self.backend.block, self._obs, self._act, self._out
             self.backend.reset(seed)
-            h, res, state = self.history, self.residual, lambda: blk[ROW["obs_x"] : ROW["obs_v"] + 1].T  # noqa: E731
+            h, res, xv = self.history, self.residual, lambda: blk[ROW["obs_x"] : ROW["obs_v"] + 1].T  # noqa: E731
+            state = xv
             B = blk.shape[1]
-            sb = self.saute
-            if sb is not None:  # the observation carries the budget's share left, z (wsr_ppo.algos.saute)
-                state = lambda: np.concatenate((blk[ROW["obs_x"] : ROW["obs_v"] + 1].T, sb.observed()[:, None]), axis=1)  # noqa: E731
-                sb.reset(B)
             if self.told_push is not None:  # the plant's push at the dock speed, set by the reset (privileged)
                 scale = self.told_push
-                state = lambda: np.concatenate((blk[ROW["obs_x"] : ROW["obs_v"] + 1].T, blk[ROW["push"], :, None] / scale), axis=1)  # noqa: E731
+                state = lambda: np.concatenate((xv(), blk[ROW["push"], :, None] / scale), axis=1)  # noqa: E731
+            sb, inner = self.saute, state
+            if sb is not None:  # the observation carries the budget's share left, z (wsr_ppo.algos.saute), last
+                state = lambda: np.concatenate((inner(), sb.observed()[:, None]), axis=1)  # noqa: E731
+                sb.reset(B)
             obs[0] = state() if h is None else h.reset(state())
             if res is not None:
                 res.reset(B)

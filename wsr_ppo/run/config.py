@@ -317,7 +317,7 @@ def settings(cfg: DictConfig | Mapping) -> Settings:
                     raise ConfigError(f"algo.saute: the safety budget is the observation's last input, implemented without algo.{other}; "
                                       f"set one of them null")
         if name == "algo" and sec[name].get("told_push"):
-            for other in ("history", "residual", "saute", "pretrain"):
+            for other in ("history", "residual", "pretrain"):
                 if sec[name].get(other):
                     raise ConfigError(f"algo.told_push: the told push is the observation's third input, implemented without algo.{other}; "
                                       f"set one of them null (or told_push false)")
