@@ -625,6 +625,16 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     assert _compose(*told)["algo"]["told_push"] is True and _compose(*told)["algo"]["constraint"]["cost_gamma"] == 0.999
     assert twentieth["robustness"]["seed"] == "${heldout_round20.seed}" and twentieth["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round20"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 20)))
+    # the twenty-first round: round 17's two Sauté probes, told the push as well
+    twentyfirst = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round21.yaml"))
+    assert twentyfirst["rungs"] == tenth["rungs"] and "export" not in twentyfirst
+    assert [(p["seeds"], p["overrides"]) for p in twentyfirst["probes"]] == [
+        (q["seeds"], [*q["overrides"], "algo.told_push=true"]) for q in seventeenth["probes"]]
+    for probe in twentyfirst["probes"]:
+        a = _compose(*probe["overrides"])["algo"]
+        assert a["told_push"] is True and a["saute"] == {"budget": 1.0, "unsafe_reward": -12.5}
+    assert twentyfirst["robustness"]["seed"] == "${heldout_round21.seed}" and twentyfirst["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round21"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 21)))
 
 
 def _ladder_module():
