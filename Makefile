@@ -215,6 +215,11 @@ ladder-safe: $(STAMP) ## the safe-docking ladder: train (53 runs two at a time, 
 	$(PY) experiments/ladder.py --config-name ladder_safe_round20 stage=evaluate runs_dir=$(SAFE_RUNS)
 	$(PY) experiments/lost_plants.py out_dir=docs/results/safe_docking/round20 \
 	  'runs={told_push_0999: [$(SAFE_RUNS)/probe_told_push_0999_seed0, $(SAFE_RUNS)/probe_told_push_0999_seed1], told_push_099: [$(SAFE_RUNS)/probe_told_push_099_seed0, $(SAFE_RUNS)/probe_told_push_099_seed1]}'
+	$(PY) experiments/ladder.py --config-name ladder_safe_round21 stage=train runs_dir=$(SAFE_RUNS) $(LAUNCH)
+	$(PY) experiments/ladder.py --config-name ladder_safe_round21 stage=validation runs_dir=$(SAFE_RUNS)
+	$(PY) experiments/ladder.py --config-name ladder_safe_round21 stage=evaluate runs_dir=$(SAFE_RUNS)
+	$(PY) experiments/lost_plants.py out_dir=docs/results/safe_docking/round21 \
+	  'runs={told_saute: [$(SAFE_RUNS)/probe_told_saute_seed0, $(SAFE_RUNS)/probe_told_saute_seed1], told_saute_lagrangian: [$(SAFE_RUNS)/probe_told_saute_lagrangian_seed0, $(SAFE_RUNS)/probe_told_saute_lagrangian_seed1]}'
 	$(PY) experiments/figures.py
 
 model-figures: $(STAMP) ## regenerate the open-loop figures of docs/model.md

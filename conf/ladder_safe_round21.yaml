@@ -37,6 +37,17 @@ validation:                 # what this round's choices are made on: seed 4242 a
 # above theirs by more than 2 points. No seeds 2-4 are trained and no rung is added either way (the input is
 # privileged); the held-out draws are evaluated once, after the validation rows and this rule's outcome are
 # committed.
+# The probes by the rule (validation.csv, seeds 0 and 1, 2026-12-24), against safe_docking_seed0 and _seed1 (the
+# same rows as rounds 9-20). probe_told_saute_lagrangian: **the told push is used**. Both seeds dock on the nominal
+# plant at 1.127 x the bound (mean 1.127, +0.004: within the 0.02 allowed), 0% of the steps above the envelope, x0
+# and v0 100%, compound 77.5% and 76.5% (pooled 77.0%, +3.5 points: a gain of more than 2), tied 99.5% and 100%
+# (99.75%, +0.25); force TV 3067 and 3210 N, largest step 38 and 35 N (the committed 3431 and 3359 N, 55 and 63 N).
+# Round 17's probe without the push, for comparison (not part of the rule): 1.189 and 1.151 x, compound 76.0% and
+# 72.0%. probe_told_saute (Sauté alone, told): not used; seed 0 stops short (rests at x = 0.104 m, 2.9% of its
+# steps above the envelope, 5.8 mm/s over), seed 1 docks at 1.656 x but 15.8% of its steps above the envelope
+# (32 mm/s over); compound 28.0% and 7.0%, x0 38% and 0% (round 17 without the push: 1.046-1.048 x). Training:
+# 1133-1177 s each, four at a time on the 2 cores. As the rule says, no seeds 2-4 are trained and no rung is added
+# (the input is privileged); the held-out draws are evaluated once, after this is committed.
 rungs:
   - name: safe_docking
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"
