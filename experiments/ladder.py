@@ -343,6 +343,17 @@ def validate(c: dict, runs_dir: Path, out: Path) -> None:
     print(f"wrote {out}/validation.csv")
 
 
+def curve_row(variant: str, seed: int, r: dict) -> dict:
+    """learning_curves.csv's row of one iteration (a row of the run's iterations.csv): a constrained run's cost and
+    multiplier; a Sauté run without the multiplier (algo.saute alone) logs its cost, and its multiplier is nan."""
+    row = {"variant": variant, "seed": seed, "episodes": int(r["episodes"]), "return": float(r["charts/episodic_return"]),
+           "success_rate": float(r["charts/success_rate"]), "policy_std": float(r["charts/policy_std"])}
+    if "charts/episode_cost" in r:
+        row["episode_cost"] = float(r["charts/episode_cost"])
+        row["lagrange_multiplier"] = float(r.get("charts/lagrange_multiplier") or "nan")
+    return row
+
+
 def evaluate(c: dict, runs_dir: Path, out: Path) -> None:
     params = from_dict(c["env"])
     names, actors, info = _finished_runs(c, runs_dir, skip_missing=False)  # a missing run before torch is imported
@@ -359,11 +370,7 @@ def evaluate(c: dict, runs_dir: Path, out: Path) -> None:
         if info[n].get("policy"):
             continue  # a committed policy: no training log
         with open(runs_dir / n / "iterations.csv", newline="") as f:
-            curves += [{"variant": info[n]["variant"], "seed": info[n]["seed"], "episodes": int(r["episodes"]),
-                        "return": float(r["charts/episodic_return"]), "success_rate": float(r["charts/success_rate"]),
-                        "policy_std": float(r["charts/policy_std"]),
-                        **({"episode_cost": float(r["charts/episode_cost"]), "lagrange_multiplier": float(r["charts/lagrange_multiplier"])}
-                           if "charts/episode_cost" in r else {})} for r in csv.DictReader(f)]
+            curves += [curve_row(info[n]["variant"], info[n]["seed"], r) for r in csv.DictReader(f)]
     _write(out / "variants.csv", rows)
     _write(out / "robustness.csv", [{**r, "rate": r["count"] / r["episodes"], "wilson_lo": wilson_interval(r["count"], r["episodes"])[0],
                                      "wilson_hi": wilson_interval(r["count"], r["episodes"])[1]} for r in rob])

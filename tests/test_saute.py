@@ -211,3 +211,19 @@ def test_the_collector_refuses_the_budget_beside_the_plant_response_inputs():
             Collector(backend, 10, ResponseHistory(4, p.episode.dt, p.reward.v_max), saute=SafetyBudget(1.0, -1.0))
     finally:
         backend.close()
+
+
+def test_the_ladders_learning_curve_row_of_a_saute_run_without_a_multiplier():
+    """algo.saute alone logs each episode's cost but has no Lagrange multiplier: its learning_curves.csv row gets
+    nan there, not a KeyError at the end of a held-out evaluation (round 21's first evaluation stopped on it)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("ladder_script", ROOT / "experiments" / "ladder.py")
+    ladder = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(ladder)
+    base = {"episodes": "30", "charts/episodic_return": "-5.5", "charts/success_rate": "0.5", "charts/policy_std": "0.9"}
+    saute = ladder.curve_row("v", 1, {**base, "charts/episode_cost": "2.0", "charts/budget_kept": "0.5"})
+    assert saute["episode_cost"] == 2.0 and np.isnan(saute["lagrange_multiplier"]) and saute["episodes"] == 30
+    lag = ladder.curve_row("v", 1, {**base, "charts/episode_cost": "2.0", "charts/lagrange_multiplier": "1.5"})
+    assert lag["lagrange_multiplier"] == 1.5
+    assert "episode_cost" not in ladder.curve_row("v", 0, base)
