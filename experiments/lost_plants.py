@@ -33,9 +33,10 @@ import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from envs import ConfigError, from_dict
+from envs.scenarios import nominal_dock_push
 from wsr_ppo import controllers
 from wsr_ppo.analysis import compare
-from wsr_ppo.analysis.lost_plants import ToldPushTracker, by_push, dock_push, nominal_push
+from wsr_ppo.analysis.lost_plants import ToldPushTracker, by_push, push_of_draws
 from wsr_ppo.run.checkpoint import checkpoint_of
 from wsr_ppo.run.cli import clean_errors, one_torch_thread, require_int
 
@@ -90,7 +91,7 @@ def told_runs(c: dict, params, plants, push: np.ndarray, solved) -> tuple[list[d
         pe: dict = {}
         compare.compare(plants, pols, c["episodes"], c["seed"], None, c["rest_v_tol"], per_episode=pe, solved=solved, keep_runs=False)
         nom = compare.compare(nominal, {"load_cell": controllers.make({"kind": "envelope_load_cell", **kw}, nominal, "told.base"),
-                                        "told": ToldPushTracker(nominal, np.array([nominal_push(nominal)]), **kw)}, 1, 0, None, c["rest_v_tol"], keep_runs=False)[0]
+                                        "told": ToldPushTracker(nominal, np.array([nominal_dock_push(nominal)]), **kw)}, 1, 0, None, c["rest_v_tol"], keep_runs=False)[0]
         row = {"margin": float(margin)}
         for r in nom:
             row[f"nominal_docked_in_envelope_{r['controller']}"] = r["docked_in_envelope"]
@@ -112,14 +113,14 @@ def _bin(r: dict) -> str:
     return f"({lo}, {hi}]"
 
 
-def report(bins: list[dict], told: list[dict], c: dict, push_nominal: float, possible: np.ndarray, ceiling_low: float) -> str:
+def report(bins: list[dict], told: list[dict], c: dict, push_nominal: float, possible: np.ndarray, low_share: float) -> str:
     names = [k for k in bins[0] if k not in ("push_lo_N", "push_hi_N", "draws", "possible")]
     groups = [n for n in names if not n.startswith(("load_cell_m", "told_m"))]
     lines = ["# Which compound plants are lost (experiments/lost_plants.py, conf/lost_plants.yaml)", "",
              f"{c['episodes']} held-out {c['plants']} draws (seed {c['seed']}), {c['horizon_s']:g} s; every controller's outcome read from "
              f"`{c['outcomes_csv']}`. The push: each draw's net hydrodynamic force at the envelope's dock speed, H(-v_min) [N] (outward, "
              f"braking, when > 0), {push_nominal:.0f} N on the nominal plant; the last decimetres to the dock are a coast braked by it alone. "
-             f"Possible inside the envelope: {possible.mean():.1%} of the draws; {ceiling_low:.1%} of the possible ones push by 100 N or less.", "",
+             f"Possible inside the envelope: {possible.mean():.1%} of the draws; {low_share:.1%} of the possible ones push by 100 N or less.", "",
              "Share of each bin's draws docked inside the envelope (a learned group: pooled over its seeds):", "",
              "| push [N] | draws | possible | " + " | ".join(groups) + " |", "|---" * (3 + len(groups)) + "|"]
     lines += [f"| {_bin(r)} | {r['draws']} | {r['possible']} | " + " | ".join(_pct(r[g]) for g in groups) + " |" for r in bins]
@@ -250,7 +251,7 @@ def main(cfg: DictConfig) -> None:
     kept = kept_by_group(codes, {g: m for g, m in groups.items() if g not in runs})
     params = from_dict(c["env"])
     plants = compare.horizon_params(compare.scenario_params(params, c["plants"]), c["horizon_s"])
-    push = dock_push(plants, c["episodes"], c["seed"])
+    push = push_of_draws(plants, c["episodes"], c["seed"])
     solved = compare.bounds(plants, c["episodes"], c["seed"])
     possible = solved[0] <= plants.episode.max_steps * plants.episode.dt
     if not np.array_equal(possible, codes["possible"] > 0):
@@ -265,7 +266,7 @@ def main(cfg: DictConfig) -> None:
         w.writeheader()
         w.writerows(bins)
     low = float((possible & (push <= 100.0)).sum() / possible.sum())
-    text = report(bins, told, c, nominal_push(params), possible, low)
+    text = report(bins, told, c, nominal_dock_push(params), possible, low)
     (out / "lost_plants.md").write_text(text)
     figure(bins, told, nominal_ratios(c, compare.horizon_params(params, c["horizon_s"]), groups), c, out / "lost_plants.png")
     print(text)

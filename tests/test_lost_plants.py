@@ -10,8 +10,8 @@ import pytest
 
 from envs import ArrestingGearVectorEnv, load_preset
 from envs.closed_loop import run
-from envs.scenarios import dockable_in_envelope
-from wsr_ppo.analysis.lost_plants import ToldPushTracker, by_push, dock_push, nominal_push
+from envs.scenarios import dockable_in_envelope, nominal_dock_push as nominal_push
+from wsr_ppo.analysis.lost_plants import ToldPushTracker, by_push, push_of_draws
 from wsr_ppo.controllers.envelope_load_cell import A_GRID, EnvelopeLoadCell
 
 COMPOUND = {"scenario.perturb": {"hydro.drag_coeff": 0.1, "hydro.thrust": 0.1, "uuv.mass": 0.1, "drive.K_q": 0.1}}
@@ -26,7 +26,7 @@ def test_nominal_push_by_hand():
 
 def test_dock_push_is_each_draws_own_and_decides_whether_it_can_dock_inside_the_envelope():
     p = load_preset("towing", **COMPOUND)
-    push = dock_push(p, 300, 7)
+    push = push_of_draws(p, 300, 7)
     env = ArrestingGearVectorEnv(300, p, autoreset_mode="disabled")
     env.reset(seed=7)
     V = env.values
@@ -68,7 +68,7 @@ def test_told_tracker_flies_the_nominal_plant_as_the_load_cell_tracker_up_to_the
 
 def test_told_tracker_reads_the_told_push_from_the_first_step_and_the_load_cell_does_not():
     p = load_preset("towing", **COMPOUND)
-    push = dock_push(p, 50, 3)
+    push = push_of_draws(p, 50, 3)
     told = ToldPushTracker(p, push, margin=0.94, k=2.0, window=40)
     lc = EnvelopeLoadCell(p, margin=0.94, k=2.0, window=40)
     told.reset(50), lc.reset(50)
@@ -91,7 +91,7 @@ def test_told_tracker_keeps_plants_the_load_cell_tracker_loses():
 
     p = compare.horizon_params(load_preset("towing", **COMPOUND), 200.0)
     n, seed = 120, 11
-    push = dock_push(p, n, seed)
+    push = push_of_draws(p, n, seed)
     kw = dict(margin=0.944, k=2.0, window=40)
     pe: dict = {}
     compare.compare(p, {"lc": EnvelopeLoadCell(p, **kw), "told": ToldPushTracker(p, push, **kw)}, n, seed, None, 0.001, per_episode=pe, keep_runs=False)

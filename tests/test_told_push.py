@@ -122,7 +122,7 @@ def test_with_saute_the_budget_left_follows_the_push_in_the_rollout_and_in_the_e
     torch.testing.assert_close(seen, both.obs[: seen.shape[0]], rtol=0, atol=0)
 
 
-def test_the_switch_is_off_everywhere_and_refused_where_it_does_not_apply(tmp_path):
+def test_the_switch_is_off_everywhere_and_refused_where_it_does_not_apply():
     from hydra import compose, initialize_config_dir
     from omegaconf import OmegaConf
 

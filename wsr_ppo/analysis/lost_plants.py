@@ -31,20 +31,15 @@ from envs.arresting_gear import ArrestingGearVectorEnv
 from envs.params import EnvParams
 from wsr_ppo.controllers.envelope_load_cell import A_GRID, EnvelopeLoadCell
 
-__all__ = ["ToldPushTracker", "by_push", "dock_push", "nominal_push"]
+__all__ = ["ToldPushTracker", "by_push", "push_of_draws"]
 
 
-def dock_push(params: EnvParams, episodes: int, seed: int) -> np.ndarray:
-    """(episodes,) [N]: each draw's net hydrodynamic force at the envelope's dock speed, H(-v_min), for
-    the draws that ``envs.closed_loop.run(params, ..., episodes, seed=seed)`` makes (the same env reset)."""
+def push_of_draws(params: EnvParams, episodes: int, seed: int) -> np.ndarray:
+    """(episodes,) [N]: ``envs.scenarios.dock_push`` of each draw that ``envs.closed_loop.run(params, ...,
+    episodes, seed=seed)`` makes (the same env reset)."""
     env = ArrestingGearVectorEnv(episodes, params, autoreset_mode="disabled")
     env.reset(seed=seed)
     return np.asarray(scenarios.dock_push(params, env.values), dtype=float)
-
-
-def nominal_push(params: EnvParams) -> float:
-    """H(-v_min) [N] of the nominal plant."""
-    return scenarios.nominal_dock_push(params)
 
 
 def by_push(push: np.ndarray, possible: np.ndarray, kept: dict[str, np.ndarray], edges) -> list[dict]:
@@ -69,7 +64,7 @@ def by_push(push: np.ndarray, possible: np.ndarray, kept: dict[str, np.ndarray],
 
 class ToldPushTracker(EnvelopeLoadCell):
     """The load-cell tracker told each draw's push at the dock speed (module docstring): ``push`` [N],
-    one per environment of the batch, in the batch's order (``dock_push`` of the same draws). The
+    one per environment of the batch, in the batch's order (``push_of_draws`` of the same draws). The
     other keywords are EnvelopeLoadCell's."""
 
     def __init__(self, params: EnvParams, push, **kwargs):
@@ -78,7 +73,7 @@ class ToldPushTracker(EnvelopeLoadCell):
         if push.ndim != 1:
             raise ValueError(f"push: one value [N] per environment, got shape {push.shape}")
         # A, the net force at rest, of the nominal-shaped H(v) = H_nom(v) + A - A_nom through each draw's push
-        self.A_told = np.clip(self.A_nom + push - nominal_push(params), A_GRID[0], A_GRID[-1])
+        self.A_told = np.clip(self.A_nom + push - scenarios.nominal_dock_push(params), A_GRID[0], A_GRID[-1])
 
     def estimate(self, x, v, pull):
         """The told A [N] per environment (the load cell's reading is kept only for the batch's bookkeeping)."""
