@@ -6,9 +6,10 @@ Reads each controller's outcome on every held-out draw (docs/results/robustness/
 written by make robustness; no controller of the table is run again), computes each draw's net
 hydrodynamic force at the envelope's dock speed (wsr_ppo/analysis/lost_plants.py), and tabulates the
 share of the draws docked inside the envelope by that push. Then it flies the load-cell tracker
-``told.base`` (conf/compare.yaml) on the same draws at each margin of ``told.margins``, once as it is
-and once told each draw's true push (ToldPushTracker: privileged, an instrument, not a controller of
-record; no margin is tuned or chosen here), beside each margin's nominal recovery / bound. ``runs``
+``told.base`` (conf/compare.yaml) on the same draws at each margin of ``told.margins``: as it is,
+reading the push from a fit of the force balance (envelope_load_cell_fit: deployable), and told each
+draw's true push (ToldPushTracker: privileged, an instrument, not a controller of record; no margin
+is tuned or chosen here), beside each margin's nominal recovery / bound. ``runs``
 ({group: [run directory or committed policy, ...]}, none by default) adds learned policies that the
 robustness table does not hold (a ladder round's probes), flown here on the same draws:
 
@@ -17,8 +18,8 @@ robustness table does not hold (a ladder round's probes), flown here on the same
 
 Writes to out_dir:
   lost_plants.csv   one row per push bin: its draws, those possible inside the envelope, every share
-  lost_plants.md    that table, and the told tracker's margins: nominal recovery, the draws kept
-  lost_plants.png   the figure (the groups of ``figure``, the told tracker, the draws per bin)
+  lost_plants.md    that table, and the three trackers' margins: nominal recovery, the draws kept
+  lost_plants.png   the figure (the groups of ``figure``, the three trackers, the draws per bin)
 """
 
 from __future__ import annotations
@@ -77,7 +78,8 @@ def kept_by_group(codes: dict[str, np.ndarray], groups: dict) -> dict[str, np.nd
 
 
 def told_runs(c: dict, params, plants, push: np.ndarray, solved) -> tuple[list[dict], dict[str, np.ndarray]]:
-    """The told tracker and its base at each margin: rows (margin, nominal / bound, kept, kept told) and
+    """The told tracker, its base and the base reading the fitted push (envelope_load_cell_fit,
+    deployable) at each margin: rows (margin, nominal / bound, kept as it is, fitted, told) and
     {name: kept (draws,)} for the bin table."""
     spec = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "compare.yaml"))["controllers"]
     base = dict(spec[c["told"]["base"]])
@@ -87,10 +89,12 @@ def told_runs(c: dict, params, plants, push: np.ndarray, solved) -> tuple[list[d
     for margin in [base["margin"], *c["told"]["margins"]]:
         kw = {**base, "margin": float(margin)}
         pols = {f"load_cell_m{margin:.3f}": controllers.make({"kind": "envelope_load_cell", **kw}, plants, "told.base"),
+                f"fit_m{margin:.3f}": controllers.make({"kind": "envelope_load_cell_fit", **kw}, plants, "told.base"),
                 f"told_m{margin:.3f}": ToldPushTracker(plants, push, **kw)}
         pe: dict = {}
         compare.compare(plants, pols, c["episodes"], c["seed"], None, c["rest_v_tol"], per_episode=pe, solved=solved, keep_runs=False)
         nom = compare.compare(nominal, {"load_cell": controllers.make({"kind": "envelope_load_cell", **kw}, nominal, "told.base"),
+                                        "fit": controllers.make({"kind": "envelope_load_cell_fit", **kw}, nominal, "told.base"),
                                         "told": ToldPushTracker(nominal, np.array([nominal_dock_push(nominal)]), **kw)}, 1, 0, None, c["rest_v_tol"], keep_runs=False)[0]
         row = {"margin": float(margin)}
         for r in nom:
@@ -115,7 +119,7 @@ def _bin(r: dict) -> str:
 
 def report(bins: list[dict], told: list[dict], c: dict, push_nominal: float, possible: np.ndarray, low_share: float) -> str:
     names = [k for k in bins[0] if k not in ("push_lo_N", "push_hi_N", "draws", "possible")]
-    groups = [n for n in names if not n.startswith(("load_cell_m", "told_m"))]
+    groups = [n for n in names if not n.startswith(("load_cell_m", "fit_m", "told_m"))]
     lines = ["# Which compound plants are lost (experiments/lost_plants.py, conf/lost_plants.yaml)", "",
              f"{c['episodes']} held-out {c['plants']} draws (seed {c['seed']}), {c['horizon_s']:g} s; every controller's outcome read from "
              f"`{c['outcomes_csv']}`. The push: each draw's net hydrodynamic force at the envelope's dock speed, H(-v_min) [N] (outward, "
@@ -124,15 +128,20 @@ def report(bins: list[dict], told: list[dict], c: dict, push_nominal: float, pos
              "Share of each bin's draws docked inside the envelope (a learned group: pooled over its seeds):", "",
              "| push [N] | draws | possible | " + " | ".join(groups) + " |", "|---" * (3 + len(groups)) + "|"]
     lines += [f"| {_bin(r)} | {r['draws']} | {r['possible']} | " + " | ".join(_pct(r[g]) for g in groups) + " |" for r in bins]
-    lines += ["", f"The load-cell tracker `{c['told']['base']}` (conf/compare.yaml) at each margin, as it is and told each draw's true push "
-              "(`ToldPushTracker`, privileged: an instrument, not a controller of record; the margins are a fixed grid, none is chosen). "
-              "On the nominal plant the told value is the nominal one, from which the load cell's estimate departs only by its "
-              "observer's error (tests/test_lost_plants.py):", "",
-              "| margin | nominal / in-envelope bound: as it is | told | docked inside the envelope: as it is | told the push | ceiling |",
-              "|---|---|---|---|---|---|"]
-    lines += [f"| {r['margin']:.3f} | {r['nominal_over_bound_load_cell']:.4f} | {r['nominal_over_bound_told']:.4f} | {r['kept_load_cell']:.1%} | "
-              f"{r['kept_told']:.1%} | {possible.mean():.1%} |" for r in told]
-    told_cols = [n for n in names if n.startswith(("load_cell_m", "told_m"))]
+    lines += ["", f"The load-cell tracker `{c['told']['base']}` (conf/compare.yaml) at each margin: as it is (the push extrapolated "
+              "from the current speed with the nominal drag's shape); reading the push from a least-squares fit of the force balance "
+              "since the episode began (`envelope_load_cell_fit`, wsr_ppo/controllers/push_fit.py: deployable, the state and the load "
+              "cell only; its prior and residual fixed by physics in advance); and told each draw's true push (`ToldPushTracker`, "
+              "privileged: an instrument, not a controller of record). The margins are a fixed grid, none is chosen. On the nominal "
+              "plant the told value is the nominal one, from which the load cell's estimates depart only by their observers' errors "
+              "(tests/test_lost_plants.py, tests/test_push_fit.py):", "",
+              "| margin | nominal / in-envelope bound: as it is | fitted | told | docked inside the envelope: as it is | the push fitted "
+              "(deployable) | told the push | ceiling |",
+              "|---|---|---|---|---|---|---|---|"]
+    lines += [f"| {r['margin']:.3f} | {r['nominal_over_bound_load_cell']:.4f} | {r['nominal_over_bound_fit']:.4f} | "
+              f"{r['nominal_over_bound_told']:.4f} | {r['kept_load_cell']:.1%} | {r['kept_fit']:.1%} | {r['kept_told']:.1%} | "
+              f"{possible.mean():.1%} |" for r in told]
+    told_cols = [n for n in names if n.startswith(("load_cell_m", "fit_m", "told_m"))]
     lines += ["", "The same by push bin:", "", "| push [N] | " + " | ".join(told_cols) + " |", "|---" * (1 + len(told_cols)) + "|"]
     lines += [f"| {_bin(r)} | " + " | ".join(_pct(r[n]) for n in told_cols) + " |" for r in bins]
     return "\n".join(lines) + "\n"
@@ -159,14 +168,15 @@ def figure(bins: list[dict], told: list[dict], ratios: dict[str, float], c: dict
     fig, (ax, axn) = plt.subplots(2, 1, figsize=(12.0, 6.4), sharex=True, gridspec_kw={"height_ratios": [3, 1]})
     x = np.arange(len(bins))
     colors = plt.get_cmap("tab20").colors
-    cols = [k for k in bins[0] if k.startswith(("load_cell_m", "told_m"))]
+    cols = [k for k in bins[0] if k.startswith(("load_cell_m", "fit_m", "told_m"))]
     first, last = cols[0], cols[-1]  # the base at its own margin, told at the slowest
-    fast, fast_told, slow = (told[i][f"nominal_over_bound_{k}"] for i, k in ((0, "load_cell"), (0, "told"), (-1, "told")))
+    fast, fast_fit, fast_told, slow = (told[i][f"nominal_over_bound_{k}"] for i, k in ((0, "load_cell"), (0, "fit"), (0, "told"), (-1, "told")))
     def label(g):
         return f"{g} ({ratios[g]:.3f} x)" if math.isfinite(ratios[g]) else f"{g} (half its seeds or more not docked nominally)"
 
     series = [(g, "-", "o", label(g)) for g in c["figure"]] + [(g, "-.", "s", label(g)) for g in c.get("runs") or {}] + [
         (first, "--", "^", f"{c['told']['base'].replace('envelope_tracking_load_cell_robust_feasible', 'load-cell tracker')} ({fast:.3f} x)"),
+        (first.replace("load_cell", "fit"), (0, (5, 1, 1, 1)), "D", f"the same reading the fitted push (deployable; {fast_fit:.3f} x)"),
         (first.replace("load_cell", "told"), "--", "v", f"the same told the push (privileged; {fast_told:.3f} x)"),
         (last.replace("load_cell", "told"), ":", "v", f"told the push, margin {told[-1]['margin']:.2f} ({slow:.3f} x)")]
     for i, (name, ls, marker, label) in enumerate(series):

@@ -10,6 +10,7 @@ Parameters may be arrays broadcastable to (n,), so a whole tuning grid runs as o
   kedt_pid.KEDTPID           kinetic-energy-decay velocity reference tracked by a PID (ref. [19])
   envelope.EnvelopeTracking  the strong reference: the time-optimal braking curve, model feedforward
   envelope_load_cell.EnvelopeLoadCell   the same with a load cell: the braking curve of the measured plant
+  envelope_load_cell.EnvelopeLoadCellFit  the same reading the push at the dock speed from a fit (push_fit)
   time_optimal               the lower bound on recovery time (not a controller)
 """
 
@@ -18,10 +19,11 @@ from __future__ import annotations
 from envs.params import ConfigError, EnvParams
 from wsr_ppo.controllers.constant import ConstantTension
 from wsr_ppo.controllers.envelope import EnvelopeTracking
-from wsr_ppo.controllers.envelope_load_cell import EnvelopeLoadCell
+from wsr_ppo.controllers.envelope_load_cell import EnvelopeLoadCell, EnvelopeLoadCellFit
 from wsr_ppo.controllers.kedt_pid import KEDTPID
 
-KINDS = {"constant": ConstantTension, "kedt_pid": KEDTPID, "envelope": EnvelopeTracking, "envelope_load_cell": EnvelopeLoadCell}
+KINDS = {"constant": ConstantTension, "kedt_pid": KEDTPID, "envelope": EnvelopeTracking, "envelope_load_cell": EnvelopeLoadCell,
+         "envelope_load_cell_fit": EnvelopeLoadCellFit}
 
 
 def make(spec: dict, params: EnvParams, name: str = "controller"):
@@ -53,4 +55,4 @@ def check(spec: dict, name: str = "controller"):
     return cls, spec
 
 
-__all__ = ["ConstantTension", "EnvelopeLoadCell", "EnvelopeTracking", "KEDTPID", "KINDS", "check", "make"]
+__all__ = ["ConstantTension", "EnvelopeLoadCell", "EnvelopeLoadCellFit", "EnvelopeTracking", "KEDTPID", "KINDS", "check", "make"]

@@ -17,6 +17,11 @@ nominal plant's b = 100 N). The controller is the nominal tracker with A_hat in 
 Until W steps have passed it is the nominal tracker (the window holds no measurement yet). Only the
 offset of H is measured: the drag's shape, the mass, the drive and the friction stay nominal.
 ``hold`` and ``slew`` shape the command as the nominal tracker's do (wsr_ppo.controllers.envelope).
+
+``EnvelopeLoadCellFit`` is the same tracker with the offset estimate replaced by a least-squares fit of
+the whole force balance since the episode began (wsr_ppo.controllers.push_fit): A_hat is the value whose
+nominal-shaped H(v) has the fitted push at the dock speed, H(-v_min), as the told tracker of
+wsr_ppo.analysis.lost_plants has the true one. Deployable: it reads only the state and the load cell.
 """
 
 from __future__ import annotations
@@ -24,9 +29,11 @@ from __future__ import annotations
 import numpy as np
 
 from envs.params import EnvParams
+from envs.scenarios import nominal_dock_push
 from wsr_ppo.controllers import time_optimal
 from wsr_ppo.controllers.envelope import CommandShaper, EnvelopeTracking, track
 from wsr_ppo.controllers.model import PlantModel
+from wsr_ppo.controllers.push_fit import PushFit
 from wsr_ppo.rollout.history import ResponseHistory
 
 #: net forces at rest [N] whose braking curves are solved: below about -69 N a plant cannot cross
@@ -115,3 +122,23 @@ class EnvelopeLoadCell:
         u_ref, du_dx = self.reference(x, A)
         # the nominal tracker's law with the measured offset on the nominal shape of H
         return self.shape(track(self.model, self.fmax, self.k, x, v, u_ref, du_dx, self.model.hydro(v) + (A - self.A_nom)), x)
+
+
+class EnvelopeLoadCellFit(EnvelopeLoadCell):
+    """The load-cell tracker reading the push at the dock speed from a fit of the force balance
+    (module docstring; ``PushFit`` with its fixed prior and residual). Parameters as EnvelopeLoadCell's
+    (``window`` keeps only the base's bookkeeping)."""
+
+    def __init__(self, params: EnvParams, **kwargs):
+        super().__init__(params, **kwargs)
+        self.fit = PushFit(params)
+        self.push_nom = nominal_dock_push(params)
+
+    def estimate(self, x, v, pull):
+        """A_hat [N] per environment: the nominal-shaped H(v) through the fitted push H(-v_min)."""
+        super().estimate(x, v, pull)  # the base's bookkeeping: a new batch resets its command shaper
+        if self._t == 0:
+            self.fit.reset(v)
+        else:
+            self.fit.step(v, pull)
+        return np.clip(self.A_nom + self.fit.push() - self.push_nom, A_GRID[0], A_GRID[-1])
