@@ -17,6 +17,10 @@ told:
   # own margin and at each margin below (fixed in advance: slower flights, none chosen)
   base: envelope_tracking_load_cell_robust_feasible_cap105
   margins: [0.92, 0.90, 0.88, 0.85]
+# load-cell trackers of conf/compare.yaml flown again with their push fitted from the load cell
+# (kind envelope_load_cell_fit, wsr_ppo/controllers/push_fit.py: deployable; each one's parameters unchanged,
+# none re-tuned): the robust one and the one held to safe_docking's nominal terms with its command shaped
+fitted: [envelope_tracking_load_cell_robust_feasible, envelope_tracking_load_cell_robust_feasible_matched_smooth]
 figure: [docking, safe_docking, safe_docking_round3, envelope_tracking_robust_feasible, kedt_pid_robust_feasible_matched,
          envelope_tracking_robust_feasible_matched_smooth, envelope_tracking_load_cell_robust_feasible,
          envelope_tracking_load_cell_robust_feasible_matched_smooth]

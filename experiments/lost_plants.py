@@ -107,6 +107,31 @@ def told_runs(c: dict, params, plants, push: np.ndarray, solved) -> tuple[list[d
     return rows, kept
 
 
+def fitted_runs(c: dict, params, plants, solved) -> tuple[list[dict], dict[str, np.ndarray]]:
+    """Each load-cell tracker of ``fitted`` with its push fitted (envelope_load_cell_fit, its own
+    parameters unchanged): rows (name, nominal recovery / bound, force TV, largest step, as it is and
+    fitted) and {name + "_fit": kept (draws,)} for the bin table."""
+    spec = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "compare.yaml"))["controllers"]
+    nominal = compare.horizon_params(params, c["horizon_s"])
+    rows, kept = [], {}
+    for name in c.get("fitted") or []:
+        kw = dict(spec[name])
+        kw.pop("kind")
+        fit = {"kind": "envelope_load_cell_fit", **kw}
+        pe: dict = {}
+        compare.compare(plants, {name: controllers.make(fit, plants, f"fitted.{name}")}, c["episodes"], c["seed"], None, c["rest_v_tol"],
+                        per_episode=pe, solved=solved, keep_runs=False)
+        kept[name + "_fit"] = pe[name]["docked"] & compare.keeps_envelope(pe[name])
+        nom = compare.compare(nominal, {"as_is": controllers.make(spec[name], nominal, f"fitted.{name}"),
+                                        "fit": controllers.make(fit, nominal, f"fitted.{name}")}, 1, 0, None, c["rest_v_tol"], keep_runs=False)[0]
+        row = {"controller": name}
+        for r in nom:
+            for key in ("docked_in_envelope", "recovery_over_bound", "force_tv_N", "force_max_step_N"):
+                row[f"nominal_{key}_{r['controller']}"] = r[key]
+        rows.append(row)
+    return rows, kept
+
+
 def _pct(v: float) -> str:
     return "-" if math.isnan(v) else f"{v:.0%}"
 
@@ -117,7 +142,8 @@ def _bin(r: dict) -> str:
     return f"({lo}, {hi}]"
 
 
-def report(bins: list[dict], told: list[dict], c: dict, push_nominal: float, possible: np.ndarray, low_share: float) -> str:
+def report(bins: list[dict], told: list[dict], fitted: list[dict], c: dict, push_nominal: float, possible: np.ndarray, low_share: float,
+           overall: dict[str, float]) -> str:
     names = [k for k in bins[0] if k not in ("push_lo_N", "push_hi_N", "draws", "possible")]
     groups = [n for n in names if not n.startswith(("load_cell_m", "fit_m", "told_m"))]
     lines = ["# Which compound plants are lost (experiments/lost_plants.py, conf/lost_plants.yaml)", "",
@@ -141,6 +167,16 @@ def report(bins: list[dict], told: list[dict], c: dict, push_nominal: float, pos
     lines += [f"| {r['margin']:.3f} | {r['nominal_over_bound_load_cell']:.4f} | {r['nominal_over_bound_fit']:.4f} | "
               f"{r['nominal_over_bound_told']:.4f} | {r['kept_load_cell']:.1%} | {r['kept_fit']:.1%} | {r['kept_told']:.1%} | "
               f"{possible.mean():.1%} |" for r in told]
+    if fitted:
+        lines += ["", "The load-cell trackers of `fitted` with their push fitted (`envelope_load_cell_fit`: each tracker's own parameters, "
+                  "only its estimate of the push replaced; none re-tuned). Nominal plant, 200 s, as it is / fitted; held-out draws "
+                  "docked inside the envelope, as it is (outcomes.csv.gz) / fitted (flown here):", "",
+                  "| controller | nominal / bound | force TV [N] | largest step [N] | docked inside the envelope: as it is | the push fitted | ceiling |",
+                  "|---|---|---|---|---|---|---|"]
+        lines += [f"| {r['controller']} | {r['nominal_recovery_over_bound_as_is']:.4f} / {r['nominal_recovery_over_bound_fit']:.4f} | "
+                  f"{r['nominal_force_tv_N_as_is']:.0f} / {r['nominal_force_tv_N_fit']:.0f} | "
+                  f"{r['nominal_force_max_step_N_as_is']:.0f} / {r['nominal_force_max_step_N_fit']:.0f} | {overall[r['controller']]:.1%} | "
+                  f"{overall[r['controller'] + '_fit']:.1%} | {possible.mean():.1%} |" for r in fitted]
     told_cols = [n for n in names if n.startswith(("load_cell_m", "fit_m", "told_m"))]
     lines += ["", "The same by push bin:", "", "| push [N] | " + " | ".join(told_cols) + " |", "|---" * (1 + len(told_cols)) + "|"]
     lines += [f"| {_bin(r)} | " + " | ".join(_pct(r[n]) for n in told_cols) + " |" for r in bins]
@@ -215,13 +251,18 @@ def check(c: dict) -> dict:
     base = c["told"]["base"]
     if spec.get(base, {}).get("kind") != "envelope_load_cell":
         raise ConfigError(f"told.base: not a load-cell tracker (kind envelope_load_cell) of conf/compare.yaml: {base!r}")
+    fitted = c.get("fitted") or []
+    if not isinstance(fitted, list) or any(spec.get(n, {}).get("kind") != "envelope_load_cell" for n in fitted):
+        bad = fitted if not isinstance(fitted, list) else next(n for n in fitted if spec.get(n, {}).get("kind") != "envelope_load_cell")
+        raise ConfigError(f"fitted: not a load-cell tracker (kind envelope_load_cell) of conf/compare.yaml: {bad!r}")
     margins = c["told"]["margins"]
     if not isinstance(margins, list) or any(isinstance(m, bool) or not isinstance(m, (int, float)) or not 0 < m <= 1 for m in margins):
         raise ConfigError(f"told.margins: a list of numbers in (0, 1], got {margins!r}")
     groups = _members(c)
-    unknown = [g for g in c["figure"] if g not in groups]
+    unknown = [g for g in [*c["figure"], *fitted] if g not in groups]
     if unknown:
-        raise ConfigError(f"figure: {unknown[0]!r} is not a group of the robustness table (known: {sorted(groups)})")
+        key = "figure" if unknown[0] in c["figure"] else "fitted"
+        raise ConfigError(f"{key}: {unknown[0]!r} is not a group of the robustness table (known: {sorted(groups)})")
     runs = c.get("runs") or {}
     if not isinstance(runs, dict) or any(not isinstance(v, list) or not v for v in runs.values()):
         raise ConfigError(f"runs: a mapping of group -> a list of run directories or committed policies, got {runs!r}")
@@ -268,6 +309,8 @@ def main(cfg: DictConfig) -> None:
         raise ConfigError(f"outcomes_csv: its 'possible' column is not that of these draws (seed {c['seed']}, {c['episodes']} episodes)")
     kept.update(fly_runs(c, plants, solved, groups))
     told, told_kept = told_runs(c, params, plants, push, solved)
+    fitted, fitted_kept = fitted_runs(c, params, plants, solved)
+    kept.update(fitted_kept)
     bins = by_push(push, possible, {**kept, **told_kept}, c["edges"])
     out = Path(c["out_dir"])
     out.mkdir(parents=True, exist_ok=True)
@@ -276,7 +319,8 @@ def main(cfg: DictConfig) -> None:
         w.writeheader()
         w.writerows(bins)
     low = float((possible & (push <= 100.0)).sum() / possible.sum())
-    text = report(bins, told, c, nominal_dock_push(params), possible, low)
+    overall = {g: float(k.mean()) for g, k in kept.items()}
+    text = report(bins, told, fitted, c, nominal_dock_push(params), possible, low, overall)
     (out / "lost_plants.md").write_text(text)
     figure(bins, told, nominal_ratios(c, compare.horizon_params(params, c["horizon_s"]), groups), c, out / "lost_plants.png")
     print(text)

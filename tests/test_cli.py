@@ -84,6 +84,7 @@ def _cases(tmp: Path):
         ("lost_plants", ["runs={safe_docking: [safe_docking_seed0]}", f"out_dir={tmp / 'lp7'}"], r"runs\.safe_docking: the name is a group"),
         ("lost_plants", ["runs={probe: []}", f"out_dir={tmp / 'lp8'}"], r"runs: a mapping of group -> a list"),
         ("lost_plants", [f"runs={{probe: [{tmp / 'nowhere'}]}}", f"out_dir={tmp / 'lp9'}"], r"nowhere"),
+        ("lost_plants", ["fitted=[kedt_pid]", f"out_dir={tmp / 'lp10'}"], r"fitted: not a load-cell tracker \(kind envelope_load_cell\)"),
     ]
 
 
