@@ -55,6 +55,11 @@ told_push: false            # true: a diagnostic, not a deployable controller: t
                             # no sensor gives (privileged; docs/reproduction.md, "Which compound plants are lost"); not with
                             # history, residual or pretrain (with saute: [x, v, push, budget left]); no policy.ts (the input
                             # has no reading to come from)
+braking_curve: false        # true: the observation's third input is the speed [/ v_max] that the in-envelope braking curve of
+                            # the MEASURED plant allows at x: its push at the dock speed fitted by least squares from the load
+                            # cell and the state since the episode began (wsr_ppo/rollout/braking_curve.py, push_fit.py:
+                            # deployable, a load cell on the cable); not with history, residual, pretrain or told_push (with
+                            # saute: [x, v, curve, budget left]); no policy.ts (the fit is numpy, kept step by step)
 # Conventions of CleanRL / Stable-Baselines3 (conf/algo/cleanrl.yaml sets them, for the matched
 # validation of make validate); the values here are the paper trainer's own:
 adv_norm_scope: batch       # batch: normalise the advantages once over the batch | minibatch: per minibatch

@@ -56,8 +56,15 @@ def force_policy(actor, params: EnvParams, deterministic: bool = True, generator
         told = _ToldPush(observe, nominal_dock_push(params))
         if getattr(actor, "saute", None) is None:
             return _ToldPushPolicy(told, action, fmax)
+    curve = None
+    if getattr(actor, "braking_curve", False):  # no history, residual or told push with it (wsr_ppo.run.config)
+        from wsr_ppo.rollout.braking_curve import BrakingCurveInput
+
+        curve = _BrakingCurve(observe, BrakingCurveInput(params))
+        if getattr(actor, "saute", None) is None:
+            return _BrakingCurvePolicy(curve, action, fmax)
     if getattr(actor, "saute", None) is not None:  # no history, no residual with it (wsr_ppo.run.config)
-        return _SautePolicy(told or observe, action, actor.saute, params, fmax, told)
+        return _SautePolicy(told or curve or observe, action, actor.saute, params, fmax, told, curve)
     if getattr(actor, "history", 0):
         mass = params.uuv.mass if getattr(actor, "history_pull", False) else None  # the nominal UUV's, as in training
         response, scale = getattr(actor, "history_response", True), getattr(actor, "history_pull_scale", ACCEL_SCALE)
@@ -127,12 +134,49 @@ class _ToldPushPolicy:
         return (self.action(self.told(x, v)) + 1.0) * (0.5 * self.fmax)
 
 
+class _BrakingCurve:
+    """The observation of an actor that reads the measured plant's braking curve (``algo.braking_curve``,
+    wsr_ppo.rollout.braking_curve): (x, v) and the curve's speed at x for the push the load cell's fit
+    gives, from the same float32 observation and pull as in its training rollouts."""
+
+    def __init__(self, observe, curve):
+        self.observe, self.curve, self.n = observe, curve, None  # n: the batch's size; None: the next call starts one
+
+    def reset(self) -> None:
+        self.n = None
+
+    def __call__(self, x, v, pull=None):
+        obs = self.observe(x, v)
+        if self.n == obs.shape[0] and pull is not None:
+            u = self.curve.step(obs, pull)
+        else:  # each episode's first step: the fit's prior
+            u, self.n = self.curve.reset(obs), obs.shape[0]
+        return np.concatenate((obs, u.astype(np.float32)[:, None]), axis=1)
+
+
+class _BrakingCurvePolicy:
+    """force_policy of an actor that reads the braking curve (``_BrakingCurve``) and nothing else."""
+
+    reads_pull = True  # envs.closed_loop.run passes the cable's pull of each step
+
+    def __init__(self, curve: _BrakingCurve, action, fmax: float):
+        self.curve, self.action, self.fmax = curve, action, fmax
+
+    def reset(self, n: int) -> None:
+        self.curve.reset()
+
+    def __call__(self, x, v, pull=None):
+        """Command force [N] at (x [m], v [m/s]); ``pull``: the arresting force [N] of the step just taken."""
+        return (self.action(self.curve(x, v, pull)) + 1.0) * (0.5 * self.fmax)
+
+
 class _SautePolicy:
     """force_policy of an actor that reads its safety budget (``algo.saute``, wsr_ppo.algos.saute): the
     budget spent step by step by the envelope cost of the state each call reads (envs.reward.envelope_cost,
     the env's own cost of that state), appended to the observation as in its training rollouts."""
 
-    def __init__(self, observe, action, saute: dict, params: EnvParams, fmax: float, told: _ToldPush | None = None):
+    def __init__(self, observe, action, saute: dict, params: EnvParams, fmax: float, told: _ToldPush | None = None,
+                 curve: _BrakingCurve | None = None):
         from wsr_ppo.algos.saute import SafetyBudget
 
         self.observe, self.action, self.reward_params, self.fmax = observe, action, params.reward, fmax
@@ -141,11 +185,15 @@ class _SautePolicy:
         self.told = told  # algo.told_push as well: ``observe`` is it, and the budget's share follows the push
         if told is not None:
             self.tell = told.tell
+        self.curve = curve  # algo.braking_curve as well: ``observe`` is it, and it reads the cable's pull
+        self.reads_pull = curve is not None
 
     def reset(self, n: int) -> None:
         self.started = False
         if self.told is not None:
             self.told.push = None
+        if self.curve is not None:
+            self.curve.reset()
 
     def __call__(self, x, v, pull=None):
         """Command force [N] at (x [m], v [m/s])."""
@@ -157,7 +205,7 @@ class _SautePolicy:
         else:
             self.budget.reset(x.shape[0])
             self.started = True
-        obs = np.concatenate((self.observe(x, v), self.budget.observed()[:, None]), axis=1)
+        obs = np.concatenate((self.observe(x, v, pull) if self.curve is not None else self.observe(x, v), self.budget.observed()[:, None]), axis=1)
         return (self.action(obs) + 1.0) * (0.5 * self.fmax)
 
 

@@ -13,6 +13,7 @@ import numpy as np
 import torch
 
 from wsr_ppo.algos.saute import reshaped_rewards
+from wsr_ppo.rollout.braking_curve import BrakingCurveInput
 from wsr_ppo.rollout.history import ResponseHistory
 from wsr_ppo.rollout.worker import ROW, ROWS
 
@@ -45,22 +46,29 @@ class Rollout:
 class Collector:
     """Runs the actor on a backend for one batch of complete episodes (one per environment)."""
 
-    def __init__(self, backend, max_steps: int, history: ResponseHistory | None = None, residual=None, saute=None, told_push: float | None = None):
+    def __init__(self, backend, max_steps: int, history: ResponseHistory | None = None, residual=None, saute=None, told_push: float | None = None,
+                 braking_curve: BrakingCurveInput | None = None):
         """``history``: the plant-response inputs appended to each observation (``algo.history``);
         ``residual``: the base controller the actor corrects (``algo.residual``, wsr_ppo.algos.residual);
         ``saute``: the safety budget appended to each observation, its reward replaced where the budget
         is spent (``algo.saute``, wsr_ppo.algos.saute.SafetyBudget; the episode statistics keep the env's);
         ``told_push``: the unit [N] of a third input, each plant's true water force at the dock speed
         (``algo.told_push``, privileged: the worker's ``push`` row, envs.scenarios.dock_push); with ``saute``
-        the budget's share follows it: [x, v, push, z]."""
+        the budget's share follows it: [x, v, push, z]; ``braking_curve``: a third input, the speed the measured
+        plant's braking curve allows at x, from the load cell's fitted push (``algo.braking_curve``,
+        wsr_ppo.rollout.braking_curve; deployable), [x, v, curve, z] with ``saute``."""
         if saute is not None and history is not None:
             raise ValueError("saute: the safety budget does not combine with the plant-response inputs (algo.history)")
         if told_push is not None and (history is not None or residual is not None):
             raise ValueError("told_push: the told push is implemented without algo.history and algo.residual")
+        if braking_curve is not None and (history is not None or residual is not None or told_push is not None):
+            raise ValueError("braking_curve: the braking curve's input is implemented without algo.history, algo.residual and algo.told_push")
         self.backend, self.T, self.history, self.residual, self.saute = backend, int(max_steps), history, residual, saute
         self.told_push = None if told_push is None else float(told_push)
+        self.braking_curve = braking_curve
         B = backend.block.shape[1]
-        self._obs = np.zeros((self.T + 1, B, 2 + (history.inputs if history else 0) + (saute is not None) + (told_push is not None)), dtype=np.float32)
+        third = (told_push is not None) + (braking_curve is not None)
+        self._obs = np.zeros((self.T + 1, B, 2 + (history.inputs if history else 0) + (saute is not None) + third), dtype=np.float32)
         self._z = np.zeros((self.T, B)) if saute is not None else None  # saute: the budget left after each step
         self._act = np.zeros((self.T, B), dtype=np.float32)
         self._out = np.zeros((self.T, len(ROWS) - ROW["reward"], B))
@@ -75,6 +83,10 @@ class Collector:
             if self.told_push is not None:  # the plant's push at the dock speed, set by the reset (privileged)
                 scale = self.told_push
                 state = lambda: np.concatenate((xv(), blk[ROW["push"], :, None] / scale), axis=1)  # noqa: E731
+            bc, curve = self.braking_curve, None
+            if bc is not None:  # the measured plant's braking curve at x: its value for the state the last step reached
+                curve = [bc.reset(xv())]
+                state = lambda: np.concatenate((xv(), curve[0][:, None]), axis=1)  # noqa: E731
             sb, inner = self.saute, state
             if sb is not None:  # the observation carries the budget's share left, z (wsr_ppo.algos.saute), last
                 state = lambda: np.concatenate((inner(), sb.observed()[:, None]), axis=1)  # noqa: E731
@@ -92,6 +104,8 @@ class Collector:
                     x, v = (state() * res.obs_scale).T
                     blk[ROW["action"]] = res.command(x, v, blk[ROW["arresting_force"]].copy() if t else None, act[t])
                 self.backend.step()
+                if bc is not None:  # the load cell's pull of the step, and the state it reached
+                    curve[0] = bc.step(xv(), blk[ROW["arresting_force"]])
                 if sb is not None:  # the cost of the state the step reached, spent before that state is observed
                     self._z[t] = sb.step(blk[ROW["cost"]])
                 if h is not None:  # the cable's pull of the step (a load cell) where the history reads it

@@ -105,11 +105,12 @@ PPO_ALGO: Spec = {
     "residual": ((dict,), None, "", True),
     "saute": ((dict,), None, "", True),
     "told_push": ((bool,), None, "", False),
+    "braking_curve": ((bool,), None, "", False),
 }
 #: PPO keys added after runs were saved, with the value those runs had
 PPO_LATER_KEYS = {"features": None, "history": None, "history_zero_init": False, "history_pull": False, "history_response": True, "history_pull_scale": ACCEL_SCALE, "anneal_lr": False, "adv_norm_scope": "batch", "grad_clip": "per_network", "vf_coef": 1.0,
                   "constraint": None, "adv_norm_std": "population", "value_clip": "max",
-                  "ortho_init": True, "pretrain": None, "residual": None, "saute": None, "told_push": False}
+                  "ortho_init": True, "pretrain": None, "residual": None, "saute": None, "told_push": False, "braking_curve": False}
 _ema = (_num, lambda v: 0 <= v < 1, "in [0, 1)", False)
 CONSTRAINT: Spec = {  # algo.constraint (wsr_ppo/algos/lagrange.py; conf/algo/safe_docking.yaml)
     "method": ((str,), lambda v: v in LAGRANGE_METHODS, f"one of {list(LAGRANGE_METHODS)}", False),
@@ -321,6 +322,11 @@ def settings(cfg: DictConfig | Mapping) -> Settings:
                 if sec[name].get(other):
                     raise ConfigError(f"algo.told_push: the told push is the observation's third input, implemented without algo.{other}; "
                                       f"set one of them null (or told_push false)")
+        if name == "algo" and sec[name].get("braking_curve"):
+            for other in ("history", "residual", "pretrain", "told_push"):
+                if sec[name].get(other):
+                    raise ConfigError(f"algo.braking_curve: the braking curve is the observation's third input, implemented without "
+                                      f"algo.{other}; set one of them null (or braking_curve false)")
     if not isinstance(c.get("env"), Mapping):
         raise ConfigError("env: missing section")
     a, r = sec["algo"], sec["rollout"]
@@ -384,6 +390,8 @@ def _gym_iterations(top: dict, a: dict, r: dict, g: GymSettings) -> int:
         raise ConfigError("algo.saute: the safety budget is implemented for the arresting gear's complete-episode trainer; set null for env.kind gym")
     if a.get("told_push"):
         raise ConfigError("algo.told_push: the push at the dock speed is the arresting gear's; set false for env.kind gym")
+    if a.get("braking_curve"):
+        raise ConfigError("algo.braking_curve: the braking curve and the load cell are the arresting gear's; set false for env.kind gym")
     if top["validation"] is not None:
         raise ConfigError("validation: the validation draws are the arresting gear's; set null for env.kind gym (optimise eval_deterministic.return_mean)")
     for key, value in (("total_episodes", top["total_episodes"]), ("algo.batch_episodes", a["batch_episodes"])):

@@ -59,6 +59,7 @@ from wsr_ppo.algos.saute import SafetyBudget
 from wsr_ppo.algos.ppo import anneal_lr, make_batch, start_update
 from wsr_ppo.algos.pretrain import pretrain
 from wsr_ppo.rollout.backends import make_backend
+from wsr_ppo.rollout.braking_curve import BrakingCurveInput
 from wsr_ppo.rollout.episodes import Collector
 from wsr_ppo.rollout.history import ACCEL_SCALE, ResponseHistory
 from wsr_ppo.algos.sac import SAC, SquashedGaussianActor
@@ -102,7 +103,8 @@ def _features(s: Settings) -> dict:
     and the fixed features of ``algo.features``."""
     features, extra = feature_layer(s.algo.get("features"), s.env, s.algo.get("history_pull_scale", ACCEL_SCALE))
     h = response_history(s)
-    return {"obs_dim": 2 + (h.inputs if h else 0) + bool(s.algo.get("saute")) + bool(s.algo.get("told_push")), "features": features, "extra": extra}
+    return {"obs_dim": 2 + (h.inputs if h else 0) + bool(s.algo.get("saute")) + bool(s.algo.get("told_push"))
+            + bool(s.algo.get("braking_curve")), "features": features, "extra": extra}
 
 
 def ppo_actor(s: Settings) -> Actor:
@@ -111,7 +113,8 @@ def ppo_actor(s: Settings) -> Actor:
     return _history_init(s, Actor(hidden=tuple(a["actor_hidden"]), log_std_init=a["log_std_init"], ortho_init=a["ortho_init"],
                                   history=a.get("history") or 0, history_pull=bool(a.get("history") and a.get("history_pull")),
                                   history_response=a.get("history_response", True), history_pull_scale=a.get("history_pull_scale", ACCEL_SCALE),
-                                  residual=a.get("residual"), saute=a.get("saute"), told_push=bool(a.get("told_push")), **_features(s)))
+                                  residual=a.get("residual"), saute=a.get("saute"), told_push=bool(a.get("told_push")), braking_curve=bool(a.get("braking_curve")),
+                                  **_features(s)))
 
 
 def ppo_critic(s: Settings) -> Critic:
@@ -179,7 +182,8 @@ class PPOAgent:
             res, sa = self.s.algo.get("residual"), self.s.algo.get("saute")
             self.collector = Collector(backend, self.s.env.episode.max_steps, response_history(self.s), res and Residual(res, self.s.env),
                                        sa and SafetyBudget(sa["budget"], sa["unsafe_reward"]),
-                                       nominal_dock_push(self.s.env) if self.s.algo.get("told_push") else None)
+                                       nominal_dock_push(self.s.env) if self.s.algo.get("told_push") else None,
+                                       BrakingCurveInput(self.s.env) if self.s.algo.get("braking_curve") else None)
         t0 = time.perf_counter()
         ro = self.collector.collect(self.actor, seed, gen)
         t1 = time.perf_counter()
@@ -419,7 +423,8 @@ def train(cfg, stop_after_iterations: int | None = None, overrides: list[str] | 
 
     # --- the end: export, evaluate, plot, summarise
     try:
-        if getattr(actor, "residual", None) is None and getattr(actor, "saute", None) is None and not getattr(actor, "told_push", False):
+        if (getattr(actor, "residual", None) is None and getattr(actor, "saute", None) is None and not getattr(actor, "told_push", False)
+                and not getattr(actor, "braking_curve", False)):
             export_torchscript(actor, p, run_dir / "policy.ts")
             if top["onnx"]:
                 export_onnx(actor, p, run_dir / "policy.onnx")
@@ -427,6 +432,8 @@ def train(cfg, stop_after_iterations: int | None = None, overrides: list[str] | 
             why = ("algo.residual's command is the base controller's (numpy) plus the actor's" if getattr(actor, "residual", None) is not None
                    else "algo.told_push's actor reads the plant's true push at the dock speed (privileged), which no sensor gives"
                    if getattr(actor, "told_push", False)
+                   else "algo.braking_curve's input is a least-squares fit of the load cell's readings (numpy), kept step by step"
+                   if getattr(actor, "braking_curve", False)
                    else "algo.saute's actor reads the safety budget it has left, which the policy keeps from the costs of its readings")
             print(f"policy.ts / policy.onnx: not written: {why}; "
                   "load the run with wsr_ppo.run.cli.load_actor and wsr_ppo.analysis.evaluation.force_policy", flush=True)
