@@ -107,7 +107,7 @@ frontier: $(STAMP) ## the robust frontier of (x, v) controllers, every controlle
 
 # Which held-out compound plants every controller loses, by the water's push at the dock speed, and the
 # load-cell tracker told that push (privileged: an instrument, not a controller of record)
-lost-plants: $(STAMP) ## every controller's compound draws by the plant's push at the dock speed -> docs/results/safe_docking/lost_plants.* (1.5 min; needs make robustness)
+lost-plants: $(STAMP) ## every controller's compound draws by the plant's push at the dock speed, and the load-cell trackers with the push fitted and told -> docs/results/safe_docking/lost_plants.* (~3 min; needs make robustness)
 	$(PY) experiments/lost_plants.py
 
 # Trained agents of the committed results live in RUNS/<algo>_seed<k> (ignored). Each is trained
@@ -220,6 +220,9 @@ ladder-safe: $(STAMP) ## the safe-docking ladder: train (53 runs two at a time, 
 	$(PY) experiments/ladder.py --config-name ladder_safe_round21 stage=evaluate runs_dir=$(SAFE_RUNS)
 	$(PY) experiments/lost_plants.py out_dir=docs/results/safe_docking/round21 \
 	  'runs={told_saute: [$(SAFE_RUNS)/probe_told_saute_seed0, $(SAFE_RUNS)/probe_told_saute_seed1], told_saute_lagrangian: [$(SAFE_RUNS)/probe_told_saute_lagrangian_seed0, $(SAFE_RUNS)/probe_told_saute_lagrangian_seed1]}'
+	$(PY) experiments/ladder.py --config-name ladder_safe_round22 stage=train runs_dir=$(SAFE_RUNS) $(LAUNCH)
+	$(PY) experiments/ladder.py --config-name ladder_safe_round22 stage=validation runs_dir=$(SAFE_RUNS)
+	$(PY) experiments/ladder.py --config-name ladder_safe_round22 stage=evaluate runs_dir=$(SAFE_RUNS)
 	$(PY) experiments/figures.py
 
 model-figures: $(STAMP) ## regenerate the open-loop figures of docs/model.md
