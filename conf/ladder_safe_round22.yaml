@@ -39,6 +39,15 @@ validation:                 # what this round's choices are made on: seed 4242 a
 # candidate rung: its seeds 2-4 are trained before any held-out draw is seen, and the held-out draws then judge
 # its five seeds against the committed five; a probe that does not is evaluated on the held-out draws once, on
 # its two seeds, after the validation rows and this rule's outcome are committed.
+# The probes by the rule (validation.csv, seeds 0 and 1, 2026-12-24), against safe_docking_seed0 and _seed1 (the
+# same rows as rounds 9-21): **neither uses the curve**; three of the four runs stop short of the dock on the nominal
+# plant. probe_curve: seed 0 rests at x = 0.135 m (its training success 36% at the end), seed 1 at 1.859 m (it stopped
+# docking in training: success 0% over its last 5 iterations); compound 1.0% and 0.0%, x0 and v0 0%.
+# probe_curve_saute_lagrangian: seed 0 docks at 1.105 x the bound inside the envelope (0% of the steps above it), x0
+# and v0 100%, compound 76.0%, tied 100%, but with a rougher force (TV 4371 N, largest step 324 N, against the
+# committed 3431 N and 55 N); seed 1 rests at 0.108 m (training success 1%), compound 11.5%, tied 13.0%. Training:
+# 1287-1306 s each, four at a time on the 2 cores. As the rule says, no seeds 2-4 are trained and no rung is added;
+# the held-out draws are evaluated once, on the two probes' seeds, after this is committed.
 rungs:
   - name: safe_docking
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"
