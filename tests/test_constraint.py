@@ -635,6 +635,18 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
         assert a["told_push"] is True and a["saute"] == {"budget": 1.0, "unsafe_reward": -12.5}
     assert twentyfirst["robustness"]["seed"] == "${heldout_round21.seed}" and twentyfirst["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round21"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 21)))
+    # the twenty-second round: the same rung and round 21's Sauté on PPO-Lagrangian, each reading the braking curve (deployable)
+    twentysecond = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round22.yaml"))
+    assert twentysecond["rungs"] == tenth["rungs"] and "export" not in twentysecond
+    assert [(p["seeds"], p["overrides"]) for p in twentysecond["probes"]] == [
+        ([0, 1], ["experiment=safe_docking", "algo.braking_curve=true"]),
+        (twentyfirst["probes"][1]["seeds"], [*twentyfirst["probes"][1]["overrides"][:-1], "algo.braking_curve=true"])]
+    for probe in twentysecond["probes"]:
+        a = _compose(*probe["overrides"])["algo"]
+        assert a["braking_curve"] is True and a["told_push"] is False
+    assert _compose(*twentysecond["probes"][1]["overrides"])["algo"]["saute"] == {"budget": 1.0, "unsafe_reward": -12.5}
+    assert twentysecond["robustness"]["seed"] == "${heldout_round22.seed}" and twentysecond["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round22"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 22)))
 
 
 def _ladder_module():
