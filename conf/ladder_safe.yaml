@@ -125,6 +125,11 @@ heldout_round21:
 heldout_round22:
   seed: 20280428
   episodes: 1000
+# The twenty-third round's held-out seed (2026-12-24), committed alone before any of that round's variants
+# was written or trained; no choice of the earlier rounds or of this one has seen these draws.
+heldout_round23:
+  seed: 20280602
+  episodes: 1000
 robustness:                 # held out: 1000 distinct draws per scenario, the same for every policy and seed
   episodes: ${heldout.episodes}
   seed: ${heldout.seed}
