@@ -156,3 +156,48 @@ def test_an_actor_reading_the_curve_has_the_third_input_and_no_stateless_export(
     first = next(m for m in actor.mu.modules() if isinstance(m, torch.nn.Linear))
     assert first.in_features == 2 + 1 + 1  # x, v, the braking curve, and the stop point feature
     assert not (tmp_path / "r" / "policy.ts").exists()
+
+
+def test_inside_the_box_the_exit_variant_holds_each_curves_exit_speed_capped_by_the_envelope():
+    from envs.reward import velocity_limit
+
+    p = load_preset("towing")
+    zero, exit_ = BrakingCurveInput(p), BrakingCurveInput(p, box="exit")
+    x = np.array([0.0, 0.001, 0.01, 0.05, 0.09, 0.1, 0.2, 1.0, 2.5])
+    o = _obs(p, x, np.zeros(x.size))
+    z, e = zero.reset(o) * p.reward.v_max, exit_.reset(o) * p.reward.v_max
+    inside = z == 0.0
+    assert inside[:5].all() and not inside[5:].any()  # the curve ends at the box's edge (0.1 m)
+    exit_speed = z[~inside][0]  # the curve's first speed outside the box, ~10 mm/s on the nominal plant
+    xf = o[:, 0].astype(np.float64) * p.reward.x_max
+    np.testing.assert_allclose(e[inside], np.minimum(exit_speed, velocity_limit(xf[inside], p.reward)), rtol=2e-2)
+    assert e[0] == pytest.approx(p.reward.v_min) and e[2] > 0.9 * exit_speed  # the envelope's dock speed at the dock
+    np.testing.assert_array_equal(e[~inside], z[~inside])  # outside the box the two are one curve
+    with pytest.raises(ValueError, match="box: one of"):
+        BrakingCurveInput(p, box="hold")
+
+
+def test_the_box_key_is_refused_without_the_curve_and_reaches_the_evaluation():
+    from hydra import compose, initialize_config_dir
+    from omegaconf import OmegaConf
+
+    from envs.closed_loop import run
+    from wsr_ppo.analysis.evaluation import force_policy
+    from wsr_ppo.run.config import ConfigError, settings
+
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        bad = OmegaConf.to_container(compose(config_name="config", overrides=["experiment=safe_docking", "algo.braking_curve_box=exit"]), resolve=True)
+        odd = OmegaConf.to_container(compose(config_name="config", overrides=["experiment=safe_docking", "algo.braking_curve=true",
+                                                                               "algo.braking_curve_box=hold"]), resolve=True)
+    with pytest.raises(ConfigError, match="algo.braking_curve_box: shapes the input of algo.braking_curve"):
+        settings(bad)
+    with pytest.raises(ConfigError, match="algo.braking_curve_box"):
+        settings(odd)
+    p = load_preset("towing", **{"episode.max_steps": 40})
+    seen = {}
+    for box in ("zero", "exit"):
+        actor = _Constant(-0.4)
+        actor.braking_curve_box = box
+        run(p, force_policy(actor, p), 2, seed=0, state={"x": np.full(2, 0.09), "v": np.zeros(2)})  # starts in the box
+        seen[box] = actor.seen[0][:, 2].numpy()
+    assert (seen["zero"] == 0).all() and (seen["exit"] > 0.15).all()

@@ -60,6 +60,9 @@ braking_curve: false        # true: the observation's third input is the speed [
                             # cell and the state since the episode began (wsr_ppo/rollout/braking_curve.py, push_fit.py:
                             # deployable, a load cell on the cable); not with history, residual, pretrain or told_push (with
                             # saute: [x, v, curve, budget left]); no policy.ts (the fit is numpy, kept step by step)
+braking_curve_box: zero     # the input inside the success box, where each braking curve ends: zero (the load-cell tracker's
+                            # reference, round 22) | exit (each curve's speed at its exit, capped by the envelope: round 22's
+                            # policies tracked the zero and stopped at the box's edge, outside it)
 # Conventions of CleanRL / Stable-Baselines3 (conf/algo/cleanrl.yaml sets them, for the matched
 # validation of make validate); the values here are the paper trainer's own:
 adv_norm_scope: batch       # batch: normalise the advantages once over the batch | minibatch: per minibatch

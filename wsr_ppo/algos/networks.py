@@ -55,15 +55,15 @@ class Actor(nn.Module):
     observation's third input is the plant's true water force at the dock speed over the nominal plant's,
     envs.scenarios.dock_push: privileged; with ``saute`` the budget left follows it), kept so that an evaluation
     tells it the same; ``braking_curve``: algo.braking_curve (the observation's third input is the speed the
-    measured plant's braking curve allows at x, from the load cell's fitted push, wsr_ppo.rollout.braking_curve),
-    kept so that an evaluation builds it the same."""
+    measured plant's braking curve allows at x, from the load cell's fitted push, wsr_ppo.rollout.braking_curve)
+    and ``braking_curve_box`` (its value inside the success box), kept so that an evaluation builds it the same."""
 
     def __init__(self, obs_dim: int = 2, act_dim: int = 1, hidden=(128, 128), log_std_init: float = 0.0, features: nn.Module | None = None, extra: int = 0,
                  ortho_init: bool = True, history: int = 0, history_pull: bool = False, history_response: bool = True,
                  history_pull_scale: float = 1.0e-3, residual: dict | None = None, saute: dict | None = None, told_push: bool = False,
-                 braking_curve: bool = False):
+                 braking_curve: bool = False, braking_curve_box: str = "zero"):
         super().__init__()
-        self.told_push, self.braking_curve = bool(told_push), bool(braking_curve)
+        self.told_push, self.braking_curve, self.braking_curve_box = bool(told_push), bool(braking_curve), str(braking_curve_box)
         self.residual = None if residual is None else dict(residual)
         self.saute = None if saute is None else dict(saute)
         self.history, self.history_pull, self.history_response = int(history), bool(history_pull), bool(history_response)

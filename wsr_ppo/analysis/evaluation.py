@@ -60,7 +60,7 @@ def force_policy(actor, params: EnvParams, deterministic: bool = True, generator
     if getattr(actor, "braking_curve", False):  # no history, residual or told push with it (wsr_ppo.run.config)
         from wsr_ppo.rollout.braking_curve import BrakingCurveInput
 
-        curve = _BrakingCurve(observe, BrakingCurveInput(params))
+        curve = _BrakingCurve(observe, BrakingCurveInput(params, getattr(actor, "braking_curve_box", "zero")))
         if getattr(actor, "saute", None) is None:
             return _BrakingCurvePolicy(curve, action, fmax)
     if getattr(actor, "saute", None) is not None:  # no history, no residual with it (wsr_ppo.run.config)

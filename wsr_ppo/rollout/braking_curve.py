@@ -15,6 +15,12 @@ the least-squares fit of the force balance from the load cell since the episode 
 (wsr_ppo.controllers.push_fit.PushFit: deployable). On the first step the fit is its prior, the
 nominal plant.
 
+The braking curve ends where the UUV enters the success box (|x| < 0.1 m): inside it the tracker's
+reference is 0 (``box="zero"``, the tracker's and the twenty-second round's). A policy that tracks the input
+then stops at the box's edge, outside it (docs/results/safe_docking/round22). ``box="exit"`` holds instead, inside
+the box, each curve's speed at its exit, the speed with which the plant may enter the box and still coast into
+the dock inside the envelope, capped by the envelope v_limit(x) itself.
+
 It reads the normalised observation (the env's float32 (x / x_max, v / v_max)) and the cable's pull of
 each step, so the rollout (wsr_ppo.rollout.episodes) and every evaluation
 (wsr_ppo.analysis.evaluation.force_policy) build it from the same numbers.
@@ -25,6 +31,7 @@ from __future__ import annotations
 import numpy as np
 
 from envs.params import EnvParams
+from envs.reward import velocity_limit
 from envs.scenarios import nominal_dock_push
 from wsr_ppo.controllers.envelope_load_cell import A_GRID, braking_curves
 from wsr_ppo.controllers.model import PlantModel
@@ -34,12 +41,23 @@ from wsr_ppo.controllers.push_fit import PushFit
 class BrakingCurveInput:
     """Per environment of a batch: the braking curve's speed at x for the fitted push, / v_max [-]."""
 
-    def __init__(self, params: EnvParams):
+    BOXES = ("zero", "exit")
+
+    def __init__(self, params: EnvParams, box: str = "zero"):
+        if box not in self.BOXES:
+            raise ValueError(f"box: one of {self.BOXES}, got {box!r}")
         self.scale = np.array([params.reward.x_max, params.reward.v_max])
         self.fit = PushFit(params)
         self.A_nom = float(PlantModel.nominal(params, 1).hydro(np.zeros(1))[0])
         self.push_nom = nominal_dock_push(params)
         self._x, self._U, _ = braking_curves(params)
+        self.box, self.reward_params = box, params.reward
+        if box == "exit":  # each column's leading zeros (inside the box) hold its first speed, at the exit
+            U = self._U.copy()
+            for j in range(U.shape[1]):
+                k = int(np.argmax(U[:, j] > 0))
+                U[:k, j] = U[k, j]
+            self._U = U
 
     def _value(self, obs) -> np.ndarray:
         x = np.asarray(obs, dtype=np.float64)[:, 0] * self.scale[0]
@@ -50,6 +68,8 @@ class BrakingCurveInput:
         wx = np.clip((x - self._x[i]) / (self._x[i + 1] - self._x[i]), 0.0, 1.0)
         U = self._U
         u = (1 - wx) * ((1 - wa) * U[i, j] + wa * U[i, j + 1]) + wx * ((1 - wa) * U[i + 1, j] + wa * U[i + 1, j + 1])
+        if self.box == "exit":
+            return np.minimum(u, velocity_limit(x, self.reward_params)) / self.scale[1]
         return np.where(x < self._x[0], 0.0, u) / self.scale[1]  # past the dock's end of the grid: 0, as the tracker's
 
     def reset(self, obs) -> np.ndarray:

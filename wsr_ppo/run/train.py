@@ -114,7 +114,7 @@ def ppo_actor(s: Settings) -> Actor:
                                   history=a.get("history") or 0, history_pull=bool(a.get("history") and a.get("history_pull")),
                                   history_response=a.get("history_response", True), history_pull_scale=a.get("history_pull_scale", ACCEL_SCALE),
                                   residual=a.get("residual"), saute=a.get("saute"), told_push=bool(a.get("told_push")), braking_curve=bool(a.get("braking_curve")),
-                                  **_features(s)))
+                                  braking_curve_box=a.get("braking_curve_box", "zero"), **_features(s)))
 
 
 def ppo_critic(s: Settings) -> Critic:
@@ -183,7 +183,7 @@ class PPOAgent:
             self.collector = Collector(backend, self.s.env.episode.max_steps, response_history(self.s), res and Residual(res, self.s.env),
                                        sa and SafetyBudget(sa["budget"], sa["unsafe_reward"]),
                                        nominal_dock_push(self.s.env) if self.s.algo.get("told_push") else None,
-                                       BrakingCurveInput(self.s.env) if self.s.algo.get("braking_curve") else None)
+                                       BrakingCurveInput(self.s.env, self.s.algo.get("braking_curve_box", "zero")) if self.s.algo.get("braking_curve") else None)
         t0 = time.perf_counter()
         ro = self.collector.collect(self.actor, seed, gen)
         t1 = time.perf_counter()
