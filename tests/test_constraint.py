@@ -647,6 +647,15 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     assert _compose(*twentysecond["probes"][1]["overrides"])["algo"]["saute"] == {"budget": 1.0, "unsafe_reward": -12.5}
     assert twentysecond["robustness"]["seed"] == "${heldout_round22.seed}" and twentysecond["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round22"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 22)))
+    # the twenty-third round: round 22's two probes with the curve's exit speed held inside the success box
+    twentythird = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round23.yaml"))
+    assert twentythird["rungs"] == tenth["rungs"] and "export" not in twentythird
+    assert [(p["seeds"], p["overrides"]) for p in twentythird["probes"]] == [
+        (q["seeds"], [*q["overrides"], "algo.braking_curve_box=exit"]) for q in twentysecond["probes"]]
+    for probe in twentythird["probes"]:
+        assert _compose(*probe["overrides"])["algo"]["braking_curve_box"] == "exit"
+    assert twentythird["robustness"]["seed"] == "${heldout_round23.seed}" and twentythird["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round23"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 23)))
 
 
 def _ladder_module():
