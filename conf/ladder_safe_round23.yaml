@@ -36,11 +36,27 @@ validation:                 # what this round's choices are made on: seed 4242 a
 # seeds 2-4 are trained before any held-out draw is seen, and the held-out draws then judge its five seeds against
 # the committed five; a probe that does not is evaluated on the held-out draws once, on its two seeds, after the
 # validation rows and this rule's outcome are committed.
+# The probes by the rule (validation.csv, seeds 0 and 1, 2026-12-24), against safe_docking_seed0 and _seed1 (the
+# same rows as rounds 9-22). probe_curve_exit_saute_lagrangian: **the curve is used**. Both seeds dock on the
+# nominal plant inside the envelope (0% of the steps above it) at 1.118 and 1.094 x the bound (mean 1.106, 0.017
+# below theirs: within the rule, not a gain by speed), x0 and v0 100%, compound 83.5% and 83.0% (pooled 83.25%,
+# +9.75 points: a gain), tied 100% and 100% (+0.5). Its force is rougher: TV 5713 and 5922 N, largest step 144 and
+# 190 N (the committed 3431 and 3359 N, 55 and 63 N; issue 19's force-quality target, experiment=docking's 3528 N
+# and 99 N, is not in the rule). probe_curve_exit (PPO-Lagrangian): not used; both seeds dock, at 1.089 and 1.038 x
+# (mean 1.063: faster by 0.060), but compound 50.5% and 52.0% (pooled 51.25%, -22.25 points) and tied 55.5% and
+# 64.0% (-39.75). Round 22's zero inside the box was the stop: every run docks with the exit speed held there.
+# Training: 1188-1219 s each, four at a time. As the rule says, probe_curve_exit_saute_lagrangian is a candidate
+# rung, curve_exit_saute_lagrangian below: its seeds 0 and 1 are the probe's runs, copied (the same resolved
+# config but for run_dir, checked), its seeds 2-4 trained, all before any held-out draw of this round is seen.
 rungs:
   - name: safe_docking
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"
     policies: safe_docking_seed{seed}
     overrides: [experiment=safe_docking]
+  - name: curve_exit_saute_lagrangian
+    change: "safe_docking with Sauté's per-episode safety budget on its PPO-Lagrangian and the measured plant's braking curve as an input (the load cell's fitted push; the exit speed held inside the success box): probe_curve_exit_saute_lagrangian on 5 seeds"
+    base: safe_docking
+    overrides: ["algo.saute={budget:1.0,unsafe_reward:-12.5}", algo.braking_curve=true, algo.braking_curve_box=exit]
 probes:
   - name: probe_curve_exit
     change: "round 22's probe_curve with the curve's exit speed held inside the success box, capped by the envelope (algo.braking_curve_box=exit)"
