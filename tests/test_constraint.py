@@ -649,9 +649,13 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     assert ladder["heldout_round22"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 22)))
     # the twenty-third round: round 22's two probes with the curve's exit speed held inside the success box
     twentythird = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round23.yaml"))
-    assert twentythird["rungs"] == tenth["rungs"] and "export" not in twentythird
+    assert twentythird["rungs"][:1] == tenth["rungs"] and "export" not in twentythird
     assert [(p["seeds"], p["overrides"]) for p in twentythird["probes"]] == [
         (q["seeds"], [*q["overrides"], "algo.braking_curve_box=exit"]) for q in twentysecond["probes"]]
+    # the probe the rule chose, as a rung on safe_docking: the same overrides, so its seeds 0 and 1 are the probe's runs
+    (rung,) = twentythird["rungs"][1:]
+    assert rung["name"] == "curve_exit_saute_lagrangian" and rung["base"] == "safe_docking"
+    assert tenth["rungs"][0]["overrides"] + rung["overrides"] == twentythird["probes"][1]["overrides"]
     for probe in twentythird["probes"]:
         assert _compose(*probe["overrides"])["algo"]["braking_curve_box"] == "exit"
     assert twentythird["robustness"]["seed"] == "${heldout_round23.seed}" and twentythird["validation"]["seed"] == ladder["validation"]["seed"]
