@@ -29,7 +29,7 @@ import numpy as np
 from envs import scenarios
 from envs.arresting_gear import ArrestingGearVectorEnv
 from envs.params import EnvParams
-from wsr_ppo.controllers.envelope_load_cell import A_GRID, EnvelopeLoadCell
+from wsr_ppo.controllers.envelope_load_cell import EnvelopeLoadCell, force_at_rest
 
 __all__ = ["ToldPushTracker", "by_push", "push_of_draws"]
 
@@ -73,7 +73,7 @@ class ToldPushTracker(EnvelopeLoadCell):
         if push.ndim != 1:
             raise ValueError(f"push: one value [N] per environment, got shape {push.shape}")
         # A, the net force at rest, of the nominal-shaped H(v) = H_nom(v) + A - A_nom through each draw's push
-        self.A_told = np.clip(self.A_nom + push - scenarios.nominal_dock_push(params), A_GRID[0], A_GRID[-1])
+        self.A_told = force_at_rest(push, self.A_nom, scenarios.nominal_dock_push(params))
 
     def estimate(self, x, v, pull):
         """The told A [N] per environment (the load cell's reading is kept only for the batch's bookkeeping)."""

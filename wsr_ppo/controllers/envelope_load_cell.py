@@ -43,6 +43,12 @@ A_GRID = np.array([-60.0, -40.0, -20.0, 0.0, 20.0, 40.0, 60.0, 80.0, 100.0, 130.
 _CURVES: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
 
 
+def force_at_rest(push, A_nom: float, push_nom: float) -> np.ndarray:
+    """A [N] (held to A_GRID): the net force at rest of the nominal-shaped H(v) = H_nom(v) + A - A_nom whose
+    push at the dock speed, H(-v_min), is ``push`` [N]; ``A_nom``, ``push_nom``: the nominal plant's [N]."""
+    return np.clip(A_nom + push - push_nom, A_GRID[0], A_GRID[-1])
+
+
 def braking_curves(params: EnvParams):
     """(x [m] ascending (K,), u_ref [m/s] (K, len(A_GRID)), du_ref/dx [1/s] (K, len(A_GRID))): the
     in-envelope braking curve of the nominal plant with each net force at rest of A_GRID (its bias
@@ -141,4 +147,4 @@ class EnvelopeLoadCellFit(EnvelopeLoadCell):
             self.fit.reset(v)
         else:
             self.fit.step(v, pull)
-        return np.clip(self.A_nom + self.fit.push() - self.push_nom, A_GRID[0], A_GRID[-1])
+        return force_at_rest(self.fit.push(), self.A_nom, self.push_nom)

@@ -4,8 +4,8 @@ Near the dock the cable has no braking authority left (g(x) -> 0), so the last d
 coast braked by the water alone, by the push H(-v_min) [N] (envs.scenarios.dock_push). The load-cell
 tracker (wsr_ppo.controllers.envelope_load_cell) estimates only the *offset* of H at the current speed
 and extrapolates with the nominal drag's shape; a +-10% drag or water speed moves the slope of H by
-+-20% (+-2300 N s/m), so the extrapolation from 0.04 m/s to 6 mm/s is off by up to ~70 N, the size of
-the pushes that decide the lost plants (docs/results/safe_docking/lost_plants.md).
++-20% (+-2300 N s/m), so the extrapolation from 0.04 m/s to 6 mm/s can be off by tens of newtons (an estimate:
+that slope change times the 0.034 m/s between the speeds), the size of the pushes that decide the lost plants (docs/results/safe_docking/lost_plants.md).
 
 ``PushFit`` instead fits the UUV's whole force balance over the episode so far. Each step of dt [s]
 gives, with the pull F [N] the load cell read over it (the arresting force toward the dock),

@@ -33,7 +33,7 @@ import numpy as np
 from envs.params import EnvParams
 from envs.reward import velocity_limit
 from envs.scenarios import nominal_dock_push
-from wsr_ppo.controllers.envelope_load_cell import A_GRID, braking_curves
+from wsr_ppo.controllers.envelope_load_cell import A_GRID, braking_curves, force_at_rest
 from wsr_ppo.controllers.model import PlantModel
 from wsr_ppo.controllers.push_fit import PushFit
 
@@ -61,7 +61,7 @@ class BrakingCurveInput:
 
     def _value(self, obs) -> np.ndarray:
         x = np.asarray(obs, dtype=np.float64)[:, 0] * self.scale[0]
-        A = np.clip(self.A_nom + self.fit.push() - self.push_nom, A_GRID[0], A_GRID[-1])
+        A = force_at_rest(self.fit.push(), self.A_nom, self.push_nom)
         j = np.clip(np.searchsorted(A_GRID, A, side="right") - 1, 0, A_GRID.size - 2)
         wa = (A - A_GRID[j]) / (A_GRID[j + 1] - A_GRID[j])
         i = np.clip(np.searchsorted(self._x, x, side="right") - 1, 0, self._x.size - 2)
