@@ -34,6 +34,7 @@ class PPOSettings:
     grad_clip: str = "per_network"  # "per_network": each net's norm (separate optimisers); "joint": one norm over both
     vf_coef: float = 1.0  # weight of the value loss in the backward pass (theirs: one optimiser for both nets)
     adv_norm_std: str = "population"  # the std advantages are divided by: "population" (ours) | "unbiased" (torch's .std(): theirs)
+    smooth_temporal: float = 0.0  # CAPS's temporal weight lambda_T on the deterministic command's step (0: off; wsr_ppo.algos.smoothness)
     value_clip: str = "max"  # with clip_value: "max" of clipped and unclipped squared errors (PPO2, CleanRL) | "clipped_prediction" (SB3's clip_range_vf)
 
 

@@ -9,6 +9,9 @@ actor's surrogate reads (A_r - lambda A_c) / (1 + lambda) for the iteration's mu
 (wsr_ppo.algos.lagrange). A_c is centred, not scaled (OmniSafe), so lambda weighs it in cost units;
 with ``standardize_cost_advantages`` it is also divided by its std, as the reward's (lambda then weighs
 two advantages of unit spread, whatever the cost's discount).
+
+With ``smooth_temporal`` > 0 the actor's loss also carries CAPS's temporal term on the deterministic
+command (wsr_ppo.algos.smoothness): the batch then holds the state each transition reached.
 """
 
 from __future__ import annotations
@@ -23,6 +26,7 @@ from torch import nn
 from wsr_ppo.algos.gae import gae
 from wsr_ppo.algos.hyperparams import PPOSettings
 from wsr_ppo.algos.losses import approx_kl, clip_fraction, clipped_surrogate, explained_variance, normalize, value_loss
+from wsr_ppo.algos.smoothness import pairs, temporal_loss
 from wsr_ppo.rollout.episodes import Rollout
 
 __all__ = ["Batch", "PPOSettings", "anneal_lr", "critics_apart", "fit_critics", "make_batch", "start_update", "update"]
@@ -42,6 +46,10 @@ class Batch:
     cost_advantages: torch.Tensor | None = None
     cost_returns: torch.Tensor | None = None
     cost_values: torch.Tensor | None = None
+    # algo.smooth_temporal only (None otherwise): the state each transition reached, and whether it is the
+    # next state of the same episode (wsr_ppo.algos.smoothness)
+    reached: torch.Tensor | None = None
+    same_episode: torch.Tensor | None = None
 
     def __len__(self) -> int:
         return self.obs.shape[0]
@@ -71,6 +79,8 @@ def make_batch(rollout: Rollout, actor, critic: nn.Module, s: PPOSettings, cost_
         m = rollout.valid
         obs, act = rollout.obs[:T][m], rollout.actions[m]
         batch = Batch(obs=obs, actions=act, logp=actor.log_prob(obs, act), advantages=adv[m], returns=ret[m], values=values[m])
+        if s.smooth_temporal:
+            batch.reached, batch.same_episode = pairs(rollout.obs, rollout.next_obs, rollout.terminated, rollout.truncated, m)
         if cost_critic is not None:
             if rollout.costs is None:
                 raise ValueError("algo.constraint: the rollout has no per-step cost (the env reports no info['cost'])")
@@ -180,6 +190,7 @@ def start_update(actor, critic, opt_actor, opt_critic, batch: Batch, s: PPOSetti
     sums, no_value = torch.zeros(len(STATS)), torch.zeros(())  # the value loss is summed apart, below
     critic_losses = [[] for _ in critics]  # each critic's minibatch losses, in order
     count, epochs_run, first_ratio_dev = 0, 0, None
+    smooth_sum = torch.zeros(())
     for epoch in range(s.update_epochs):
         epoch_kl = torch.zeros(())
         chunks = _minibatches(n, s, generator)
@@ -194,6 +205,10 @@ def start_update(actor, critic, opt_actor, opt_critic, batch: Batch, s: PPOSetti
             entropy = dist.entropy().sum(-1).mean()
             pg_loss, ratio = clipped_surrogate(logp, logp_old, adv, s.clip_coef)
             actor_loss = pg_loss - s.ent_coef * entropy if s.ent_coef else pg_loss
+            if s.smooth_temporal:  # CAPS's temporal term on the deterministic command (wsr_ppo.algos.smoothness)
+                smooth = temporal_loss(actor, obs, batch.reached[idx], batch.same_episode[idx])
+                actor_loss = actor_loss + s.smooth_temporal * smooth
+                smooth_sum += smooth.detach()
             losses = {"policy loss": actor_loss}
 
             # --- critics: squared error to their targets (lines 23, 26), here or in the critic process
@@ -239,6 +254,8 @@ def start_update(actor, critic, opt_actor, opt_critic, batch: Batch, s: PPOSetti
         out["losses/epochs"] = epochs_run
         out["losses/first_ratio_dev"] = first_ratio_dev  # |ratio - 1| on the first minibatch: must be ~0
         out["charts/policy_std"] = policy_std
+        if s.smooth_temporal:
+            out["losses/smoothness"] = smooth_sum.item() / count  # mean command step along the pairs [action units]
         if cost is not None:
             out["losses/cost_value_loss"] = sum(float(c) for c in losses[1]) / count
             out["losses/cost_explained_variance"] = float(explained_variance(batch.cost_values, batch.cost_returns))

@@ -107,12 +107,13 @@ PPO_ALGO: Spec = {
     "told_push": ((bool,), None, "", False),
     "braking_curve": ((bool,), None, "", False),
     "braking_curve_box": ((str,), lambda v: v in ("zero", "exit"), "'zero' or 'exit'", False),
+    "smooth_temporal": (_num, _nonneg, ">= 0 (CAPS's temporal weight; 0: off)", False),
 }
 #: PPO keys added after runs were saved, with the value those runs had
 PPO_LATER_KEYS = {"features": None, "history": None, "history_zero_init": False, "history_pull": False, "history_response": True, "history_pull_scale": ACCEL_SCALE, "anneal_lr": False, "adv_norm_scope": "batch", "grad_clip": "per_network", "vf_coef": 1.0,
                   "constraint": None, "adv_norm_std": "population", "value_clip": "max",
                   "ortho_init": True, "pretrain": None, "residual": None, "saute": None, "told_push": False, "braking_curve": False,
-                  "braking_curve_box": "zero"}
+                  "braking_curve_box": "zero", "smooth_temporal": 0.0}
 _ema = (_num, lambda v: 0 <= v < 1, "in [0, 1)", False)
 CONSTRAINT: Spec = {  # algo.constraint (wsr_ppo/algos/lagrange.py; conf/algo/safe_docking.yaml)
     "method": ((str,), lambda v: v in LAGRANGE_METHODS, f"one of {list(LAGRANGE_METHODS)}", False),
@@ -336,6 +337,9 @@ def settings(cfg: DictConfig | Mapping) -> Settings:
     if a.get("braking_curve_box", "zero") != "zero" and not a.get("braking_curve"):
         raise ConfigError("algo.braking_curve_box: shapes the input of algo.braking_curve inside the success box; set braking_curve true "
                           "(or braking_curve_box zero)")
+    if a.get("smooth_temporal") and a.get("residual"):
+        raise ConfigError("algo.smooth_temporal: smooths the actor's own command; with algo.residual the command is the base controller's "
+                          "plus the actor's correction; set smooth_temporal 0 (or residual null)")
     if a.get("history_pull") and not a.get("history"):
         raise ConfigError("algo.history_pull: reads the cable's pull over the window of algo.history; set algo.history >= 1 step (or history_pull false)")
     if a.get("history_pull_scale", ACCEL_SCALE) != ACCEL_SCALE and not (a.get("history") and a.get("history_pull")):

@@ -1,0 +1,200 @@
+"""algo.smooth_temporal, CAPS's temporal term on the deterministic command (wsr_ppo.algos.smoothness):
+the pairs of consecutive states, the loss by hand, that the switch changes only the actor, that it
+smooths the command, and that bad values are refused naming the key."""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+
+import pytest
+import torch
+from torch import nn
+
+from wsr_ppo.algos.networks import Actor, Critic
+from wsr_ppo.algos.ppo import Batch, PPOSettings, make_batch, update
+from wsr_ppo.algos.smoothness import pairs, temporal_loss
+from wsr_ppo.rollout.episodes import Rollout
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+class _Linear(nn.Module):
+    """mu(s) = 2 s_0 - s_1: a mean by hand."""
+
+    def __init__(self):
+        super().__init__()
+        self.w = nn.Parameter(torch.tensor([2.0, -1.0]))
+
+    def forward(self, obs):
+        return (obs * self.w).sum(-1, keepdim=True)
+
+
+def _actor_by_hand():
+    a = Actor()
+    a.mu = _Linear()
+    return a
+
+
+def test_the_loss_is_the_mean_clipped_command_step_over_pairs_of_one_episode_by_hand():
+    a = _actor_by_hand()
+    obs = torch.tensor([[0.1, 0.0], [0.3, 0.1], [0.9, 0.0], [2.0, 0.0]])
+    reached = torch.tensor([[0.2, 0.0], [0.3, 0.4], [0.2, 0.0], [3.0, 1.0]])
+    same = torch.tensor([True, True, False, True])
+    # mu: 0.2 -> 0.4 (step 0.2); 0.5 -> 0.2 (0.3); 1.8 -> 0.4 (another episode: left out); 4.0 -> 5.0, both
+    # clipped to 1 (step 0: the command does not move where the mean saturates)
+    want = (0.2 + 0.3 + 0.0) / 3
+    assert temporal_loss(a, obs, reached, same).item() == pytest.approx(want, rel=1e-6)
+    assert temporal_loss(a, obs, reached, torch.zeros(4, dtype=torch.bool)).item() == 0.0  # no pair: 0, not nan
+
+
+def test_the_pairs_are_each_valid_transition_and_the_state_it_reached_within_its_episode():
+    T, B = 3, 2
+    obs = torch.arange((T + 1) * B * 2, dtype=torch.float32).reshape(T + 1, B, 2)
+    term = torch.tensor([[False, False], [False, True], [False, False]])
+    trunc = torch.tensor([[False, False], [False, False], [True, False]])
+    valid = torch.tensor([[True, True], [True, True], [True, False]])  # env 1 ended at step 1
+    reached, same = pairs(obs, None, term, trunc, valid)
+    assert torch.equal(reached, obs[1:][valid])
+    assert same.tolist() == [True, True, True, False, False]  # (t, b) in valid's order: (0,0) (0,1) (1,0) (1,1) (2,0)
+    nxt = obs[1:] + 100.0  # fixed-length rollouts carry the state each step reached
+    reached, _ = pairs(obs, nxt, term, trunc, valid)
+    assert torch.equal(reached, nxt[valid])
+
+
+def _rollout(T=6, B=3, seed=0):
+    g = torch.Generator().manual_seed(seed)
+    term = torch.zeros(T, B, dtype=torch.bool)
+    term[T - 1, 0] = term[3, 1] = True
+    valid = torch.ones(T, B, dtype=torch.bool)
+    valid[4:, 1] = False
+    return Rollout(obs=torch.randn(T + 1, B, 2, generator=g), actions=torch.randn(T, B, 1, generator=g),
+                   rewards=torch.randn(T, B, generator=g), terminated=term, truncated=torch.zeros(T, B, dtype=torch.bool), valid=valid)
+
+
+def test_make_batch_carries_the_pairs_only_with_the_switch_and_changes_nothing_else():
+    torch.manual_seed(0)
+    actor, critic, ro = Actor(), Critic(), _rollout()
+    off = make_batch(ro, actor, critic, PPOSettings())
+    on = make_batch(ro, actor, critic, PPOSettings(smooth_temporal=0.5))
+    assert off.reached is None and off.same_episode is None
+    for k in ("obs", "actions", "logp", "advantages", "returns", "values"):
+        assert torch.equal(getattr(off, k), getattr(on, k))
+    assert torch.equal(on.reached, ro.obs[1:][ro.valid])
+    assert int((~on.same_episode).sum()) == 2  # the two terminations
+
+
+def _batch(n=32, seed=0, adv=None):
+    torch.manual_seed(seed)
+    actor, critic = Actor(), Critic()
+    obs = torch.randn(n, 2)
+    reached = obs + 0.3 * torch.randn(n, 2)
+    act = torch.randn(n, 1)
+    with torch.no_grad():
+        b = Batch(obs=obs, actions=act, logp=actor.log_prob(obs, act), advantages=torch.randn(n) if adv is None else adv,
+                  returns=torch.randn(n) * 5, values=critic(obs), reached=reached, same_episode=torch.rand(n) > 0.2)
+    return actor, critic, b
+
+
+def _opts(*nets):
+    return [torch.optim.Adam(n.parameters(), lr=1e-3) for n in nets]
+
+
+def test_the_switch_moves_the_actor_only_and_off_is_bitwise_the_update_without_it():
+    actor, critic, b = _batch()
+    a0, c0, a1, c1 = (copy.deepcopy(n) for n in (actor, critic, actor, critic))
+    s = PPOSettings(update_epochs=2, num_minibatches=2)
+    ref = update(actor, critic, *_opts(actor, critic), b, s, torch.Generator().manual_seed(1))
+    off = update(a0, c0, *_opts(a0, c0), b, PPOSettings(update_epochs=2, num_minibatches=2, smooth_temporal=0.0), torch.Generator().manual_seed(1))
+    on = update(a1, c1, *_opts(a1, c1), b, PPOSettings(update_epochs=2, num_minibatches=2, smooth_temporal=1.0), torch.Generator().manual_seed(1))
+    for x, y in zip(list(actor.parameters()) + list(critic.parameters()), list(a0.parameters()) + list(c0.parameters())):
+        assert torch.equal(x, y)
+    assert off == ref and "losses/smoothness" not in ref
+    for x, y in zip(critic.parameters(), c1.parameters()):  # the critic's update does not read the actor's loss
+        assert torch.equal(x, y)
+    assert on["losses/value_loss"] == ref["losses/value_loss"]
+    assert any(not torch.equal(x, y) for x, y in zip(actor.mu.parameters(), a1.mu.parameters()))
+    assert on["losses/smoothness"] > 0
+    # the term reads the mean only: on one unclipped step sigma's gradient is the surrogate's alone
+    a2, c2, a3, c3 = (copy.deepcopy(n) for n in (a0, c0, a0, c0))
+    one = dict(update_epochs=1, num_minibatches=1, max_grad_norm=None)
+    update(a2, c2, *_opts(a2, c2), b, PPOSettings(**one), torch.Generator().manual_seed(1))
+    update(a3, c3, *_opts(a3, c3), b, PPOSettings(**one, smooth_temporal=1.0), torch.Generator().manual_seed(1))
+    assert torch.equal(a2.log_std, a3.log_std) and not torch.equal(a2.mu[0].weight, a3.mu[0].weight)
+
+
+def test_with_no_advantage_to_follow_the_term_shrinks_the_command_step_along_the_pairs():
+    """Zero advantages: the surrogate's gradient is 0, only the term acts; 200 Adam steps must shrink
+    the mean command step along the pairs (a sign flip of the term, or a term that reads nothing, grows
+    or keeps it)."""
+    n = 64
+    actor, critic, b = _batch(n=n, adv=torch.zeros(n))
+    # a steep initial mean, so that the command moves much between the states of a pair
+    with torch.no_grad():
+        actor.mu[-1].weight.mul_(200.0)
+    before = temporal_loss(actor, b.obs, b.reached, b.same_episode).item()
+    s = PPOSettings(update_epochs=200, num_minibatches=1, smooth_temporal=1.0, normalize_advantages=False)
+    out = update(actor, critic, *_opts(actor, critic), b, s, torch.Generator().manual_seed(0))
+    after = temporal_loss(actor, b.obs, b.reached, b.same_episode).item()
+    assert before > 0.05 and after < 0.2 * before
+    assert out["losses/smoothness"] < before
+
+
+def _compose(*overrides):
+    from hydra import compose, initialize_config_dir
+    from omegaconf import OmegaConf
+
+    import wsr_ppo.run.cli  # noqa: F401 - the resolvers conf/config.yaml uses
+
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        c = OmegaConf.to_container(compose(config_name="config", overrides=list(overrides)), resolve=False)
+    c.pop("hydra", None)
+    return c
+
+
+def test_the_switch_is_off_by_default_and_reaches_the_update_settings():
+    from wsr_ppo.run.config import settings
+
+    for exp in ("paper", "docking", "safe_docking"):
+        assert settings(_compose(f"experiment={exp}")).ppo.smooth_temporal == 0.0
+    assert settings(_compose("experiment=safe_docking", "algo.smooth_temporal=0.3")).ppo.smooth_temporal == 0.3
+
+
+@pytest.mark.parametrize("override", ["algo.smooth_temporal=-0.1", "algo.smooth_temporal=abc"])
+def test_bad_values_are_refused_naming_the_key(override):
+    from envs import ConfigError
+    from wsr_ppo.run.config import settings
+
+    with pytest.raises(ConfigError, match=r"^algo\.smooth_temporal"):
+        settings(_compose("experiment=safe_docking", override))
+
+
+def test_with_a_residual_actor_the_switch_is_refused():
+    from envs import ConfigError
+    from wsr_ppo.run.config import settings
+
+    with pytest.raises(ConfigError, match=r"^algo\.smooth_temporal"):
+        settings(_compose("experiment=safe_docking", "algo=safe_docking_residual", "algo.smooth_temporal=0.1"))
+
+
+@pytest.mark.slow
+def test_the_trainer_passes_the_switch_to_the_update(tmp_path, monkeypatch):
+    """algo.smooth_temporal reaches the PPO update from experiments/train.py's trainer, with the braking
+    curve and Sauté of round 23's rung (one iteration per setting)."""
+    from omegaconf import OmegaConf
+
+    import wsr_ppo.run.train as run_train
+
+    seen, real = [], run_train.start_update
+
+    def spy(actor, critic, oa, oc, batch, s, *a, **k):
+        seen.append((s.smooth_temporal, batch.reached is not None))
+        return real(actor, critic, oa, oc, batch, s, *a, **k)
+
+    monkeypatch.setattr(run_train, "start_update", spy)
+    for lam in (0.0, 0.5):
+        run_train.train(OmegaConf.to_container(OmegaConf.create(_compose(
+            "experiment=safe_docking", "algo.saute={budget:1.0,unsafe_reward:-12.5}", "algo.braking_curve=true",
+            "algo.braking_curve_box=exit", f"algo.smooth_temporal={lam}", "total_episodes=4", "algo.batch_episodes=4",
+            "env.episode.max_steps=50", "eval.episodes=1", "progress=false", "update_processes=1", f"run_dir={tmp_path / str(lam)}")), resolve=True))
+    assert seen == [(0.0, False), (0.5, True)]

@@ -1,0 +1,38 @@
+"""Temporal smoothness of the deterministic command (``algo.smooth_temporal``): CAPS's temporal term
+(Mysore et al. 2021, "Regularizing Action Policies for Smooth Control with Reinforcement Learning").
+
+The actor's loss gains lambda_T E[|clip(mu(s_t)) - clip(mu(s_t+1))|] over the rollout's consecutive states
+of one episode. clip(mu, -1, 1) is the deterministic policy, an affine map of the force command
+(F = F_max (a + 1) / 2), so the term is the mean step of the command along the visited states [action
+units]: the force's total variation per step, over F_max / 2. It acts on the policy's mean only: the
+reward, the exploration noise and the critics are untouched. Where the command has no effect (the cable
+has no braking authority at the dock, g(x) -> 0), the surrogate leaves the mean free to chatter; this term
+is then all that shapes it.
+"""
+
+from __future__ import annotations
+
+import torch
+
+__all__ = ["pairs", "temporal_loss"]
+
+
+def pairs(obs: torch.Tensor, next_obs: torch.Tensor | None, terminated: torch.Tensor, truncated: torch.Tensor,
+          valid: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """For each valid transition of a rollout (``valid``'s order): the state it reached and whether
+    that state is the next one of the same episode (False where the episode ended at the step).
+    ``obs``: (T + 1, B, d), ``next_obs``: (T, B, d) or None (fixed-length rollouts, where obs[t + 1]
+    may start the next episode, carry it); the flags (T, B) bool."""
+    T = terminated.shape[0]
+    reached = obs[1:T + 1] if next_obs is None else next_obs
+    return reached[valid], ~(terminated | truncated)[valid]
+
+
+def temporal_loss(actor, obs: torch.Tensor, reached: torch.Tensor, same_episode: torch.Tensor) -> torch.Tensor:
+    """Mean |clip(mu(s)) - clip(mu(s'))| (summed over action dimensions) over the pairs of one
+    episode; 0 when the minibatch holds none. Differentiable in the actor's mean network."""
+    a = actor.mu(obs).clamp(-1.0, 1.0)
+    b = actor.mu(reached).clamp(-1.0, 1.0)
+    step = (a - b).abs().sum(-1)
+    w = same_episode.to(step.dtype)
+    return (step * w).sum() / w.sum().clamp(min=1.0)
