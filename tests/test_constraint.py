@@ -660,6 +660,15 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
         assert _compose(*probe["overrides"])["algo"]["braking_curve_box"] == "exit"
     assert twentythird["robustness"]["seed"] == "${heldout_round23.seed}" and twentythird["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round23"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 23)))
+    # the twenty-fourth round: round 23's rung with CAPS's temporal smoothness at two weights
+    twentyfourth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round24.yaml"))
+    strip = lambda rungs: [{k: v for k, v in r.items() if k != "change"} for r in rungs]  # noqa: E731
+    assert strip(twentyfourth["rungs"][:2]) == strip(twentythird["rungs"]) and "export" not in twentyfourth
+    assert [(p["seeds"], p["overrides"]) for p in twentyfourth["probes"]] == [
+        ([0, 1], [*twentythird["probes"][1]["overrides"], f"algo.smooth_temporal={w}"]) for w in ("0.1", "1.0")]
+    assert [_compose(*p["overrides"])["algo"]["smooth_temporal"] for p in twentyfourth["probes"]] == [0.1, 1.0]
+    assert twentyfourth["robustness"]["seed"] == "${heldout_round24.seed}" and twentyfourth["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round24"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 24)))
 
 
 def _ladder_module():

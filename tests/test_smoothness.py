@@ -44,8 +44,8 @@ def test_the_loss_is_the_mean_clipped_command_step_over_pairs_of_one_episode_by_
     # mu: 0.2 -> 0.4 (step 0.2); 0.5 -> 0.2 (0.3); 1.8 -> 0.4 (another episode: left out); 4.0 -> 5.0, both
     # clipped to 1 (step 0: the command does not move where the mean saturates)
     want = (0.2 + 0.3 + 0.0) / 3
-    assert temporal_loss(a, obs, reached, same).item() == pytest.approx(want, rel=1e-6)
-    assert temporal_loss(a, obs, reached, torch.zeros(4, dtype=torch.bool)).item() == 0.0  # no pair: 0, not nan
+    assert temporal_loss(a.mu(obs), a.mu(reached), same).item() == pytest.approx(want, rel=1e-6)
+    assert temporal_loss(a.mu(obs), a.mu(reached), torch.zeros(4, dtype=torch.bool)).item() == 0.0  # no pair: 0, not nan
 
 
 def test_the_pairs_are_each_valid_transition_and_the_state_it_reached_within_its_episode():
@@ -132,10 +132,10 @@ def test_with_no_advantage_to_follow_the_term_shrinks_the_command_step_along_the
     # a steep initial mean, so that the command moves much between the states of a pair
     with torch.no_grad():
         actor.mu[-1].weight.mul_(200.0)
-    before = temporal_loss(actor, b.obs, b.reached, b.same_episode).item()
+    before = temporal_loss(actor.mu(b.obs), actor.mu(b.reached), b.same_episode).item()
     s = PPOSettings(update_epochs=200, num_minibatches=1, smooth_temporal=1.0, normalize_advantages=False)
     out = update(actor, critic, *_opts(actor, critic), b, s, torch.Generator().manual_seed(0))
-    after = temporal_loss(actor, b.obs, b.reached, b.same_episode).item()
+    after = temporal_loss(actor.mu(b.obs), actor.mu(b.reached), b.same_episode).item()
     assert before > 0.05 and after < 0.2 * before
     assert out["losses/smoothness"] < before
 

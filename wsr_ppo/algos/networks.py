@@ -72,7 +72,10 @@ class Actor(nn.Module):
         self.log_std = nn.Parameter(torch.full((act_dim,), float(log_std_init)))
 
     def dist(self, obs: torch.Tensor) -> Normal:
-        mu = self.mu(obs)
+        return self.dist_at(self.mu(obs))
+
+    def dist_at(self, mu: torch.Tensor) -> Normal:
+        """The policy's Gaussian around a mean ``mu`` = mu(obs) already computed."""
         return Normal(mu, self.log_std.exp().expand_as(mu))
 
     def log_prob(self, obs, act):

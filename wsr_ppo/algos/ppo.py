@@ -200,13 +200,18 @@ def start_update(actor, critic, opt_actor, opt_critic, batch: Batch, s: PPOSetti
                 adv = normalize(adv, unbiased=unbiased)
 
             # --- actor: clipped surrogate + entropy bonus (Algorithm 1, lines 21-25)
-            dist = actor.dist(obs)
+            if s.smooth_temporal:  # one pass of the mean network over the states and the states they reached
+                mu_all = actor.mu(torch.cat((obs, batch.reached[idx])))
+                mu, mu_reached = mu_all[:len(idx)], mu_all[len(idx):]
+                dist = actor.dist_at(mu)
+            else:
+                dist = actor.dist(obs)
             logp = dist.log_prob(batch.actions[idx]).sum(-1)
             entropy = dist.entropy().sum(-1).mean()
             pg_loss, ratio = clipped_surrogate(logp, logp_old, adv, s.clip_coef)
             actor_loss = pg_loss - s.ent_coef * entropy if s.ent_coef else pg_loss
             if s.smooth_temporal:  # CAPS's temporal term on the deterministic command (wsr_ppo.algos.smoothness)
-                smooth = temporal_loss(actor, obs, batch.reached[idx], batch.same_episode[idx])
+                smooth = temporal_loss(mu, mu_reached, batch.same_episode[idx])
                 actor_loss = actor_loss + s.smooth_temporal * smooth
                 smooth_sum += smooth.detach()
             losses = {"policy loss": actor_loss}

@@ -28,11 +28,10 @@ def pairs(obs: torch.Tensor, next_obs: torch.Tensor | None, terminated: torch.Te
     return reached[valid], ~(terminated | truncated)[valid]
 
 
-def temporal_loss(actor, obs: torch.Tensor, reached: torch.Tensor, same_episode: torch.Tensor) -> torch.Tensor:
+def temporal_loss(mu: torch.Tensor, mu_reached: torch.Tensor, same_episode: torch.Tensor) -> torch.Tensor:
     """Mean |clip(mu(s)) - clip(mu(s'))| (summed over action dimensions) over the pairs of one
-    episode; 0 when the minibatch holds none. Differentiable in the actor's mean network."""
-    a = actor.mu(obs).clamp(-1.0, 1.0)
-    b = actor.mu(reached).clamp(-1.0, 1.0)
-    step = (a - b).abs().sum(-1)
+    episode; 0 when the minibatch holds none. ``mu``, ``mu_reached``: the actor's means at the states
+    and at the states they reached (the PPO update computes both in one pass), differentiable."""
+    step = (mu.clamp(-1.0, 1.0) - mu_reached.clamp(-1.0, 1.0)).abs().sum(-1)
     w = same_episode.to(step.dtype)
     return (step * w).sum() / w.sum().clamp(min=1.0)
