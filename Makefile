@@ -230,6 +230,9 @@ ladder-safe: $(STAMP) ## the safe-docking ladder: train (53 runs two at a time, 
 	$(PY) experiments/ladder.py --config-name ladder_safe_round23 stage=evaluate runs_dir=$(SAFE_RUNS)
 	$(PY) experiments/lost_plants.py out_dir=docs/results/safe_docking/round23 \
 	  'runs={curve_exit_saute_lagrangian: [$(SAFE_RUNS)/curve_exit_saute_lagrangian_seed0, $(SAFE_RUNS)/curve_exit_saute_lagrangian_seed1, $(SAFE_RUNS)/curve_exit_saute_lagrangian_seed2, $(SAFE_RUNS)/curve_exit_saute_lagrangian_seed3, $(SAFE_RUNS)/curve_exit_saute_lagrangian_seed4]}'
+	$(PY) experiments/ladder.py --config-name ladder_safe_round24 stage=train runs_dir=$(SAFE_RUNS) $(LAUNCH)
+	$(PY) experiments/ladder.py --config-name ladder_safe_round24 stage=validation runs_dir=$(SAFE_RUNS)
+	$(PY) experiments/ladder.py --config-name ladder_safe_round24 stage=evaluate runs_dir=$(SAFE_RUNS)
 	$(PY) experiments/figures.py
 
 model-figures: $(STAMP) ## regenerate the open-loop figures of docs/model.md

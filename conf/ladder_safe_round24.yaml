@@ -42,6 +42,19 @@ validation:                 # what this round's choices are made on: seed 4242 a
 # tie: 0.1, the smaller change). The candidate's seeds 2-4 are trained before any held-out draw is seen, and the
 # held-out draws judge its five seeds beside the rungs above; a probe that is not used is evaluated on the
 # held-out draws once, on its two seeds, after the validation rows and this rule's outcome are committed.
+# The probes by the rule (round24/validation.csv, seeds 0 and 1, 2026-12-24), against curve_exit_saute_lagrangian
+# seeds 0 and 1 (the same rows as round 23): **neither weight is used**. Every run docks on the nominal plant inside
+# the envelope (0% of the steps above it), x0, v0 and tied 100%, but the force is no smoother:
+#   probe_smooth_01: 1.104 and 1.107 x (mean 1.105), compound 84.0% and 89.0% (pooled 86.5%, +3.25), force TV 6868
+#     and 7861 N, largest step 150 and 254 N: fails force quality;
+#   probe_smooth_1: 1.087 and 1.140 x (mean 1.114), compound 78.5% and 78.0% (pooled 78.25%, -5.0: fails), TV 7223
+#     and 2596 N, largest step 120 and 56 N: seed 0 fails force quality, seed 1 meets it.
+# Why (measured after the rule's outcome, on the runs): the nominal deterministic flight enters the box at ~87 s and
+# crosses the dock at ~106 s, after the 100 s training episodes end; on 60 stochastic 100 s compound episodes of
+# probe_smooth_01 seed 0, 0.02% of the steps lie within 1 cm of the dock (1 of 60 episodes comes within 5 mm), and
+# the median episode ends at x = 0.100 m. The term smooths the command on the states it is trained on; the TV
+# inside the box (5039-5864 N of 6868-7861) is on states training never visits. Training: 1459-1472 s each, four at
+# a time (round 23's probes without the term: 1188-1219 s).
 rungs:
   - name: safe_docking
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"

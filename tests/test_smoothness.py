@@ -5,7 +5,6 @@ smooths the command, and that bad values are refused naming the key."""
 from __future__ import annotations
 
 import copy
-from pathlib import Path
 
 import pytest
 import torch
@@ -15,8 +14,7 @@ from wsr_ppo.algos.networks import Actor, Critic
 from wsr_ppo.algos.ppo import Batch, PPOSettings, make_batch, update
 from wsr_ppo.algos.smoothness import pairs, temporal_loss
 from wsr_ppo.rollout.episodes import Rollout
-
-ROOT = Path(__file__).resolve().parent.parent
+from tests.test_constraint import _compose
 
 
 class _Linear(nn.Module):
@@ -138,18 +136,6 @@ def test_with_no_advantage_to_follow_the_term_shrinks_the_command_step_along_the
     after = temporal_loss(actor.mu(b.obs), actor.mu(b.reached), b.same_episode).item()
     assert before > 0.05 and after < 0.2 * before
     assert out["losses/smoothness"] < before
-
-
-def _compose(*overrides):
-    from hydra import compose, initialize_config_dir
-    from omegaconf import OmegaConf
-
-    import wsr_ppo.run.cli  # noqa: F401 - the resolvers conf/config.yaml uses
-
-    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
-        c = OmegaConf.to_container(compose(config_name="config", overrides=list(overrides)), resolve=False)
-    c.pop("hydra", None)
-    return c
 
 
 def test_the_switch_is_off_by_default_and_reaches_the_update_settings():
