@@ -135,6 +135,11 @@ heldout_round23:
 heldout_round24:
   seed: 20280707
   episodes: 1000
+# The twenty-fifth round's held-out seed (2026-12-24), committed alone before any of that round's variants
+# was written or trained; no choice of the earlier rounds or of this one has seen these draws.
+heldout_round25:
+  seed: 20280811
+  episodes: 1000
 robustness:                 # held out: 1000 distinct draws per scenario, the same for every policy and seed
   episodes: ${heldout.episodes}
   seed: ${heldout.seed}
