@@ -233,6 +233,9 @@ ladder-safe: $(STAMP) ## the safe-docking ladder: train (53 runs two at a time, 
 	$(PY) experiments/ladder.py --config-name ladder_safe_round24 stage=train runs_dir=$(SAFE_RUNS) $(LAUNCH)
 	$(PY) experiments/ladder.py --config-name ladder_safe_round24 stage=validation runs_dir=$(SAFE_RUNS)
 	$(PY) experiments/ladder.py --config-name ladder_safe_round24 stage=evaluate runs_dir=$(SAFE_RUNS)
+	$(PY) experiments/ladder.py --config-name ladder_safe_round25 stage=train runs_dir=$(SAFE_RUNS) $(LAUNCH)
+	$(PY) experiments/ladder.py --config-name ladder_safe_round25 stage=validation runs_dir=$(SAFE_RUNS)
+	$(PY) experiments/ladder.py --config-name ladder_safe_round25 stage=evaluate runs_dir=$(SAFE_RUNS)
 	$(PY) experiments/figures.py
 
 model-figures: $(STAMP) ## regenerate the open-loop figures of docs/model.md

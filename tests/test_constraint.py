@@ -669,6 +669,17 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     assert [_compose(*p["overrides"])["algo"]["smooth_temporal"] for p in twentyfourth["probes"]] == [0.1, 1.0]
     assert twentyfourth["robustness"]["seed"] == "${heldout_round24.seed}" and twentyfourth["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round24"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 24)))
+    # the twenty-fifth round: round 23's rung on 150 s episodes at the same transitions, without and with the term
+    twentyfifth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round25.yaml"))
+    assert strip(twentyfifth["rungs"][:2]) == strip(twentythird["rungs"]) and "export" not in twentyfifth
+    horizon = ["env.episode.max_steps=1500", "algo.batch_episodes=20", "total_episodes=2800"]
+    assert [(p["seeds"], p["overrides"]) for p in twentyfifth["probes"]] == [
+        ([0, 1], [*twentythird["probes"][1]["overrides"], *horizon]), ([0, 1], [*twentythird["probes"][1]["overrides"], *horizon, "algo.smooth_temporal=0.1"])]
+    for probe in twentyfifth["probes"]:  # the same transitions per iteration and in all as the rung
+        c = _compose(*probe["overrides"])
+        assert c["env"]["episode"]["max_steps"] * c["algo"]["batch_episodes"] == 1000 * 30 and c["total_episodes"] * 1500 == 4200 * 1000
+    assert twentyfifth["robustness"]["seed"] == "${heldout_round25.seed}" and twentyfifth["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round25"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 25)))
 
 
 def _ladder_module():
