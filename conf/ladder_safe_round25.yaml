@@ -41,6 +41,17 @@ validation:                 # what this round's choices are made on: seed 4242 a
 # probe_horizon150, the smaller change). The candidate's seeds 2-4 are trained before any held-out draw is seen,
 # and the held-out draws judge its five seeds beside the rungs above; a probe that is not used is evaluated on the
 # held-out draws once, on its two seeds, after the validation rows and this rule's outcome are committed.
+# The probes by the rule (round25/validation.csv, seeds 0 and 1, 2026-12-24), against curve_exit_saute_lagrangian
+# seeds 0 and 1: **neither is used**. Every run docks on the nominal plant inside the envelope (0% of the steps
+# above it), x0, v0 and tied 100%, but none meets force quality:
+#   probe_horizon150: 1.103 and 1.095 x (mean 1.099), compound 80.5% and 79.0% (pooled 79.75%, -3.5: fails), force
+#     TV 6271 and 6120 N, largest step 119 and 142 N: fails;
+#   probe_horizon150_smooth_01: 1.117 and 1.109 x (mean 1.113), compound 84.5% and 84.5% (pooled 84.5%, +1.25),
+#     TV 6332 and 5440 N, largest step 126 and 53 N: fails on TV in both seeds.
+# Trained on the crossing, the command still dips where the UUV crosses the dock (seed 1 with the term: 1083 -> 247
+# -> 1468 N over 107-124 s, steps of 51 N at most): the term keeps each step small, not the path, and TV counts the
+# path. Training: 1650-1663 s (without the term) and 1938-1948 s (with it) each, four at a time, beside round 24's
+# held-out evaluation.
 rungs:
   - name: safe_docking
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"
