@@ -66,7 +66,9 @@ braking_curve_box: zero     # the input inside the success box, where each braki
 smooth_temporal: 0.0        # >= 0: CAPS's temporal weight lambda_T (Mysore et al. 2021): the actor's loss gains lambda_T x the
                             # mean |clip(mu(s_t)) - clip(mu(s_t+1))| over consecutive states of an episode, the deterministic
                             # command's step [action units, F_max / 2 = 900 N each] (wsr_ppo/algos/smoothness.py). On the
-                            # policy's mean only: reward, exploration and critics untouched. 0: off (the paper); not with residual
+                            # policy's mean only: reward, exploration and critics untouched. 0: off (the paper); not with residual.
+                            # Measured on round 23's safe-docking rung at 0.1 and 1.0 (conf/ladder_safe_round24.yaml, _round25.yaml):
+                            # it did not bring the force within the force-quality target
 # Conventions of CleanRL / Stable-Baselines3 (conf/algo/cleanrl.yaml sets them, for the matched
 # validation of make validate); the values here are the paper trainer's own:
 adv_norm_scope: batch       # batch: normalise the advantages once over the batch | minibatch: per minibatch
