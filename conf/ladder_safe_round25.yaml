@@ -48,8 +48,8 @@ validation:                 # what this round's choices are made on: seed 4242 a
 #     TV 6271 and 6120 N, largest step 119 and 142 N: fails;
 #   probe_horizon150_smooth_01: 1.117 and 1.109 x (mean 1.113), compound 84.5% and 84.5% (pooled 84.5%, +1.25),
 #     TV 6332 and 5440 N, largest step 126 and 53 N: fails on TV in both seeds.
-# Trained on the crossing, the command still dips where the UUV crosses the dock (seed 1 with the term: 1083 -> 247
-# -> 1468 N over 107-124 s, steps of 51 N at most): the term keeps each step small, not the path, and TV counts the
+# Trained on the crossing, the command still dips where the UUV crosses the dock (seed 1 with the term: 1100 -> 231
+# -> 1470 N at 106.6, 108.6 and 127.9 s, steps of 51 N at most): the term keeps each step small, not the path, and TV counts the
 # path. Training: 1650-1663 s (without the term) and 1938-1948 s (with it) each, four at a time, beside round 24's
 # held-out evaluation.
 rungs:

@@ -7,7 +7,8 @@ of one episode. clip(mu, -1, 1) is the deterministic policy, an affine map of th
 units]: the force's total variation per step, over F_max / 2. It acts on the policy's mean only: the
 reward, the exploration noise and the critics are untouched. Where the command has no effect (the cable
 has no braking authority at the dock, g(x) -> 0), the surrogate leaves the mean free to chatter; this term
-is then all that shapes it.
+is then all that shapes it, on the states training visits (on round 23's safe-docking rung it did not bring
+the force within issue 19's target: conf/ladder_safe_round24.yaml, _round25.yaml).
 """
 
 from __future__ import annotations
