@@ -177,6 +177,27 @@ def test_inside_the_box_the_exit_variant_holds_each_curves_exit_speed_capped_by_
         BrakingCurveInput(p, box="hold")
 
 
+def test_the_uncapped_exit_variant_has_no_notch_at_the_dock():
+    """box="exit": the cap v_limit(|x|) notches the input down to v_min at the dock and back up past it;
+    "exit_uncapped" holds the exit speed through the crossing and equals "exit" wherever the cap does not bind."""
+    from envs.reward import velocity_limit
+
+    p = load_preset("towing")
+    exit_, free = BrakingCurveInput(p, box="exit"), BrakingCurveInput(p, box="exit_uncapped")
+    x = np.array([0.004, 0.002, 0.001, 0.0, -0.001, -0.002, -0.004, 0.01, 0.05, 0.09, 0.2, 1.0])
+    o = _obs(p, x, np.zeros(x.size))
+    e, f = exit_.reset(o) * p.reward.v_max, free.reset(o) * p.reward.v_max
+    exit_speed = f[0]
+    assert 0.008 < exit_speed < 0.012  # ~10 mm/s on the nominal plant
+    np.testing.assert_allclose(f[:7], exit_speed, rtol=1e-6)  # flat through the crossing, both sides of the dock
+    assert e[3] == pytest.approx(p.reward.v_min) and e[3] < 0.7 * exit_speed  # the notch: v_min at the dock
+    assert e[0] == pytest.approx(e[6]) and e[1] == pytest.approx(e[5])  # symmetric in |x|
+    xf = o[:, 0].astype(np.float64) * p.reward.x_max
+    binds = velocity_limit(xf, p.reward) < f
+    assert binds[:7].any() and not binds[7:].any()
+    np.testing.assert_array_equal(e[~binds], f[~binds])  # the two differ only where the cap binds
+
+
 def test_the_box_key_is_refused_without_the_curve_and_reaches_the_evaluation():
     from hydra import compose, initialize_config_dir
     from omegaconf import OmegaConf
@@ -195,9 +216,10 @@ def test_the_box_key_is_refused_without_the_curve_and_reaches_the_evaluation():
         settings(odd)
     p = load_preset("towing", **{"episode.max_steps": 40})
     seen = {}
-    for box in ("zero", "exit"):
+    for box in ("zero", "exit", "exit_uncapped"):
         actor = _Constant(-0.4)
         actor.braking_curve_box = box
         run(p, force_policy(actor, p), 2, seed=0, state={"x": np.full(2, 0.09), "v": np.zeros(2)})  # starts in the box
         seen[box] = actor.seen[0][:, 2].numpy()
     assert (seen["zero"] == 0).all() and (seen["exit"] > 0.15).all()
+    np.testing.assert_array_equal(seen["exit_uncapped"], seen["exit"])  # at 0.09 m the cap does not bind

@@ -19,7 +19,13 @@ The braking curve ends where the UUV enters the success box (|x| < 0.1 m): insid
 reference is 0 (``box="zero"``, the tracker's and the twenty-second round's). A policy that tracks the input
 then stops at the box's edge, outside it (docs/results/safe_docking/round22). ``box="exit"`` holds instead, inside
 the box, each curve's speed at its exit, the speed with which the plant may enter the box and still coast into
-the dock inside the envelope, capped by the envelope v_limit(x) itself.
+the dock inside the envelope, capped by the envelope v_limit(x) itself. The cap binds only within ~2 mm of the
+dock (on the nominal plant v_limit(x) < its ~10 mm/s exit speed for |x| < 2 mm), and v_limit is symmetric in |x|, so
+there the input notches down to v_min and back up as the UUV crosses the dock; the twenty-third round's rung followed
+the notch with its command (1800 -> 918 -> 1800 N within 4 s on the nominal plant, most of its force's total
+variation), where the cable has no authority (g(x) ~ 0). ``box="exit_uncapped"`` holds each curve's exit speed
+inside the box without the cap: no notch. The envelope itself stays a constraint of the training (its cost), not
+of this input.
 
 It reads the normalised observation (the env's float32 (x / x_max, v / v_max)) and the cable's pull of
 each step, so the rollout (wsr_ppo.rollout.episodes) and every evaluation
@@ -41,7 +47,7 @@ from wsr_ppo.controllers.push_fit import PushFit
 class BrakingCurveInput:
     """Per environment of a batch: the braking curve's speed at x for the fitted push, / v_max [-]."""
 
-    BOXES = ("zero", "exit")
+    BOXES = ("zero", "exit", "exit_uncapped")
 
     def __init__(self, params: EnvParams, box: str = "zero"):
         if box not in self.BOXES:
@@ -52,7 +58,7 @@ class BrakingCurveInput:
         self.push_nom = nominal_dock_push(params)
         self._x, self._U, _ = braking_curves(params)
         self.box, self.reward_params = box, params.reward
-        if box == "exit":  # each column's leading zeros (inside the box) hold its first speed, at the exit
+        if box != "zero":  # each column's leading zeros (inside the box) hold its first speed, at the exit
             U = self._U.copy()
             for j in range(U.shape[1]):
                 k = int(np.argmax(U[:, j] > 0))
@@ -70,6 +76,8 @@ class BrakingCurveInput:
         u = (1 - wx) * ((1 - wa) * U[i, j] + wa * U[i, j + 1]) + wx * ((1 - wa) * U[i + 1, j] + wa * U[i + 1, j + 1])
         if self.box == "exit":
             return np.minimum(u, velocity_limit(x, self.reward_params)) / self.scale[1]
+        if self.box == "exit_uncapped":
+            return u / self.scale[1]
         return np.where(x < self._x[0], 0.0, u) / self.scale[1]  # past the dock's end of the grid: 0, as the tracker's
 
     def reset(self, obs) -> np.ndarray:

@@ -106,7 +106,7 @@ PPO_ALGO: Spec = {
     "saute": ((dict,), None, "", True),
     "told_push": ((bool,), None, "", False),
     "braking_curve": ((bool,), None, "", False),
-    "braking_curve_box": ((str,), lambda v: v in ("zero", "exit"), "'zero' or 'exit'", False),
+    "braking_curve_box": ((str,), lambda v: v in ("zero", "exit", "exit_uncapped"), "'zero', 'exit' or 'exit_uncapped'", False),
     "smooth_temporal": (_num, _nonneg, ">= 0 (CAPS's temporal weight; 0: off)", False),
 }
 #: PPO keys added after runs were saved, with the value those runs had
