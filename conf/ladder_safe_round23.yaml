@@ -48,6 +48,10 @@ validation:                 # what this round's choices are made on: seed 4242 a
 # Training: 1188-1219 s each, four at a time. As the rule says, probe_curve_exit_saute_lagrangian is a candidate
 # rung, curve_exit_saute_lagrangian below: its seeds 0 and 1 are the probe's runs, copied (the same resolved
 # config but for run_dir, checked), its seeds 2-4 trained, all before any held-out draw of this round is seen.
+# stage=export: the committed policies behind the round's headline numbers (policies/index.md; .pt only: an actor
+# that reads the braking curve has no policy.ts)
+export:
+  curve_exit_saute_lagrangian: safe_curve_round23
 rungs:
   - name: safe_docking
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"

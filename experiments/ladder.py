@@ -410,7 +410,7 @@ def export(c: dict, runs_dir: Path) -> None:
             name = f"{c['export'][v['name']]}_seed{seed}"
             cmd = "python experiments/train.py " + " ".join(v["overrides"] + [f"seed={seed}"])
             commit_policy(d, POLICIES, name, f"{v['name']}: {v['change']}", cmd, by)
-            print(f"exported {d} -> {POLICIES / name}.pt, .ts")
+            print(f"exported {d} -> {POLICIES / name}.pt" + (", .ts" if (POLICIES / f"{name}.ts").is_file() else " (no policy.ts)"))
 
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="ladder")

@@ -168,3 +168,19 @@ def test_commit_policy_writes_the_actor_its_config_and_the_index_row_replacing_o
         f"| `b_seed3` | second, again | `python train.py seed=3` | again | {kib} |"]
     commit_policy(run, pol, "c", "the | pipe", "cmd", "x")
     assert "| `c` | the  pipe | `cmd` | x |" in (pol / "index.md").read_text()  # a '|' in what would break the table
+
+
+def test_commit_policy_of_a_run_without_torchscript_writes_the_pt_alone_and_says_so(tmp_path):
+    from wsr_ppo.run import checkpoint
+    from wsr_ppo.run.export import commit_policy
+
+    run = tmp_path / "run"
+    (run / "checkpoints").mkdir(parents=True)
+    checkpoint.save(run / checkpoint.IN_RUN, {"config": {"seed": 0}, "actor": Actor().state_dict(), "episodes": 7})
+    pol = tmp_path / "policies"
+    pol.mkdir()
+    (pol / "d_seed0.ts").write_bytes(b"an older actor's")  # from an earlier export under the same name
+    size = commit_policy(run, pol, "d_seed0", "curve", "cmd", "x")
+    assert sorted(p.name for p in pol.iterdir()) == ["d_seed0.pt", "index.md"]  # the stale .ts is gone
+    assert size == (pol / "d_seed0.pt").stat().st_size
+    assert "| `d_seed0` | curve (no .ts: the run wrote no policy.ts) | `cmd` | x |" in (pol / "index.md").read_text()

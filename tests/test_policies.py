@@ -36,6 +36,26 @@ def _committed():
     return sorted(p.stem for p in POLICIES.glob("*.pt"))
 
 
+class _EachItsOwn:
+    """Policy i drives environment i; a stateful one (the braking curve's fit, Sauté's budget) is
+    started on its own environment and reads its own environment's load cell."""
+
+    reads_pull = True
+
+    def __init__(self, pols):
+        self.pols = pols
+
+    def reset(self, n: int) -> None:
+        for pol in self.pols:
+            if hasattr(pol, "reset"):
+                pol.reset(1)
+
+    def __call__(self, x, v, pull=None):
+        one = lambda a, i: None if a is None else a[i:i + 1]  # noqa: E731
+        return np.concatenate([pol(x[i:i + 1], v[i:i + 1], one(pull, i)) if getattr(pol, "reads_pull", False) else pol(x[i:i + 1], v[i:i + 1])
+                               for i, pol in enumerate(self.pols)])
+
+
 def _side_by_side(names: list[str], horizon_s: float | None = None, rest_v_tol: float | None = None) -> dict[str, dict]:
     """The deterministic policies of ``names`` on the nominal plant, each in its own environment
     of one vector env (the nominal scenario draws nothing: every environment is the same plant),
@@ -46,13 +66,9 @@ def _side_by_side(names: list[str], horizon_s: float | None = None, rest_v_tol: 
     from wsr_ppo.run.train import load_actor
 
     p = load_preset("towing")
-    pols = [force_policy(load_actor(n)[0], p, True) for n in names]
-
-    def each_its_own(x, v):
-        return np.concatenate([pol(x[i:i + 1], v[i:i + 1]) for i, pol in enumerate(pols)])
-
     per: dict = {}
-    compare.compare(p, {"all": each_its_own}, len(names), 0, horizon_s, rest_v_tol, per_episode=per, keep_runs=False)
+    compare.compare(p, {"all": _EachItsOwn([force_policy(load_actor(n)[0], p, True) for n in names])}, len(names), 0, horizon_s,
+                    rest_v_tol, per_episode=per, keep_runs=False)
     return {n: {k: float(v[i]) for k, v in per["all"].items()} for i, n in enumerate(names)}
 
 
@@ -62,8 +78,10 @@ def test_every_committed_policy_is_indexed_and_small():
     index = (POLICIES / "index.md").read_text()
     total = 0
     for n in names:
-        assert f"`{n}`" in index and (POLICIES / f"{n}.ts").is_file(), n
-        total += (POLICIES / f"{n}.pt").stat().st_size + (POLICIES / f"{n}.ts").stat().st_size
+        row = next(line for line in index.splitlines() if line.startswith(f"| `{n}` |"))
+        ts = POLICIES / f"{n}.ts"
+        assert ts.is_file() != ("(no .ts: the run wrote no policy.ts)" in row), n  # a .ts, or the row says why there is none
+        total += (POLICIES / f"{n}.pt").stat().st_size + (ts.stat().st_size if ts.is_file() else 0)
     assert total < 4 * 2**20  # the README states the size (25 policies, 3.7 MiB)
 
 

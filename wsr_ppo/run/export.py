@@ -170,16 +170,17 @@ def _quiet():
 INDEX_HEAD = ["# Committed policies", "",
               "Each `<name>.pt` holds the final actor of one training run and the run's config (no optimiser",
               "state, no critic): `python experiments/compare.py +policies.x=<name>`, `python experiments/evaluate.py checkpoint=<name>`",
-              "and `python experiments/robustness.py` load it by name; `<name>.ts` is the same deterministic policy as TorchScript",
-              "(state [x m, v m/s] in, force N out). Each row says what wrote it, at which commit.", "",
+              "and `python experiments/robustness.py` load it by name; `<name>.ts`, where the run wrote a policy.ts, is the same",
+              "deterministic policy as TorchScript (state [x m, v m/s] in, force N out; an actor that reads the braking curve has none:",
+              "its input is a numpy fit kept step by step). Each row says what wrote it, at which commit.", "",
               "| name | what | trained by | exported by | size |", "|---|---|---|---|---|"]
 
 
 def commit_policy(run_dir: str | Path, policies: str | Path, name: str, what: str, command: str, exported_by: str) -> int:
     """Write the final actor of the training run ``run_dir`` as ``<policies>/<name>.pt`` (actor
     weights, the run's config and episodes: what ``load_actor`` reads) and ``<name>.ts`` (its
-    policy.ts), and put its row into ``<policies>/index.md`` (rows of other names are kept).
-    Returns the two files' size [bytes]."""
+    policy.ts; a run that wrote none has no .ts, and its row says so), and put its row into
+    ``<policies>/index.md`` (rows of other names are kept). Returns the files' size [bytes]."""
     import shutil
 
     from wsr_ppo.run import checkpoint
@@ -188,8 +189,13 @@ def commit_policy(run_dir: str | Path, policies: str | Path, name: str, what: st
     policies.mkdir(parents=True, exist_ok=True)
     state = checkpoint.load(run_dir / checkpoint.IN_RUN)
     checkpoint.save(policies / f"{name}.pt", {"config": state["config"], "actor": state["actor"], "episodes": state["episodes"]})
-    shutil.copyfile(run_dir / "policy.ts", policies / f"{name}.ts")
-    size = (policies / f"{name}.pt").stat().st_size + (policies / f"{name}.ts").stat().st_size
+    ts = policies / f"{name}.ts"
+    if (run_dir / "policy.ts").is_file():
+        shutil.copyfile(run_dir / "policy.ts", ts)
+    else:  # no TorchScript of this actor (train.py says why in the run's log): no stale one either
+        ts.unlink(missing_ok=True)
+        what = f"{what} (no .ts: the run wrote no policy.ts)"
+    size = (policies / f"{name}.pt").stat().st_size + (ts.stat().st_size if ts.is_file() else 0)
     index = policies / "index.md"
     rows = {}
     if index.is_file():
