@@ -41,6 +41,7 @@ from __future__ import annotations
 import csv
 import json
 import os
+import shlex
 from contextlib import redirect_stderr, redirect_stdout
 from pathlib import Path
 
@@ -408,7 +409,7 @@ def export(c: dict, runs_dir: Path) -> None:
         for seed in v["seeds"]:
             d = runs_dir / f"{v['name']}_seed{seed}"
             name = f"{c['export'][v['name']]}_seed{seed}"
-            cmd = "python experiments/train.py " + " ".join(v["overrides"] + [f"seed={seed}"])
+            cmd = "python experiments/train.py " + " ".join(shlex.quote(o) for o in v["overrides"] + [f"seed={seed}"])  # as a shell takes it: '{a,b}' quoted
             commit_policy(d, POLICIES, name, f"{v['name']}: {v['change']}", cmd, by)
             print(f"exported {d} -> {POLICIES / name}.pt" + (", .ts" if (POLICIES / f"{name}.ts").is_file() else " (no policy.ts)"))
 
