@@ -649,7 +649,8 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     assert ladder["heldout_round22"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 22)))
     # the twenty-third round: round 22's two probes with the curve's exit speed held inside the success box
     twentythird = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round23.yaml"))
-    assert twentythird["rungs"][:1] == tenth["rungs"] and "export" not in twentythird
+    assert twentythird["rungs"][:1] == tenth["rungs"]
+    assert twentythird["export"] == {"curve_exit_saute_lagrangian": "safe_curve_round23"}  # its rung, committed (policies/index.md)
     assert [(p["seeds"], p["overrides"]) for p in twentythird["probes"]] == [
         (q["seeds"], [*q["overrides"], "algo.braking_curve_box=exit"]) for q in twentysecond["probes"]]
     # the probe the rule chose, as a rung on safe_docking: the same overrides, so its seeds 0 and 1 are the probe's runs
@@ -680,6 +681,15 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
         assert c["env"]["episode"]["max_steps"] * c["algo"]["batch_episodes"] == 1000 * 30 and c["total_episodes"] * 1500 == 4200 * 1000
     assert twentyfifth["robustness"]["seed"] == "${heldout_round25.seed}" and twentyfifth["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round25"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 25)))
+    # the twenty-sixth round: round 23's rung with the braking-curve input not capped inside the box, on five seeds
+    twentysixth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round26.yaml"))
+    assert strip(twentysixth["rungs"]) == strip(twentythird["rungs"]) and "export" not in twentysixth
+    uncapped = [o.replace("braking_curve_box=exit", "braking_curve_box=exit_uncapped") for o in twentythird["probes"][1]["overrides"]]
+    assert uncapped != twentythird["probes"][1]["overrides"]
+    assert [(p["seeds"], p["overrides"]) for p in twentysixth["probes"]] == [([0, 1, 2, 3, 4], uncapped)]
+    assert _compose(*twentysixth["probes"][0]["overrides"])["algo"]["braking_curve_box"] == "exit_uncapped"
+    assert twentysixth["robustness"]["seed"] == "${heldout_round26.seed}" and twentysixth["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round26"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 26)))
 
 
 def _ladder_module():
