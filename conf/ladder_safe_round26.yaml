@@ -46,6 +46,13 @@ validation:                 # what this round's choices are made on: seed 4242 a
 # is offered as a named experiment of its own (conf/experiment/safe_docking_curve.yaml), experiment=safe_docking and
 # its committed policies unchanged. The held-out draws judge it once, after the validation rows and this rule's
 # outcome are committed, whatever the outcome.
+# The probe by the rule (round26/validation.csv, 2026-12-25), against curve_exit_saute_lagrangian's five seeds:
+# **not used**, on the largest step alone. Every seed docks on the nominal plant inside the envelope (0% of the steps
+# above it), x0, v0 and tied 100%; recovery 1.103, 1.110, 1.122, 1.108, 1.091 x (mean 1.107; the rung's 1.110);
+# pooled compound 81.1% (the rung's 81.5%, -0.4); force TV 3411, 3351, 3339, 3310, 3428 N (<= 3528 N in every seed;
+# the rung's 5713-6175 N), but largest step 111, 113, 91, 98, 85 N: seeds 0 and 1 above 99 N. Those steps come where
+# the command leaves full drive (t = 16.1-16.4 s, x = 2.10-2.12 m, a monotone ramp of ~1.1 kN/s), not at the dock:
+# within 100-112 s the probe's TV is 0-215 N against the rung's ~2700 N. Training: 2204-2222 s each, five at a time.
 rungs:
   - name: safe_docking
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"
