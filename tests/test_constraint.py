@@ -690,6 +690,17 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     assert _compose(*twentysixth["probes"][0]["overrides"])["algo"]["braking_curve_box"] == "exit_uncapped"
     assert twentysixth["robustness"]["seed"] == "${heldout_round26.seed}" and twentysixth["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round26"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 26)))
+    # the twenty-seventh round: round 26's probe with the squared command step in the actor's loss, at two weights
+    twentyseventh = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round27.yaml"))
+    assert strip(twentyseventh["rungs"]) == strip(twentythird["rungs"]) and "export" not in twentyseventh
+    assert (twentyseventh["probes"][0]["name"], twentyseventh["probes"][0]["seeds"]) == ("probe_curve_uncapped", [0, 1])
+    assert twentyseventh["probes"][0]["overrides"] == twentysixth["probes"][0]["overrides"]  # round 26's runs, evaluated beside
+    assert [(p["seeds"], p["overrides"]) for p in twentyseventh["probes"][1:]] == [
+        ([0, 1], [*uncapped, f"algo.smooth_temporal={w}", "algo.smooth_temporal_power=2"]) for w in ("1.0", "10.0")]
+    assert [(c["algo"]["smooth_temporal"], c["algo"]["smooth_temporal_power"]) for c in (_compose(*p["overrides"]) for p in twentyseventh["probes"][1:])] == [
+        (1.0, 2), (10.0, 2)]
+    assert twentyseventh["robustness"]["seed"] == "${heldout_round27.seed}" and twentyseventh["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round27"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 27)))
 
 
 def _ladder_module():

@@ -44,6 +44,19 @@ def test_the_loss_is_the_mean_clipped_command_step_over_pairs_of_one_episode_by_
     want = (0.2 + 0.3 + 0.0) / 3
     assert temporal_loss(a.mu(obs), a.mu(reached), same).item() == pytest.approx(want, rel=1e-6)
     assert temporal_loss(a.mu(obs), a.mu(reached), torch.zeros(4, dtype=torch.bool)).item() == 0.0  # no pair: 0, not nan
+    # power 2: the squared steps, (0.04 + 0.09 + 0) / 3
+    assert temporal_loss(a.mu(obs), a.mu(reached), same, 2).item() == pytest.approx((0.2 ** 2 + 0.3 ** 2) / 3, rel=1e-6)
+
+
+def test_on_a_monotone_ramp_only_the_squared_step_prefers_the_gentler_ramp():
+    """A drop of 0.6 in 2 steps or in 6: |step| sums to the drop either way; step^2 is 3x less for the gentler."""
+    same = torch.ones(6, dtype=torch.bool)
+    steep = torch.tensor([0.6, 0.3, 0.0, 0.0, 0.0, 0.0, 0.0]).unsqueeze(-1)
+    gentle = torch.tensor([0.6, 0.5, 0.4, 0.3, 0.2, 0.1, 0.0]).unsqueeze(-1)
+    l1 = [temporal_loss(m[:-1], m[1:], same).item() for m in (steep, gentle)]
+    l2 = [temporal_loss(m[:-1], m[1:], same, 2).item() for m in (steep, gentle)]
+    assert l1 == pytest.approx([0.1, 0.1], rel=1e-6)
+    assert l2 == pytest.approx([2 * 0.09 / 6, 6 * 0.01 / 6], rel=1e-6)
 
 
 def test_the_pairs_are_each_valid_transition_and_the_state_it_reached_within_its_episode():
@@ -144,14 +157,30 @@ def test_the_switch_is_off_by_default_and_reaches_the_update_settings():
     for exp in ("paper", "docking", "safe_docking"):
         assert settings(_compose(f"experiment={exp}")).ppo.smooth_temporal == 0.0
     assert settings(_compose("experiment=safe_docking", "algo.smooth_temporal=0.3")).ppo.smooth_temporal == 0.3
+    assert settings(_compose("experiment=safe_docking")).ppo.smooth_temporal_power == 1
+    assert settings(_compose("experiment=safe_docking", "algo.smooth_temporal=0.3", "algo.smooth_temporal_power=2")).ppo.smooth_temporal_power == 2
 
 
-@pytest.mark.parametrize("override", ["algo.smooth_temporal=-0.1", "algo.smooth_temporal=abc"])
+def test_the_power_reaches_the_update():
+    """The same batch and seed: power 2 moves the actor otherwise than power 1, and its logged term is the squared one."""
+    actor, critic, b = _batch()
+    a1, c1, a2, c2 = (copy.deepcopy(n) for n in (actor, critic, actor, critic))
+    one = dict(update_epochs=1, num_minibatches=1, smooth_temporal=1.0)
+    with torch.no_grad():
+        want = [temporal_loss(actor.mu(b.obs), actor.mu(b.reached), b.same_episode, p).item() for p in (1, 2)]
+    out1 = update(a1, c1, *_opts(a1, c1), b, PPOSettings(**one), torch.Generator().manual_seed(1))
+    out2 = update(a2, c2, *_opts(a2, c2), b, PPOSettings(**one, smooth_temporal_power=2), torch.Generator().manual_seed(1))
+    assert [out1["losses/smoothness"], out2["losses/smoothness"]] == pytest.approx(want, rel=1e-5)  # one minibatch: the loss before the step
+    assert not torch.equal(a1.mu[0].weight, a2.mu[0].weight)
+
+
+@pytest.mark.parametrize("override", ["algo.smooth_temporal=-0.1", "algo.smooth_temporal=abc", "algo.smooth_temporal_power=3",
+                                      "algo.smooth_temporal_power=1.5"])
 def test_bad_values_are_refused_naming_the_key(override):
     from envs import ConfigError
     from wsr_ppo.run.config import settings
 
-    with pytest.raises(ConfigError, match=r"^algo\.smooth_temporal"):
+    with pytest.raises(ConfigError, match=rf"^{override.split('=')[0].replace('.', '[.]')}\b"):
         settings(_compose("experiment=safe_docking", override))
 
 

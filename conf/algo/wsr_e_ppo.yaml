@@ -71,6 +71,8 @@ smooth_temporal: 0.0        # >= 0: CAPS's temporal weight lambda_T (Mysore et a
                             # policy's mean only: reward, exploration and critics untouched. 0: off (the paper); not with residual.
                             # Measured on round 23's safe-docking rung at 0.1 and 1.0 (conf/ladder_safe_round24.yaml, _round25.yaml):
                             # it did not bring the force within the force-quality target
+smooth_temporal_power: 1    # 1: the step's size |.| (CAPS) | 2: its square (the action-rate penalty of legged-robot RL): on a
+                            # monotone ramp |.| sums to the drop however steep, the square prefers a gentler ramp (round 27)
 # Conventions of CleanRL / Stable-Baselines3 (conf/algo/cleanrl.yaml sets them, for the matched
 # validation of make validate); the values here are the paper trainer's own:
 adv_norm_scope: batch       # batch: normalise the advantages once over the batch | minibatch: per minibatch

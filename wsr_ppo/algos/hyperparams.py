@@ -35,6 +35,7 @@ class PPOSettings:
     vf_coef: float = 1.0  # weight of the value loss in the backward pass (theirs: one optimiser for both nets)
     adv_norm_std: str = "population"  # the std advantages are divided by: "population" (ours) | "unbiased" (torch's .std(): theirs)
     smooth_temporal: float = 0.0  # CAPS's temporal weight lambda_T on the deterministic command's step (0: off; wsr_ppo.algos.smoothness)
+    smooth_temporal_power: int = 1  # 1: |step| (CAPS); 2: step^2 (the action-rate penalty)
     value_clip: str = "max"  # with clip_value: "max" of clipped and unclipped squared errors (PPO2, CleanRL) | "clipped_prediction" (SB3's clip_range_vf)
 
 

@@ -211,7 +211,7 @@ def start_update(actor, critic, opt_actor, opt_critic, batch: Batch, s: PPOSetti
             pg_loss, ratio = clipped_surrogate(logp, logp_old, adv, s.clip_coef)
             actor_loss = pg_loss - s.ent_coef * entropy if s.ent_coef else pg_loss
             if s.smooth_temporal:  # CAPS's temporal term on the deterministic command (wsr_ppo.algos.smoothness)
-                smooth = temporal_loss(mu, mu_reached, batch.same_episode[idx])
+                smooth = temporal_loss(mu, mu_reached, batch.same_episode[idx], s.smooth_temporal_power)
                 actor_loss = actor_loss + s.smooth_temporal * smooth
                 smooth_sum += smooth.detach()
             losses = {"policy loss": actor_loss}
@@ -260,7 +260,7 @@ def start_update(actor, critic, opt_actor, opt_critic, batch: Batch, s: PPOSetti
         out["losses/first_ratio_dev"] = first_ratio_dev  # |ratio - 1| on the first minibatch: must be ~0
         out["charts/policy_std"] = policy_std
         if s.smooth_temporal:
-            out["losses/smoothness"] = smooth_sum.item() / count  # mean command step along the pairs [action units]
+            out["losses/smoothness"] = smooth_sum.item() / count  # mean command step (power 2: squared) along the pairs [action units]
         if cost is not None:
             out["losses/cost_value_loss"] = sum(float(c) for c in losses[1]) / count
             out["losses/cost_explained_variance"] = float(explained_variance(batch.cost_values, batch.cost_returns))

@@ -9,6 +9,11 @@ reward, the exploration noise and the critics are untouched. Where the command h
 has no braking authority at the dock, g(x) -> 0), the surrogate leaves the mean free to chatter; this term
 is then all that shapes it, on the states training visits (on round 23's safe-docking rung it did not bring
 the force within issue 19's target: conf/ladder_safe_round24.yaml, _round25.yaml).
+
+With ``algo.smooth_temporal_power: 2`` the step is squared, E[(clip(mu(s_t)) - clip(mu(s_t+1)))^2]: the
+action-rate penalty of legged-robot RL (e.g. legged_gym's ``action_rate``), here on the mean. On a monotone
+ramp |step| sums to the drop however steep the ramp is, so the first power cannot prefer a gentler one; the
+square can (n steps of d/n cost d^2/n), and leaves small steps nearly free (the gradient 2 lambda_T x step).
 """
 
 from __future__ import annotations
@@ -29,10 +34,12 @@ def pairs(obs: torch.Tensor, next_obs: torch.Tensor | None, terminated: torch.Te
     return reached[valid], ~(terminated | truncated)[valid]
 
 
-def temporal_loss(mu: torch.Tensor, mu_reached: torch.Tensor, same_episode: torch.Tensor) -> torch.Tensor:
-    """Mean |clip(mu(s)) - clip(mu(s'))| (summed over action dimensions) over the pairs of one
+def temporal_loss(mu: torch.Tensor, mu_reached: torch.Tensor, same_episode: torch.Tensor, power: int = 1) -> torch.Tensor:
+    """Mean |clip(mu(s)) - clip(mu(s'))|^power (summed over action dimensions) over the pairs of one
     episode; 0 when the minibatch holds none. ``mu``, ``mu_reached``: the actor's means at the states
-    and at the states they reached (the PPO update computes both in one pass), differentiable."""
-    step = (mu.clamp(-1.0, 1.0) - mu_reached.clamp(-1.0, 1.0)).abs().sum(-1)
+    and at the states they reached (the PPO update computes both in one pass), differentiable;
+    ``power``: 1 (CAPS) or 2 (the squared step)."""
+    diff = mu.clamp(-1.0, 1.0) - mu_reached.clamp(-1.0, 1.0)
+    step = (diff.abs() if power == 1 else diff.square()).sum(-1)
     w = same_episode.to(step.dtype)
     return (step * w).sum() / w.sum().clamp(min=1.0)

@@ -1,0 +1,68 @@
+# experiments/ladder.py --config-name ladder_safe_round27: the safe-docking ladder's twenty-seventh round
+# (2026-12-25), judged on its own held-out seed (conf/ladder_safe.yaml: heldout_round27, committed alone in
+# e3d964a before this round's switch, config or runs), beside the rungs it branches from and the classical
+# controllers on the same draws:
+#   python experiments/ladder.py --config-name ladder_safe_round27 stage=train
+#   python experiments/ladder.py --config-name ladder_safe_round27 stage=validation
+#   python experiments/ladder.py --config-name ladder_safe_round27 stage=evaluate
+# Why this round: round 26's probe_curve_uncapped meets the force TV target in all five seeds (3310-3428 N), keeps
+# the rung's compound share and recovery, and misses the largest-step target in two (111 and 113 N against 99 N).
+# Those steps lie on a monotone ramp where the command leaves full drive (t ~ 16 s, x ~ 2.1 m, ~1.1 kN/s), read
+# from the probe's nominal trajectories after its rule's outcome was committed. CAPS's term, |step| (round 24),
+# sums to the ramp's drop however steep the ramp is, so it cannot prefer a gentler one; the squared step (the
+# action-rate penalty of legged-robot RL) can, and leaves small steps nearly free. The two probes add it to
+# probe_curve_uncapped at two weights a decade apart, fixed before training: 1.0 and 10.0 (per squared action
+# unit, F_max / 2 = 900 N: a 111 N step, 0.123 units, gets a gradient of 2 x w x 0.123 = 0.25 w, against CAPS's
+# uniform 1.0 at round 24's weight 1.0, which took seed 0's onset step from 131 to 70 N but lost 5 points of the
+# compound draws; a 10 N step gets 0.022 w).
+defaults:
+  - ladder_safe
+  - _self_
+
+out_dir: docs/results/safe_docking/round27
+robustness:                 # held out: the twenty-seventh round's own seed, 1000 distinct draws per scenario
+  episodes: ${heldout_round27.episodes}
+  seed: ${heldout_round27.seed}
+  scenarios: [initial_position, initial_velocity, compound, compound_tied]
+validation:                 # what this round's choices are made on: seed 4242 as in rounds 3-26
+  seed: 4242
+  episodes: 200
+  scenarios: [initial_position, initial_velocity, compound, compound_tied]
+
+# The rule (written 2026-12-25, before the two probes below were trained): round 24's. Each probe is screened on
+# seeds 0 and 1 against round 23's rung curve_exit_saute_lagrangian seeds 0 and 1 on the same validation draws
+# (nominal 1.118 and 1.094 x the bound, mean 1.106; docked inside the envelope, pooled: x0 and v0 100%, compound
+# 83.25%, tied 100%). A probe "is used" if
+#   - both its seeds dock on the nominal plant inside the envelope (<= 0.5% of the steps above it, <= 0.5 mm/s
+#     over), evaluated to 200 s as every run;
+#   - both meet issue 19's force-quality target: force TV <= 3528 N and largest step <= 99 N;
+#   - pooled, it loses no more than 2 points docked inside the envelope on any of the four scenarios;
+#   - its mean nominal recovery is no more than 0.02 x the bound above 1.106.
+# If both are used, the one with the higher pooled validation compound share is the candidate rung (a tie: the
+# smaller weight). The candidate's seeds 2-4 are trained before any held-out draw of this round is seen; a probe
+# that is not used is evaluated on the held-out draws once, on its two seeds, after the validation rows and this
+# rule's outcome are committed. probe_curve_uncapped (round 26, seeds 0 and 1) is evaluated beside them.
+rungs:
+  - name: safe_docking
+    change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"
+    policies: safe_docking_seed{seed}
+    overrides: [experiment=safe_docking]
+  - name: curve_exit_saute_lagrangian
+    change: "round 23's rung: safe_docking with Sauté's per-episode safety budget on its PPO-Lagrangian and the measured plant's braking curve as an input (the exit speed held inside the success box, capped by the envelope); the runs of conf/ladder_safe_round23.yaml"
+    base: safe_docking
+    overrides: ["algo.saute={budget:1.0,unsafe_reward:-12.5}", algo.braking_curve=true, algo.braking_curve_box=exit]
+probes:
+  - name: probe_curve_uncapped
+    change: "round 26's probe: round 23's rung with the braking-curve input's exit speed not capped by the envelope inside the success box (algo.braking_curve_box=exit_uncapped); its runs of conf/ladder_safe_round26.yaml"
+    seeds: [0, 1]
+    overrides: [experiment=safe_docking, "algo.saute={budget:1.0,unsafe_reward:-12.5}", algo.braking_curve=true, algo.braking_curve_box=exit_uncapped]
+  - name: probe_uncapped_rate_1
+    change: "probe_curve_uncapped with the squared step of the deterministic command in the actor's loss, weight 1.0 (algo.smooth_temporal=1.0, algo.smooth_temporal_power=2)"
+    seeds: [0, 1]
+    overrides: [experiment=safe_docking, "algo.saute={budget:1.0,unsafe_reward:-12.5}", algo.braking_curve=true, algo.braking_curve_box=exit_uncapped,
+                algo.smooth_temporal=1.0, algo.smooth_temporal_power=2]
+  - name: probe_uncapped_rate_10
+    change: "probe_curve_uncapped with the squared step of the deterministic command in the actor's loss, weight 10.0 (algo.smooth_temporal=10.0, algo.smooth_temporal_power=2)"
+    seeds: [0, 1]
+    overrides: [experiment=safe_docking, "algo.saute={budget:1.0,unsafe_reward:-12.5}", algo.braking_curve=true, algo.braking_curve_box=exit_uncapped,
+                algo.smooth_temporal=10.0, algo.smooth_temporal_power=2]
