@@ -42,6 +42,15 @@ validation:                 # what this round's choices are made on: seed 4242 a
 # smaller weight). The candidate's seeds 2-4 are trained before any held-out draw of this round is seen; a probe
 # that is not used is evaluated on the held-out draws once, on its two seeds, after the validation rows and this
 # rule's outcome are committed. probe_curve_uncapped (round 26, seeds 0 and 1) is evaluated beside them.
+# The probes by the rule (round27/validation.csv, seeds 0 and 1, 2026-12-25), against curve_exit_saute_lagrangian
+# seeds 0 and 1. probe_uncapped_rate_10: **used**. Both seeds dock on the nominal plant inside the envelope (0% of
+# the steps above it) at 1.110 and 1.126 x (mean 1.118, +0.012: within 0.02), x0, v0 and tied 100%, compound 81.0%
+# and 86.0% (pooled 83.5%, +0.25), and both meet force quality: TV 3309 and 3467 N, largest step 74 and 66 N.
+# probe_uncapped_rate_1: not used; seed 0's largest step is 132 N (seed 1: 91 N; TV 3355 and 3371 N), at 1.108 and
+# 1.095 x, compound 80.5% and 84.0% (pooled 82.25%, -1.0). Training: 2089-2100 s each, four at a time beside round
+# 26's held-out evaluation. As the rule says, probe_uncapped_rate_10 is the candidate rung, curve_uncapped_rate_10
+# below: its seeds 0 and 1 are the probe's runs, copied (the same resolved config but for run_dir), its seeds 2-4
+# trained, all before any held-out draw of this round is seen.
 rungs:
   - name: safe_docking
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"
@@ -51,6 +60,11 @@ rungs:
     change: "round 23's rung: safe_docking with Sauté's per-episode safety budget on its PPO-Lagrangian and the measured plant's braking curve as an input (the exit speed held inside the success box, capped by the envelope); the runs of conf/ladder_safe_round23.yaml"
     base: safe_docking
     overrides: ["algo.saute={budget:1.0,unsafe_reward:-12.5}", algo.braking_curve=true, algo.braking_curve_box=exit]
+  - name: curve_uncapped_rate_10
+    change: "round 23's rung with the braking-curve input not capped inside the success box (algo.braking_curve_box=exit_uncapped) and the squared step of the deterministic command in the actor's loss, weight 10 (algo.smooth_temporal=10.0, algo.smooth_temporal_power=2): probe_uncapped_rate_10 on 5 seeds"
+    base: safe_docking
+    overrides: ["algo.saute={budget:1.0,unsafe_reward:-12.5}", algo.braking_curve=true, algo.braking_curve_box=exit_uncapped, algo.smooth_temporal=10.0,
+                algo.smooth_temporal_power=2]
 probes:
   - name: probe_curve_uncapped
     change: "round 26's probe: round 23's rung with the braking-curve input's exit speed not capped by the envelope inside the success box (algo.braking_curve_box=exit_uncapped); its runs of conf/ladder_safe_round26.yaml"
