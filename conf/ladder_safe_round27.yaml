@@ -51,6 +51,18 @@ validation:                 # what this round's choices are made on: seed 4242 a
 # 26's held-out evaluation. As the rule says, probe_uncapped_rate_10 is the candidate rung, curve_uncapped_rate_10
 # below: its seeds 0 and 1 are the probe's runs, copied (the same resolved config but for run_dir), its seeds 2-4
 # trained, all before any held-out draw of this round is seen.
+# The candidate's five seeds on the validation draws (round27/validation.csv, 2026-12-25), before any held-out draw:
+# every seed docks on the nominal plant inside the envelope (0% of the steps above it) at 1.110, 1.126, 1.123, 1.093,
+# 1.090 x the bound (mean 1.108, median 1.111; the rung's 1.110 and 1.109; experiment=safe_docking's 1.149 and 1.127),
+# x0, v0 and tied 100%, compound 81.0-86.0% (pooled 82.4%; the rung's 81.5%, safe_docking's 74.7%), and meets force
+# quality in every seed: TV 3309-3467 N, largest step 30-74 N (safe_docking's 3228-3431 N, 55-74 N). It keeps more of
+# the compound draws than experiment=safe_docking at a mean nominal recovery no slower, so, as round 26's rule set
+# for its probe, it is offered as a named experiment of its own, experiment=safe_docking_curve
+# (conf/experiment/safe_docking_curve.yaml, the same resolved config; experiment=safe_docking and its committed
+# policies unchanged), its five policies committed (stage=export). Training: 1016-1020 s each, three at a time.
+# stage=export: the committed policies behind the round's headline numbers (policies/index.md; .pt only)
+export:
+  curve_uncapped_rate_10: safe_curve
 rungs:
   - name: safe_docking
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"

@@ -692,10 +692,13 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     assert ladder["heldout_round26"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 26)))
     # the twenty-seventh round: round 26's probe with the squared command step in the actor's loss, at two weights
     twentyseventh = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round27.yaml"))
-    assert strip(twentyseventh["rungs"][:2]) == strip(twentythird["rungs"]) and "export" not in twentyseventh
+    assert strip(twentyseventh["rungs"][:2]) == strip(twentythird["rungs"]) and twentyseventh["export"] == {"curve_uncapped_rate_10": "safe_curve"}
     candidate = twentyseventh["rungs"][2]  # the rule's outcome: probe_uncapped_rate_10 on five seeds
     assert (candidate["name"], candidate["base"]) == ("curve_uncapped_rate_10", "safe_docking")
     assert ["experiment=safe_docking", *candidate["overrides"]] == twentyseventh["probes"][2]["overrides"]
+    # experiment=safe_docking_curve is that rung, as one key
+    unset = lambda c: {**c, "run_dir": None}  # noqa: E731
+    assert unset(_compose("experiment=safe_docking_curve")) == unset(_compose(*twentyseventh["probes"][2]["overrides"]))
     assert (twentyseventh["probes"][0]["name"], twentyseventh["probes"][0]["seeds"]) == ("probe_curve_uncapped", [0, 1])
     assert twentyseventh["probes"][0]["overrides"] == twentysixth["probes"][0]["overrides"]  # round 26's runs, evaluated beside
     assert [(p["seeds"], p["overrides"]) for p in twentyseventh["probes"][1:]] == [
