@@ -1,6 +1,6 @@
 """The committed policies (policies/index.md) reload and reproduce the committed nominal comparison
 rows they stand behind, without training: docs/results/safe_docking/validation.csv,
-round3/, round9/ and round23/validation.csv (the docking and safe-docking variants' and round 23's rung's nominal
+round3/, round9/, round23/ and round27/validation.csv (the docking, safe-docking and safe_docking_curve variants' and round 23's rung's nominal
 columns, 200 s, the same as variants.csv's) and
 docs/results/reproduce/nominal.csv (the paper-settings seeds, 100 s)."""
 
@@ -19,7 +19,8 @@ SAFE = ROOT / "docs" / "results" / "safe_docking"
 REPRODUCE = ROOT / "docs" / "results" / "reproduce"
 #: policy name prefix -> (the validation.csv of its ladder round, its rung there: the round's `export`)
 RUNGS = {"docking": (SAFE, "docking"), "safe_docking_round3": (SAFE / "round3", "initial_spread"), "safe_sensors": (SAFE, "sensors"),
-         "safe_docking": (SAFE / "round9", "standardized_cost_0999"), "safe_curve_round23": (SAFE / "round23", "curve_exit_saute_lagrangian")}
+         "safe_docking": (SAFE / "round9", "standardized_cost_0999"), "safe_curve_round23": (SAFE / "round23", "curve_exit_saute_lagrangian"),
+         "safe_curve": (SAFE / "round27", "curve_uncapped_rate_10")}
 #: policy name prefix -> agent of conf/reproduce.yaml (its `export`)
 AGENTS = {"paper": "wsr_e_ppo"}
 
@@ -82,7 +83,7 @@ def test_every_committed_policy_is_indexed_and_small():
         ts = POLICIES / f"{n}.ts"
         assert ts.is_file() != ("(no .ts: the run wrote no policy.ts)" in row), n  # a .ts, or the row says why there is none
         total += (POLICIES / f"{n}.pt").stat().st_size + (ts.stat().st_size if ts.is_file() else 0)
-    assert total < 6 * 2**20  # the README states the size (30 policies, 4.1 MiB)
+    assert total < 6 * 2**20  # the README states the size (35 policies, 4.5 MiB)
 
 
 @pytest.mark.slow
