@@ -58,7 +58,8 @@ validation:                 # what this round's choices are made on: seed 4242 a
 # quality in every seed: TV 3309-3467 N, largest step 30-74 N (safe_docking's 3228-3431 N, 55-74 N). It keeps more of
 # the compound draws than experiment=safe_docking at a mean nominal recovery no slower, so, as round 26's rule set
 # for its probe, it is offered as a named experiment of its own, experiment=safe_docking_curve
-# (conf/experiment/safe_docking_curve.yaml, the same resolved config; experiment=safe_docking and its committed
+# (conf/experiment/safe_docking_curve.yaml with conf/algo/safe_docking_curve.yaml: the same resolved config but for
+# algo.name, its output folder, so that algo=<other> composes beside it; experiment=safe_docking and its committed
 # policies unchanged), its five policies committed (stage=export). Training: 1016-1020 s each, three at a time.
 # stage=export: the committed policies behind the round's headline numbers (policies/index.md; .pt only)
 export:

@@ -696,8 +696,8 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     candidate = twentyseventh["rungs"][2]  # the rule's outcome: probe_uncapped_rate_10 on five seeds
     assert (candidate["name"], candidate["base"]) == ("curve_uncapped_rate_10", "safe_docking")
     assert ["experiment=safe_docking", *candidate["overrides"]] == twentyseventh["probes"][2]["overrides"]
-    # experiment=safe_docking_curve is that rung, as one key
-    unset = lambda c: {**c, "run_dir": None}  # noqa: E731
+    # experiment=safe_docking_curve is that rung, as one key (its algo's name aside: the output folder)
+    unset = lambda c: {**c, "run_dir": None, "algo": {**c["algo"], "name": None}}  # noqa: E731
     assert unset(_compose("experiment=safe_docking_curve")) == unset(_compose(*twentyseventh["probes"][2]["overrides"]))
     assert (twentyseventh["probes"][0]["name"], twentyseventh["probes"][0]["seeds"]) == ("probe_curve_uncapped", [0, 1])
     assert twentyseventh["probes"][0]["overrides"] == twentysixth["probes"][0]["overrides"]  # round 26's runs, evaluated beside
