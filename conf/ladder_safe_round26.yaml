@@ -10,7 +10,7 @@
 # algo.braking_curve_box=exit the braking-curve input inside the success box is min(exit speed, v_limit(x)), and
 # v_limit(x) = max(v_min, sqrt(2 a_p |x|)) falls below the ~10 mm/s exit speed within ~2 mm of the dock on either
 # side, so the input notches 0.20 -> 0.12 -> 0.20 (x v_max) across the crossing and the command follows it
-# (seed 0, the nominal plant: 1800 -> 918 -> 1800 N within 4 s). Measured (2026-12-25, before this config, on the
+# (the nominal plant: seed 0 1785 -> 612 -> 1800 N over 104.7-108.3 s). Measured (2026-12-25, before this config, on the
 # nominal plant only: no validation or held-out draw): the same trained actors of the rung, seeds 0 and 1, with the
 # input's cap removed (algo.braking_curve_box=exit_uncapped, wsr_ppo/rollout/braking_curve.py) dock as before at
 # the same recovery (1.118, 1.094 x the bound, to 4 digits, 0% of the steps above the envelope) with a force TV of

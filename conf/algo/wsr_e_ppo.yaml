@@ -64,7 +64,7 @@ braking_curve_box: zero     # the input inside the success box, where each braki
                             # reference, round 22) | exit (each curve's speed at its exit, capped by the envelope: round 22's
                             # policies tracked the zero and stopped at the box's edge, outside it) | exit_uncapped (the
                             # exit speed without the cap, which binds only within ~2 mm of the dock and notches the input
-                            # there: round 23's rung's command followed the notch, 1800 -> 918 -> 1800 N; round 26)
+                            # there: round 23's rung's command followed the notch, 1785 -> 612 -> 1800 N; round 26)
 smooth_temporal: 0.0        # >= 0: CAPS's temporal weight lambda_T (Mysore et al. 2021): the actor's loss gains lambda_T x the
                             # mean |clip(mu(s_t)) - clip(mu(s_t+1))| over consecutive states of an episode, the deterministic
                             # command's step [action units, F_max / 2 = 900 N each] (wsr_ppo/algos/smoothness.py). On the

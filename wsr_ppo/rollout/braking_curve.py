@@ -22,7 +22,7 @@ the box, each curve's speed at its exit, the speed with which the plant may ente
 the dock inside the envelope, capped by the envelope v_limit(x) itself. The cap binds only within ~2 mm of the
 dock (on the nominal plant v_limit(x) < its ~10 mm/s exit speed for |x| < 2 mm), and v_limit is symmetric in |x|, so
 there the input notches down to v_min and back up as the UUV crosses the dock; the twenty-third round's rung followed
-the notch with its command (1800 -> 918 -> 1800 N within 4 s on the nominal plant, most of its force's total
+the notch with its command (seed 0 on the nominal plant: 1785 -> 612 -> 1800 N within 3.6 s, most of its force's total
 variation), where the cable has no authority (g(x) ~ 0). ``box="exit_uncapped"`` holds each curve's exit speed
 inside the box without the cap: no notch. The envelope itself stays a constraint of the training (its cost), not
 of this input.
