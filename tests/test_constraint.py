@@ -707,6 +707,20 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
         (1.0, 2), (10.0, 2)]
     assert twentyseventh["robustness"]["seed"] == "${heldout_round27.seed}" and twentyseventh["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round27"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 27)))
+    # the twenty-eighth round: experiment=safe_docking_curve with the term's neighbours frozen, and with less noise
+    twentyeighth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round28.yaml"))
+    assert [(r["name"], r["policies"]) for r in twentyeighth["rungs"]] == [("safe_docking", "safe_docking_seed{seed}"), ("safe_docking_curve", "safe_curve_seed{seed}")]
+    assert strip(twentyeighth["rungs"][:1]) == strip(twentyseventh["rungs"][:1]) and twentyeighth["rungs"][1]["base"] == "safe_docking"
+    assert twentyeighth["rungs"][1]["overrides"] == candidate["overrides"]  # round 27's rung: experiment=safe_docking_curve
+    frozen = ["experiment=safe_docking_curve", "algo.smooth_temporal_neighbours=frozen"]
+    assert [(p["name"], p["seeds"], p["overrides"]) for p in twentyeighth["probes"]] == [
+        ("probe_frozen", [0, 1], frozen), ("probe_frozen_std", [0, 1], [*frozen, "algo.log_std_init=-1.0"])]
+    curve = _compose("experiment=safe_docking_curve")
+    for probe, changed in zip(twentyeighth["probes"], ({"smooth_temporal_neighbours": "frozen"},
+                                                       {"smooth_temporal_neighbours": "frozen", "log_std_init": -1.0})):
+        assert _compose(*probe["overrides"]) == {**curve, "algo": {**curve["algo"], **changed}}  # each changes only what it says
+    assert twentyeighth["robustness"]["seed"] == "${heldout_round28.seed}" and twentyeighth["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round28"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 28)))
 
 
 def _ladder_module():

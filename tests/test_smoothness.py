@@ -12,7 +12,7 @@ from torch import nn
 
 from wsr_ppo.algos.networks import Actor, Critic
 from wsr_ppo.algos.ppo import Batch, PPOSettings, make_batch, update
-from wsr_ppo.algos.smoothness import pairs, temporal_loss
+from wsr_ppo.algos.smoothness import frozen_neighbours, neighbour_loss, pairs, temporal_loss
 from wsr_ppo.rollout.episodes import Rollout
 from tests.test_constraint import _compose
 
@@ -175,7 +175,8 @@ def test_the_power_reaches_the_update():
 
 
 @pytest.mark.parametrize("override", ["algo.smooth_temporal=-0.1", "algo.smooth_temporal=abc", "algo.smooth_temporal_power=3",
-                                      "algo.smooth_temporal_power=1.5"])
+                                      "algo.smooth_temporal_power=1.5", "algo.smooth_temporal_neighbours=both",
+                                      "algo.smooth_temporal_neighbours=1"])
 def test_bad_values_are_refused_naming_the_key(override):
     from envs import ConfigError
     from wsr_ppo.run.config import settings
@@ -190,6 +191,94 @@ def test_with_a_residual_actor_the_switch_is_refused():
 
     with pytest.raises(ConfigError, match=r"^algo\.smooth_temporal"):
         settings(_compose("experiment=safe_docking", "algo=safe_docking_residual", "algo.smooth_temporal=0.1"))
+
+
+# --- algo.smooth_temporal_neighbours: frozen (round 28)
+
+def test_the_frozen_neighbours_are_each_transitions_next_and_previous_state_within_its_episode():
+    T, B = 3, 2
+    mu = torch.arange((T + 1) * B, dtype=torch.float32).reshape(T + 1, B, 1)  # mu at (t, b) = 2 t + b
+    term = torch.tensor([[False, False], [False, True], [False, False]])
+    trunc = torch.tensor([[False, False], [False, False], [True, False]])
+    valid = torch.tensor([[True, True], [True, True], [True, False]])  # env 1 ended at step 1
+    nxt, nxt_same, prev, prev_same = frozen_neighbours(mu, mu[1:], term, trunc, valid)
+    # valid's order: (0,0) (0,1) (1,0) (1,1) (2,0)
+    assert nxt.squeeze(-1).tolist() == [2, 3, 4, 5, 6] and nxt_same.tolist() == [True, True, True, False, False]
+    assert prev_same.tolist() == [False, False, True, True, True]  # no state before t = 0
+    assert prev.squeeze(-1)[prev_same].tolist() == [0, 1, 2]
+    # an episode that ended at t - 1 is not the previous state's: fixed-length rollouts restart there
+    _, _, _, prev_same = frozen_neighbours(mu, mu[1:], term, trunc, torch.ones(T, B, dtype=torch.bool))
+    assert prev_same.tolist() == [False, False, True, True, True, False]
+
+
+def test_the_frozen_term_by_hand_and_its_gradient_is_the_live_terms_where_every_neighbour_is_a_row():
+    """One episode s_0..s_4, all in one minibatch: the live term's gradient (both states of each pair) is
+    the frozen term's at the same parameters, for either power; its reported step is the live term."""
+    obs = torch.tensor([[0.1, 0.0], [0.3, 0.1], [0.2, 0.3], [0.4, -0.1], [0.9, 0.4]])
+    for power in (1, 2):
+        live, frozen = _actor_by_hand(), _actor_by_hand()
+        mu_l = live.mu(obs)
+        loss_l = temporal_loss(mu_l[:-1], mu_l[1:], torch.ones(4, dtype=torch.bool), power)
+        loss_l.backward()
+        with torch.no_grad():
+            m = frozen.mu(obs)
+        rows = obs[:-1]  # the four transitions; the last state is the one the last transition reached
+        prev = torch.cat((torch.zeros(1, 1), m[:3]))
+        loss_f, step = neighbour_loss(frozen.mu(rows), m[1:], torch.ones(4, dtype=torch.bool), prev,
+                                      torch.tensor([False, True, True, True]), power)
+        loss_f.backward()
+        # mu: 0.2, 0.5, 0.1, 0.9, 1.4 (clipped to 1); the steps 0.3, 0.4, 0.8, 0.1
+        steps = torch.tensor([0.3, 0.4, 0.8, 0.1]) ** power
+        assert step.item() == pytest.approx(steps.mean().item(), rel=1e-5) == pytest.approx(loss_l.item(), rel=1e-5)
+        assert loss_f.item() == pytest.approx((steps.sum() + steps[:3].sum()).item() / 4, rel=1e-5)
+        # s_4's mean is not a row of the frozen form: its gradient is the part of the live one it loses,
+        # and in the clipped range (mu 1.4) there is none
+        assert torch.allclose(live.mu.w.grad, frozen.mu.w.grad, atol=1e-6)
+
+
+def test_make_batch_carries_the_frozen_neighbours_only_with_the_switch():
+    torch.manual_seed(0)
+    actor, critic, ro = Actor(), Critic(), _rollout()
+    live = make_batch(ro, actor, critic, PPOSettings(smooth_temporal=0.5))
+    frozen = make_batch(ro, actor, critic, PPOSettings(smooth_temporal=0.5, smooth_temporal_neighbours="frozen"))
+    assert live.mu_next is None and frozen.reached is None and not frozen.mu_next.requires_grad
+    for k in ("obs", "actions", "logp", "advantages", "returns", "values", "same_episode"):
+        assert torch.equal(getattr(live, k), getattr(frozen, k))
+    with torch.no_grad():  # to float tolerance: the pass over all the states blocks its products otherwise
+        assert torch.allclose(frozen.mu_next, actor.mu(ro.obs[1:][ro.valid]), rtol=1e-5, atol=1e-7)
+    assert torch.equal(make_batch(ro, actor, critic, PPOSettings(smooth_temporal_neighbours="frozen")).obs, live.obs)
+    assert make_batch(ro, actor, critic, PPOSettings(smooth_temporal_neighbours="frozen")).mu_next is None  # the term off: nothing
+
+
+def test_the_frozen_form_moves_the_actor_only_and_reports_the_live_forms_step():
+    """The same batch and seed: the frozen form reports the live form's mean step before its first step (one
+    minibatch), moves the mean network and not the log-std (the surrogate's alone), and leaves the critics as
+    the live form does."""
+    actor, critic, ro = Actor(), Critic(), _rollout(T=8, B=2)
+    ro.terminated[:] = False
+    ro.valid[:] = True
+    torch.manual_seed(3)
+    s = dict(update_epochs=1, num_minibatches=1, smooth_temporal=5.0, smooth_temporal_power=2, max_grad_norm=None)
+    a_l, c_l, a_f, c_f, a_0, c_0 = (copy.deepcopy(n) for n in (actor, critic) * 3)
+    b_l = make_batch(ro, a_l, c_l, PPOSettings(**s))
+    b_f = make_batch(ro, a_f, c_f, PPOSettings(**s, smooth_temporal_neighbours="frozen"))
+    out_l = update(a_l, c_l, *_opts(a_l, c_l), b_l, PPOSettings(**s), torch.Generator().manual_seed(1))
+    out_f = update(a_f, c_f, *_opts(a_f, c_f), b_f, PPOSettings(**s, smooth_temporal_neighbours="frozen"), torch.Generator().manual_seed(1))
+    update(a_0, c_0, *_opts(a_0, c_0), make_batch(ro, a_0, c_0, PPOSettings()), PPOSettings(**{**s, "smooth_temporal": 0.0}),
+           torch.Generator().manual_seed(1))
+    assert out_f["losses/smoothness"] == pytest.approx(out_l["losses/smoothness"], rel=1e-5)
+    for x, y in zip(c_l.parameters(), c_f.parameters()):
+        assert torch.equal(x, y)
+    assert torch.equal(a_l.log_std, a_f.log_std) and torch.equal(a_f.log_std, a_0.log_std)
+    assert not torch.equal(a_f.mu[0].weight, a_0.mu[0].weight)
+
+
+def test_the_neighbours_switch_is_live_by_default_and_reaches_the_update_settings():
+    from wsr_ppo.run.config import settings
+
+    for exp in ("paper", "docking", "safe_docking", "safe_docking_curve"):
+        assert settings(_compose(f"experiment={exp}")).ppo.smooth_temporal_neighbours == "live"
+    assert settings(_compose("experiment=safe_docking_curve", "algo.smooth_temporal_neighbours=frozen")).ppo.smooth_temporal_neighbours == "frozen"
 
 
 @pytest.mark.slow

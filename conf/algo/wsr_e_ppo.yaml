@@ -73,6 +73,10 @@ smooth_temporal: 0.0        # >= 0: CAPS's temporal weight lambda_T (Mysore et a
                             # it did not bring the force within the force-quality target
 smooth_temporal_power: 1    # 1: the step's size |.| (CAPS) | 2: its square (the action-rate penalty of legged-robot RL): on a
                             # monotone ramp |.| sums to the drop however steep, the square prefers a gentler ramp (round 27)
+smooth_temporal_neighbours: live  # live: the mean network runs over the states and the states they reached, both with
+                            # gradient | frozen: each state's mean against its two neighbours' in the episode, frozen at the
+                            # update's start (the rollout policy's): the same gradient an epoch sums at the update's start,
+                            # the pass over half the rows (round 28: for issue 19's 5-minute run)
 # Conventions of CleanRL / Stable-Baselines3 (conf/algo/cleanrl.yaml sets them, for the matched
 # validation of make validate); the values here are the paper trainer's own:
 adv_norm_scope: batch       # batch: normalise the advantages once over the batch | minibatch: per minibatch

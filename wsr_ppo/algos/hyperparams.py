@@ -36,6 +36,7 @@ class PPOSettings:
     adv_norm_std: str = "population"  # the std advantages are divided by: "population" (ours) | "unbiased" (torch's .std(): theirs)
     smooth_temporal: float = 0.0  # CAPS's temporal weight lambda_T on the deterministic command's step (0: off; wsr_ppo.algos.smoothness)
     smooth_temporal_power: int = 1  # 1: |step| (CAPS); 2: step^2 (the action-rate penalty)
+    smooth_temporal_neighbours: str = "live"  # "live": both states' means in the pass; "frozen": the neighbours' at the update's start
     value_clip: str = "max"  # with clip_value: "max" of clipped and unclipped squared errors (PPO2, CleanRL) | "clipped_prediction" (SB3's clip_range_vf)
 
 

@@ -11,7 +11,8 @@ with ``standardize_cost_advantages`` it is also divided by its std, as the rewar
 two advantages of unit spread, whatever the cost's discount).
 
 With ``smooth_temporal`` > 0 the actor's loss also carries CAPS's temporal term on the deterministic
-command (wsr_ppo.algos.smoothness): the batch then holds the state each transition reached.
+command (wsr_ppo.algos.smoothness): the batch then holds the state each transition reached, or with
+``smooth_temporal_neighbours: frozen`` its two neighbours' means at the update's start.
 """
 
 from __future__ import annotations
@@ -26,7 +27,7 @@ from torch import nn
 from wsr_ppo.algos.gae import gae
 from wsr_ppo.algos.hyperparams import PPOSettings
 from wsr_ppo.algos.losses import approx_kl, clip_fraction, clipped_surrogate, explained_variance, normalize, value_loss
-from wsr_ppo.algos.smoothness import pairs, temporal_loss
+from wsr_ppo.algos.smoothness import frozen_neighbours, neighbour_loss, pairs, temporal_loss
 from wsr_ppo.rollout.episodes import Rollout
 
 __all__ = ["Batch", "PPOSettings", "anneal_lr", "critics_apart", "fit_critics", "make_batch", "start_update", "update"]
@@ -50,6 +51,11 @@ class Batch:
     # next state of the same episode (wsr_ppo.algos.smoothness)
     reached: torch.Tensor | None = None
     same_episode: torch.Tensor | None = None
+    # smooth_temporal_neighbours: frozen (None otherwise): the means, without gradient, at the state each
+    # transition reached (its flag: same_episode) and at the state before it, and whether that one is of its episode
+    mu_next: torch.Tensor | None = None
+    mu_prev: torch.Tensor | None = None
+    prev_same_episode: torch.Tensor | None = None
 
     def __len__(self) -> int:
         return self.obs.shape[0]
@@ -79,7 +85,12 @@ def make_batch(rollout: Rollout, actor, critic: nn.Module, s: PPOSettings, cost_
         m = rollout.valid
         obs, act = rollout.obs[:T][m], rollout.actions[m]
         batch = Batch(obs=obs, actions=act, logp=actor.log_prob(obs, act), advantages=adv[m], returns=ret[m], values=values[m])
-        if s.smooth_temporal:
+        if s.smooth_temporal and s.smooth_temporal_neighbours == "frozen":  # one pass of the rollout policy's mean
+            mu_obs = actor.mu(rollout.obs.reshape((T + 1) * B, -1)).reshape(T + 1, B, -1)
+            mu_next = mu_obs[1:] if rollout.next_obs is None else actor.mu(rollout.next_obs.reshape(T * B, -1)).reshape(T, B, -1)
+            batch.mu_next, batch.same_episode, batch.mu_prev, batch.prev_same_episode = frozen_neighbours(
+                mu_obs, mu_next, rollout.terminated, rollout.truncated, m)
+        elif s.smooth_temporal:
             batch.reached, batch.same_episode = pairs(rollout.obs, rollout.next_obs, rollout.terminated, rollout.truncated, m)
         if cost_critic is not None:
             if rollout.costs is None:
@@ -191,6 +202,7 @@ def start_update(actor, critic, opt_actor, opt_critic, batch: Batch, s: PPOSetti
     critic_losses = [[] for _ in critics]  # each critic's minibatch losses, in order
     count, epochs_run, first_ratio_dev = 0, 0, None
     smooth_sum = torch.zeros(())
+    frozen = bool(s.smooth_temporal) and s.smooth_temporal_neighbours == "frozen"
     for epoch in range(s.update_epochs):
         epoch_kl = torch.zeros(())
         chunks = _minibatches(n, s, generator)
@@ -200,7 +212,10 @@ def start_update(actor, critic, opt_actor, opt_critic, batch: Batch, s: PPOSetti
                 adv = normalize(adv, unbiased=unbiased)
 
             # --- actor: clipped surrogate + entropy bonus (Algorithm 1, lines 21-25)
-            if s.smooth_temporal:  # one pass of the mean network over the states and the states they reached
+            if frozen:  # the mean network over the minibatch's states; their neighbours' means are the batch's
+                mu = actor.mu(obs)
+                dist = actor.dist_at(mu)
+            elif s.smooth_temporal:  # one pass of the mean network over the states and the states they reached
                 mu_all = actor.mu(torch.cat((obs, batch.reached[idx])))
                 mu, mu_reached = mu_all[:len(idx)], mu_all[len(idx):]
                 dist = actor.dist_at(mu)
@@ -211,9 +226,14 @@ def start_update(actor, critic, opt_actor, opt_critic, batch: Batch, s: PPOSetti
             pg_loss, ratio = clipped_surrogate(logp, logp_old, adv, s.clip_coef)
             actor_loss = pg_loss - s.ent_coef * entropy if s.ent_coef else pg_loss
             if s.smooth_temporal:  # CAPS's temporal term on the deterministic command (wsr_ppo.algos.smoothness)
-                smooth = temporal_loss(mu, mu_reached, batch.same_episode[idx], s.smooth_temporal_power)
+                if frozen:
+                    smooth, step = neighbour_loss(mu, batch.mu_next[idx], batch.same_episode[idx], batch.mu_prev[idx],
+                                                  batch.prev_same_episode[idx], s.smooth_temporal_power)
+                else:
+                    smooth = temporal_loss(mu, mu_reached, batch.same_episode[idx], s.smooth_temporal_power)
+                    step = smooth.detach()
                 actor_loss = actor_loss + s.smooth_temporal * smooth
-                smooth_sum += smooth.detach()
+                smooth_sum += step
             losses = {"policy loss": actor_loss}
 
             # --- critics: squared error to their targets (lines 23, 26), here or in the critic process

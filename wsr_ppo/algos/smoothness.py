@@ -14,13 +14,21 @@ With ``algo.smooth_temporal_power: 2`` the step is squared, E[(clip(mu(s_t)) - c
 action-rate penalty of legged-robot RL (e.g. legged_gym's ``action_rate``), here on the mean. On a monotone
 ramp |step| sums to the drop however steep the ramp is, so the first power cannot prefer a gentler one; the
 square can (n steps of d/n cost d^2/n), and leaves small steps nearly free (the gradient 2 lambda_T x step).
+
+With ``algo.smooth_temporal_neighbours: frozen`` each state's mean is held against its two neighbours' means in
+the episode, frozen at the update's start (the rollout policy's, one pass without gradient over the batch):
+lambda_T [sum_t d(mu(s_t), m_t+1) + d(mu(s_t), m_t-1)] / (pairs), d the step (power 1 or 2). The term is
+symmetric in its two states, so at the update's start the gradient an epoch sums is the live form's (each
+pair's two sides reach the network in the minibatches of its two states), and the mean network runs over the
+minibatch's rows alone instead of twice as many (the live form's pass over the states and the states they
+reached). Within the update the neighbours stay where the rollout policy put them.
 """
 
 from __future__ import annotations
 
 import torch
 
-__all__ = ["pairs", "temporal_loss"]
+__all__ = ["frozen_neighbours", "neighbour_loss", "pairs", "temporal_loss"]
 
 
 def pairs(obs: torch.Tensor, next_obs: torch.Tensor | None, terminated: torch.Tensor, truncated: torch.Tensor,
@@ -39,7 +47,38 @@ def temporal_loss(mu: torch.Tensor, mu_reached: torch.Tensor, same_episode: torc
     episode; 0 when the minibatch holds none. ``mu``, ``mu_reached``: the actor's means at the states
     and at the states they reached (the PPO update computes both in one pass), differentiable;
     ``power``: 1 (CAPS) or 2 (the squared step)."""
-    diff = mu.clamp(-1.0, 1.0) - mu_reached.clamp(-1.0, 1.0)
-    step = (diff.abs() if power == 1 else diff.square()).sum(-1)
+    step = _step(mu, mu_reached, power)
     w = same_episode.to(step.dtype)
     return (step * w).sum() / w.sum().clamp(min=1.0)
+
+
+def _step(mu: torch.Tensor, other: torch.Tensor, power: int) -> torch.Tensor:
+    diff = mu.clamp(-1.0, 1.0) - other.clamp(-1.0, 1.0)
+    return (diff.abs() if power == 1 else diff.square()).sum(-1)
+
+
+def frozen_neighbours(mu_obs: torch.Tensor, mu_next: torch.Tensor, terminated: torch.Tensor, truncated: torch.Tensor,
+                      valid: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
+    """For each valid transition (``valid``'s order), its two neighbours' means, without gradient: at the
+    state it reached and at the state before it, each with whether that neighbour is of the same episode.
+    ``mu_obs``: (T + 1, B, k) the means at the rollout's states; ``mu_next``: (T, B, k) at the states each
+    step reached (``mu_obs[1:]``, or at ``next_obs`` for fixed-length rollouts); the flags (T, B) bool.
+    Returns (mean next, same episode, mean before, same episode)."""
+    done = terminated | truncated
+    prev = torch.zeros_like(mu_next)
+    prev[1:] = mu_obs[:-2]
+    prev_same = torch.zeros_like(done)
+    prev_same[1:] = ~done[:-1] & valid[:-1]  # step t - 1 of the same episode: it did not end there
+    return mu_next[valid].detach(), ~done[valid], prev[valid].detach(), prev_same[valid]
+
+
+def neighbour_loss(mu: torch.Tensor, mu_next: torch.Tensor, next_same: torch.Tensor, mu_prev: torch.Tensor,
+                   prev_same: torch.Tensor, power: int = 1) -> tuple[torch.Tensor, torch.Tensor]:
+    """The frozen-neighbour form of ``temporal_loss`` on a minibatch: (the term, differentiable through
+    ``mu`` alone, and the mean step to the next state, what ``temporal_loss`` reports). Both sides of a pair
+    over the minibatch's pairs to the next state, so that an epoch's gradient at the frozen means is the
+    live form's; 0 when the minibatch holds no pair."""
+    w_next, w_prev = next_same.to(mu.dtype), prev_same.to(mu.dtype)
+    n = w_next.sum().clamp(min=1.0)
+    to_next = (_step(mu, mu_next, power) * w_next).sum()
+    return (to_next + (_step(mu, mu_prev, power) * w_prev).sum()) / n, to_next.detach() / n

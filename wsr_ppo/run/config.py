@@ -109,12 +109,14 @@ PPO_ALGO: Spec = {
     "braking_curve_box": ((str,), lambda v: v in ("zero", "exit", "exit_uncapped"), "'zero', 'exit' or 'exit_uncapped'", False),
     "smooth_temporal": (_num, _nonneg, ">= 0 (CAPS's temporal weight; 0: off)", False),
     "smooth_temporal_power": ((int,), lambda v: v in (1, 2), "1 (|step|, CAPS) or 2 (step^2)", False),
+    "smooth_temporal_neighbours": ((str,), lambda v: v in ("live", "frozen"), "'live' or 'frozen'", False),
 }
 #: PPO keys added after runs were saved, with the value those runs had
 PPO_LATER_KEYS = {"features": None, "history": None, "history_zero_init": False, "history_pull": False, "history_response": True, "history_pull_scale": ACCEL_SCALE, "anneal_lr": False, "adv_norm_scope": "batch", "grad_clip": "per_network", "vf_coef": 1.0,
                   "constraint": None, "adv_norm_std": "population", "value_clip": "max",
                   "ortho_init": True, "pretrain": None, "residual": None, "saute": None, "told_push": False, "braking_curve": False,
-                  "braking_curve_box": "zero", "smooth_temporal": 0.0, "smooth_temporal_power": 1}
+                  "braking_curve_box": "zero", "smooth_temporal": 0.0, "smooth_temporal_power": 1,
+                  "smooth_temporal_neighbours": "live"}
 _ema = (_num, lambda v: 0 <= v < 1, "in [0, 1)", False)
 CONSTRAINT: Spec = {  # algo.constraint (wsr_ppo/algos/lagrange.py; conf/algo/safe_docking.yaml)
     "method": ((str,), lambda v: v in LAGRANGE_METHODS, f"one of {list(LAGRANGE_METHODS)}", False),

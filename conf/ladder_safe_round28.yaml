@@ -1,0 +1,74 @@
+# experiments/ladder.py --config-name ladder_safe_round28: the safe-docking ladder's twenty-eighth round
+# (2026-12-25), judged on its own held-out seed (conf/ladder_safe.yaml: heldout_round28, committed alone in
+# 85e734d before this round's switch, config or runs), beside the rungs it branches from and the classical
+# controllers on the same draws:
+#   python experiments/ladder.py --config-name ladder_safe_round28 stage=train
+#   python experiments/ladder.py --config-name ladder_safe_round28 stage=validation
+#   python experiments/ladder.py --config-name ladder_safe_round28 stage=evaluate
+# Why this round: two of experiment=safe_docking_curve's unmet targets (round 27).
+#  - The 5-minute run: 360 s of training alone. Measured before this config (2026-12-25, 600-episode runs of seed 2,
+#    TensorBoard's time/ tags): the update takes 2.4 s an iteration with the squared-step term against 1.1 s without
+#    it, its rollout 0.4 s; the term's pass runs the mean network over the states and the states they reached, twice
+#    the rows. algo.smooth_temporal_neighbours=frozen (wsr_ppo/algos/smoothness.py) holds each state's mean against
+#    its two neighbours' means frozen at the update's start: at the start an epoch sums the live form's gradient
+#    (tests/test_smoothness.py, by hand), over the minibatch's rows alone (600-episode runs: 42-43 s of training,
+#    against 33-48 s without the term and 58 s with the live form).
+#  - The recovery, 1.090-1.126 x the bound. Read from the committed policy's nominal trajectory (seed 0, 2026-12-25,
+#    before this config; no validation or held-out draw): it cruises at 0.045 m/s under the 0.05 m/s envelope and
+#    brakes 12-15% under the time-optimal speed at each x. The stochastic policy it is trained as ends at sigma 0.29
+#    (action units, ~260 N a step; seed 4's last iteration), and under a budget of 1 cost unit (1 mm/s of excess,
+#    summed over the steps) a random walk of the speed that noise drives (~0.7 mm/s over the ~10 s the policy takes
+#    to correct it, a rough estimate) costs more than the budget wherever the mean rides the envelope. The second
+#    probe starts sigma at 0.37 instead of 1 (algo.log_std_init=-1.0): less noise to keep a margin against.
+defaults:
+  - ladder_safe
+  - _self_
+
+out_dir: docs/results/safe_docking/round28
+robustness:                 # held out: the twenty-eighth round's own seed, 1000 distinct draws per scenario
+  episodes: ${heldout_round28.episodes}
+  seed: ${heldout_round28.seed}
+  scenarios: [initial_position, initial_velocity, compound, compound_tied]
+validation:                 # what this round's choices are made on: seed 4242 as in rounds 3-27
+  seed: 4242
+  episodes: 200
+  scenarios: [initial_position, initial_velocity, compound, compound_tied]
+
+# The rule (written 2026-12-25, before the two probes below were trained): round 27's, against
+# experiment=safe_docking_curve's seeds 0 and 1 (the committed policies/safe_curve_seed0-1) on the same validation
+# draws (nominal 1.110 and 1.126 x the bound, mean 1.118; docked inside the envelope, pooled: x0, v0 and tied 100%,
+# compound 83.5%). A probe "is used" if
+#   - both its seeds dock on the nominal plant inside the envelope (<= 0.5% of the steps above it, <= 0.5 mm/s
+#     over), evaluated to 200 s as every run;
+#   - both meet issue 19's force-quality target: force TV <= 3528 N and largest step <= 99 N;
+#   - pooled, it loses no more than 2 points docked inside the envelope on any of the four scenarios;
+#   - its mean nominal recovery is no more than 0.02 x the bound above 1.118.
+# If probe_frozen is used, it is the candidate rung, frozen_rate_10; if probe_frozen_std is used as well and its
+# mean nominal recovery is at least 0.01 x the bound below probe_frozen's, probe_frozen_std is the candidate
+# instead (the recovery is the target it aims at). The candidate's seeds 2-4 are trained before any held-out draw of
+# this round is seen, and one of its seeds is trained alone on the 2 cores for the 5-minute target. A candidate
+# whose five seeds keep, on the validation draws, every target experiment=safe_docking_curve meets (docked inside
+# the envelope 5/5, force quality, x0/v0 >= 99%, tied >= 98%) with a pooled compound share no more than 2 points
+# below its five seeds' (82.4%) becomes experiment=safe_docking_curve (its policies committed in place of round 27's,
+# which stay as policies/safe_curve_round27_seed0-4). A probe that is not used is evaluated on the held-out draws
+# once, on its two seeds, after the validation rows and this rule's outcome are committed.
+rungs:
+  - name: safe_docking
+    change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"
+    policies: safe_docking_seed{seed}
+    overrides: [experiment=safe_docking]
+  - name: safe_docking_curve
+    change: "experiment=safe_docking_curve as committed (policies/safe_curve_seed0-4: rung curve_uncapped_rate_10 of conf/ladder_safe_round27.yaml), not retrained"
+    policies: safe_curve_seed{seed}
+    base: safe_docking      # its overrides (round 27's rung's): experiment=safe_docking_curve but for algo.name
+    overrides: ["algo.saute={budget:1.0,unsafe_reward:-12.5}", algo.braking_curve=true, algo.braking_curve_box=exit_uncapped, algo.smooth_temporal=10.0,
+                algo.smooth_temporal_power=2]
+probes:
+  - name: probe_frozen
+    change: "experiment=safe_docking_curve with the squared-step term's neighbours' means frozen at the update's start (algo.smooth_temporal_neighbours=frozen): the mean network over the minibatch's rows alone"
+    seeds: [0, 1]
+    overrides: [experiment=safe_docking_curve, algo.smooth_temporal_neighbours=frozen]
+  - name: probe_frozen_std
+    change: "probe_frozen with the exploration noise started at sigma 0.37 instead of 1 (algo.log_std_init=-1.0)"
+    seeds: [0, 1]
+    overrides: [experiment=safe_docking_curve, algo.smooth_temporal_neighbours=frozen, algo.log_std_init=-1.0]
