@@ -52,6 +52,27 @@ validation:                 # what this round's choices are made on: seed 4242 a
 # below its five seeds' (82.4%) becomes experiment=safe_docking_curve (its policies committed in place of round 27's,
 # which stay as policies/safe_curve_round27_seed0-4). A probe that is not used is evaluated on the held-out draws
 # once, on its two seeds, after the validation rows and this rule's outcome are committed.
+# The probes by the rule (round28/validation.csv, seeds 0 and 1, 2026-12-25), against safe_docking_curve's seeds 0 and
+# 1 (re-evaluated here: 1.110 and 1.126 x, compound 81.0% and 86.0%, as in round 27). Neither is used.
+# probe_frozen: 1.641 and 1.673 x the bound, both above the envelope on 0.55% and 0.50% of the steps (4.8 and 4.2 mm/s
+# over), x0 and v0 0% inside the envelope, compound 23.5% and 17.5%. probe_frozen_std: 1.526 and 1.652 x, seed 1 above
+# the envelope (0.45% of the steps, 2.7 mm/s over), compound 30.5% and 24.5%. Why (read from the runs' iterations.csv
+# after the outcome): the frozen form is not the live one away from the update's start. The live term is blind to a
+# shift of the mean shared by a pair's two states; the frozen one charges it, w x 2 x 2 c per state for a shift c
+# (~2 for c = 0.05 at w = 10, beside a surrogate gradient of order 1), so it anchors the mean to the rollout policy's:
+# approx_kl 0.00004-0.0007 an iteration (the live form's runs 0.002-0.01) and training success 0-13% at the end
+# (the live form's 97-100%). Training: 1302-1317 s each, four at a time (round 23's rung without the term 1188-1219 s).
+#
+# The second pair (written 2026-12-25 after the first pair's validation rows and outcome above, before it was trained;
+# no held-out draw of this round seen): the noise hypothesis on the committed, live form. probe_std and probe_std_15
+# start experiment=safe_docking_curve's exploration noise at sigma 0.37 and 0.22 (algo.log_std_init -1.0 and -1.5)
+# instead of 1. The same rule against safe_docking_curve's seeds 0 and 1; if both are used, the one with the lower
+# mean nominal recovery is the candidate rung (a tie: the larger sigma). The candidate's seeds 2-4 are trained before
+# any held-out draw of this round is seen; it becomes experiment=safe_docking_curve only if its five seeds on the
+# validation draws keep every target experiment=safe_docking_curve meets (docked inside the envelope 5/5, force
+# quality, x0/v0 >= 99%, tied >= 98%), lose no more than 2 points pooled on compound against its five seeds (82.4%),
+# and their mean nominal recovery is at least 0.01 x the bound below theirs (1.108). Every probe not used is
+# evaluated on the held-out draws once, on its two seeds, after the validation rows and the outcome are committed.
 rungs:
   - name: safe_docking
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"
@@ -72,3 +93,11 @@ probes:
     change: "probe_frozen with the exploration noise started at sigma 0.37 instead of 1 (algo.log_std_init=-1.0)"
     seeds: [0, 1]
     overrides: [experiment=safe_docking_curve, algo.smooth_temporal_neighbours=frozen, algo.log_std_init=-1.0]
+  - name: probe_std
+    change: "experiment=safe_docking_curve with the exploration noise started at sigma 0.37 instead of 1 (algo.log_std_init=-1.0)"
+    seeds: [0, 1]
+    overrides: [experiment=safe_docking_curve, algo.log_std_init=-1.0]
+  - name: probe_std_15
+    change: "experiment=safe_docking_curve with the exploration noise started at sigma 0.22 instead of 1 (algo.log_std_init=-1.5)"
+    seeds: [0, 1]
+    overrides: [experiment=safe_docking_curve, algo.log_std_init=-1.5]

@@ -714,10 +714,13 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     assert twentyeighth["rungs"][1]["overrides"] == candidate["overrides"]  # round 27's rung: experiment=safe_docking_curve
     frozen = ["experiment=safe_docking_curve", "algo.smooth_temporal_neighbours=frozen"]
     assert [(p["name"], p["seeds"], p["overrides"]) for p in twentyeighth["probes"]] == [
-        ("probe_frozen", [0, 1], frozen), ("probe_frozen_std", [0, 1], [*frozen, "algo.log_std_init=-1.0"])]
+        ("probe_frozen", [0, 1], frozen), ("probe_frozen_std", [0, 1], [*frozen, "algo.log_std_init=-1.0"]),
+        ("probe_std", [0, 1], ["experiment=safe_docking_curve", "algo.log_std_init=-1.0"]),
+        ("probe_std_15", [0, 1], ["experiment=safe_docking_curve", "algo.log_std_init=-1.5"])]
     curve = _compose("experiment=safe_docking_curve")
     for probe, changed in zip(twentyeighth["probes"], ({"smooth_temporal_neighbours": "frozen"},
-                                                       {"smooth_temporal_neighbours": "frozen", "log_std_init": -1.0})):
+                                                       {"smooth_temporal_neighbours": "frozen", "log_std_init": -1.0},
+                                                       {"log_std_init": -1.0}, {"log_std_init": -1.5})):
         assert _compose(*probe["overrides"]) == {**curve, "algo": {**curve["algo"], **changed}}  # each changes only what it says
     assert twentyeighth["robustness"]["seed"] == "${heldout_round28.seed}" and twentyeighth["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round28"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 28)))
