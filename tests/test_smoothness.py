@@ -236,6 +236,23 @@ def test_the_frozen_term_by_hand_and_its_gradient_is_the_live_terms_where_every_
         assert torch.allclose(live.mu.w.grad, frozen.mu.w.grad, atol=1e-6)
 
 
+def test_the_frozen_form_charges_a_shift_of_the_mean_the_live_form_is_blind_to():
+    """Round 28's measured flaw, by hand: on a flat command (a cruise), every mean moved by c = 0.05 from the
+    frozen ones leaves the live term at 0 and costs the frozen one c^2 per neighbour, its gradient 2 c per
+    neighbour: an anchor to the rollout policy's mean."""
+    m = torch.full((4, 1), 0.3)
+    same = torch.ones(3, dtype=torch.bool)
+    prev, prev_same = m[:3], torch.tensor([False, True, True])
+    shifted = (m[:-1] + 0.05).requires_grad_()
+    assert temporal_loss(m[:-1], m[1:], same, 2).item() == 0.0 == temporal_loss(m[:-1] + 0.05, m[1:] + 0.05, same, 2).item()
+    assert neighbour_loss(m[:-1], m[1:], same, prev, prev_same, 2)[0].item() == 0.0
+    moved, step = neighbour_loss(shifted, m[1:], same, prev, prev_same, 2)
+    moved.backward()
+    assert moved.item() == pytest.approx(5 * 0.05 ** 2 / 3, rel=1e-4)  # 3 pairs to the next state, 2 to the one before
+    assert step.item() == pytest.approx(0.05 ** 2, rel=1e-4)
+    assert shifted.grad.squeeze(-1).tolist() == pytest.approx([2 * 0.05 / 3, 4 * 0.05 / 3, 4 * 0.05 / 3], rel=1e-4)
+
+
 def test_make_batch_carries_the_frozen_neighbours_only_with_the_switch():
     torch.manual_seed(0)
     actor, critic, ro = Actor(), Critic(), _rollout()

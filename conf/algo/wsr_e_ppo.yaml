@@ -76,7 +76,9 @@ smooth_temporal_power: 1    # 1: the step's size |.| (CAPS) | 2: its square (the
 smooth_temporal_neighbours: live  # live: the mean network runs over the states and the states they reached, both with
                             # gradient | frozen: each state's mean against its two neighbours' in the episode, frozen at the
                             # update's start (the rollout policy's): the same gradient an epoch sums at the update's start,
-                            # the pass over half the rows (round 28: for issue 19's 5-minute run)
+                            # the pass over half the rows; but it charges a shift of the mean the live term is blind to, and
+                            # anchors the mean to the rollout policy's: round 28's probes docked at 1.64-1.67 x, above the
+                            # envelope (conf/ladder_safe_round28.yaml). Measured, not used
 # Conventions of CleanRL / Stable-Baselines3 (conf/algo/cleanrl.yaml sets them, for the matched
 # validation of make validate); the values here are the paper trainer's own:
 adv_norm_scope: batch       # batch: normalise the advantages once over the batch | minibatch: per minibatch

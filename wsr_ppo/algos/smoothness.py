@@ -21,7 +21,11 @@ lambda_T [sum_t d(mu(s_t), m_t+1) + d(mu(s_t), m_t-1)] / (pairs), d the step (po
 symmetric in its two states, so at the update's start the gradient an epoch sums is the live form's (each
 pair's two sides reach the network in the minibatches of its two states), and the mean network runs over the
 minibatch's rows alone instead of twice as many (the live form's pass over the states and the states they
-reached). Within the update the neighbours stay where the rollout policy put them.
+reached). Within the update the neighbours stay where the rollout policy put them, and that is its flaw: the
+live term is blind to a shift of the mean shared by a pair's two states, the frozen one charges it (2 lambda_T
+x 2 c per state for a shift c), so it anchors the mean to the rollout policy's. On experiment=safe_docking_curve
+(round 28, conf/ladder_safe_round28.yaml) the policy barely moved (approx_kl ~10x below the live form's) and
+docked at 1.64-1.67 x the bound, above the envelope: kept as the measured negative, not used.
 """
 
 from __future__ import annotations
