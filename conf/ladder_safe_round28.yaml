@@ -73,6 +73,13 @@ validation:                 # what this round's choices are made on: seed 4242 a
 # quality, x0/v0 >= 99%, tied >= 98%), lose no more than 2 points pooled on compound against its five seeds (82.4%),
 # and their mean nominal recovery is at least 0.01 x the bound below theirs (1.108). Every probe not used is
 # evaluated on the held-out draws once, on its two seeds, after the validation rows and the outcome are committed.
+# The second pair by the rule (round28/validation.csv, 2026-12-25): neither is used, and the noise hypothesis is
+# refuted: less noise made the policies slower, not faster. probe_std: 1.126 and 1.144 x (mean 1.135, +0.017: within
+# 0.02), 0% above the envelope, x0, v0 and tied 100%, compound 80.5% and 82.0% (pooled 81.25%, -2.25: more than 2),
+# seed 1's force TV 3634 N (over 3528 N; steps 59 and 38 N); its sigma ends at 0.157 and 0.174 (safe_docking_curve's
+# 0.25-0.29). probe_std_15: 1.198 and 1.244 x (mean 1.221, +0.103), 0% above, x0, v0 and tied 100%, compound 86.0% and
+# 83.0% (pooled 84.5%, +1.0), TV 3418 and 3277 N, steps 28 and 33 N, sigma 0.153 and 0.160 at the end. Training:
+# 1416-1425 s each, four at a time. No candidate: the round's four probes go to the held-out draws once.
 rungs:
   - name: safe_docking
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"
