@@ -155,6 +155,11 @@ heldout_round27:
 heldout_round28:
   seed: 20281123
   episodes: 1000
+# The twenty-ninth round's held-out seed (2026-12-25), committed alone before any of that round's variants
+# was written or trained; no choice of the earlier rounds or of this one has seen these draws.
+heldout_round29:
+  seed: 20281227
+  episodes: 1000
 robustness:                 # held out: 1000 distinct draws per scenario, the same for every policy and seed
   episodes: ${heldout.episodes}
   seed: ${heldout.seed}
