@@ -196,6 +196,7 @@ ladder-safe: $(STAMP) ## the safe-docking ladder: train (53 runs two at a time, 
 	$(call safe_round,ladder_safe_round26)
 	$(call safe_round,ladder_safe_round27)
 	$(call safe_round,ladder_safe_round28)
+	$(call safe_round,ladder_safe_round29)
 	$(PY) experiments/figures.py
 
 model-figures: $(STAMP) ## regenerate the open-loop figures of docs/model.md

@@ -724,6 +724,16 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
         assert _compose(*probe["overrides"]) == {**curve, "algo": {**curve["algo"], **changed}}  # each changes only what it says
     assert twentyeighth["robustness"]["seed"] == "${heldout_round28.seed}" and twentyeighth["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round28"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 28)))
+    # the twenty-ninth round: experiment=safe_docking_curve with the budget and cost limit at the target's allowance
+    twentyninth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round29.yaml"))
+    assert twentyninth["rungs"] == twentyeighth["rungs"]
+    [probe] = twentyninth["probes"]
+    assert (probe["name"], probe["seeds"]) == ("probe_budget_25", [0, 1])
+    budget = _compose(*probe["overrides"])
+    assert budget == {**curve, "algo": {**curve["algo"], "saute": {**curve["algo"]["saute"], "budget": 2.5},
+                                        "constraint": {**curve["algo"]["constraint"], "cost_limit": 2.5}}}  # only what it says
+    assert twentyninth["robustness"]["seed"] == "${heldout_round29.seed}" and twentyninth["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round29"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 29)))
 
 
 def _ladder_module():
