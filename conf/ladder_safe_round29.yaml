@@ -40,6 +40,13 @@ validation:                 # what this round's choices are made on: seed 4242 a
 # no more than 2 points pooled on compound against its five seeds (82.4%), and their mean nominal recovery is at least
 # 0.01 x the bound below theirs (1.108). If not used, it is evaluated on the held-out draws once, on its two seeds,
 # after the validation rows and this rule's outcome are committed.
+# The probe by the rule (round29/validation.csv, seeds 0 and 1, 2026-12-25), against safe_docking_curve's seeds 0 and 1:
+# **used**. Both seeds dock on the nominal plant inside the envelope (0% of the steps above it, 2.1 and 1.9 mm/s under
+# it at the closest) at 1.098 and 1.102 x the bound (mean 1.100: 0.018 below 1.118), x0, v0 and tied 100%, compound 82.0%
+# and 83.5% (pooled 82.75%, -0.75), force TV 3404 and 3366 N, largest step 94 and 61 N. Training: 1172-1188 s each, two at
+# a time beside a clean-clone test run. As the rule says, it is the candidate rung budget_25: the probe's own seeds 0-4
+# (seeds 2-4 added below; the same resolved config, nothing copied), trained before any held-out draw of this round is
+# seen.
 rungs:
   - name: safe_docking
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"
@@ -54,5 +61,5 @@ rungs:
 probes:
   - name: probe_budget_25
     change: "experiment=safe_docking_curve with Sauté's per-episode budget and the PPO-Lagrangian's cost limit at 2.5 cost units, issue 19's own allowance for a 100 s episode (algo.saute.budget=2.5, algo.constraint.cost_limit=2.5)"
-    seeds: [0, 1]
+    seeds: [0, 1, 2, 3, 4]  # 0 and 1 the probe's by the rule; 2-4 the candidate rung budget_25's, added after its outcome
     overrides: [experiment=safe_docking_curve, algo.saute.budget=2.5, algo.constraint.cost_limit=2.5]

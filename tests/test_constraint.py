@@ -728,7 +728,7 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
     twentyninth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round29.yaml"))
     assert twentyninth["rungs"] == twentyeighth["rungs"]
     [probe] = twentyninth["probes"]
-    assert (probe["name"], probe["seeds"]) == ("probe_budget_25", [0, 1])
+    assert (probe["name"], probe["seeds"]) == ("probe_budget_25", [0, 1, 2, 3, 4])  # the rule's outcome: the candidate on five seeds
     budget = _compose(*probe["overrides"])
     assert budget == {**curve, "algo": {**curve["algo"], "saute": {**curve["algo"]["saute"], "budget": 2.5},
                                         "constraint": {**curve["algo"]["constraint"], "cost_limit": 2.5}}}  # only what it says
