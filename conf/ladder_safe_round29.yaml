@@ -47,6 +47,14 @@ validation:                 # what this round's choices are made on: seed 4242 a
 # a time beside a clean-clone test run. As the rule says, it is the candidate rung budget_25: the probe's own seeds 0-4
 # (seeds 2-4 added below; the same resolved config, nothing copied), trained before any held-out draw of this round is
 # seen.
+# The candidate's five seeds on the validation draws (round29/validation.csv, 2026-12-25), before any held-out draw:
+# every seed docks on the nominal plant inside the envelope (0% of the steps above it) at 1.098, 1.102, 1.102, 1.099,
+# 1.094 x the bound (mean 1.0987, worst 1.102; safe_docking_curve's 1.090-1.126, mean 1.1084, worst 1.126), x0, v0 and
+# tied 100%, compound 80.0-83.5% (pooled 81.7%; theirs 82.4%, -0.7), force TV 3339-3405 N, largest step 56-94 N. Every
+# target safe_docking_curve meets, and the compound within 2 points, but its mean recovery is 0.0097 x the bound below
+# theirs (0.0093 below the 1.108 the rule names), short of the rule's 0.01: **it does not become
+# experiment=safe_docking_curve**, which stays as committed. Its seeds 2-4 trained in 1017-1026 s each, three at a time.
+# It is evaluated on the held-out draws once, as the rule says for what is not taken, in a later session.
 rungs:
   - name: safe_docking
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"
