@@ -54,7 +54,7 @@ validation:                 # what this round's choices are made on: seed 4242 a
 # target safe_docking_curve meets, and the compound within 2 points, but its mean recovery is 0.0097 x the bound below
 # theirs (0.0093 below the 1.108 the rule names), short of the rule's 0.01: **it does not become
 # experiment=safe_docking_curve**, which stays as committed. Its seeds 2-4 trained in 1017-1026 s each, three at a time.
-# It is evaluated on the held-out draws once, as the rule says for what is not taken, in a later session.
+# It is evaluated on the held-out draws once, as the rule says for what is not taken (round29/ladder.md).
 rungs:
   - name: safe_docking
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"
