@@ -7,7 +7,7 @@
 #   python experiments/ladder.py --config-name ladder_safe_round28 stage=evaluate
 # Why this round: two of experiment=safe_docking_curve's unmet targets (round 27).
 #  - The 5-minute run: 360 s of training alone. Measured before this config (2026-12-25, 600-episode runs of seed 2,
-#    TensorBoard's time/ tags): the update takes 2.4 s an iteration with the squared-step term against 1.1 s without
+#    TensorBoard's time/ tags): the update takes 2.4 s an iteration with the squared-step term against 1.2 s without
 #    it, its rollout 0.4 s; the term's pass runs the mean network over the states and the states they reached, twice
 #    the rows. algo.smooth_temporal_neighbours=frozen (wsr_ppo/algos/smoothness.py) holds each state's mean against
 #    its two neighbours' means frozen at the update's start: at the start an epoch sums the live form's gradient
@@ -60,8 +60,8 @@ validation:                 # what this round's choices are made on: seed 4242 a
 # after the outcome): the frozen form is not the live one away from the update's start. The live term is blind to a
 # shift of the mean shared by a pair's two states; the frozen one charges it, w x 2 x 2 c per state for a shift c
 # (~2 for c = 0.05 at w = 10, beside a surrogate gradient of order 1), so it anchors the mean to the rollout policy's:
-# approx_kl 0.00004-0.0007 an iteration (the live form's runs 0.002-0.01) and training success 0-13% at the end
-# (the live form's 97-100%). Training: 1302-1317 s each, four at a time (round 23's rung without the term 1188-1219 s).
+# approx_kl a median 0.0003-0.0004 an iteration (iterations 10-139; the live form's runs, seeds 0 and 1, 0.004) and
+# training success 0-0.3% over the last 10 iterations (the live form's 86-91%). Training: 1302-1317 s each, four at a time (round 23's rung without the term 1188-1219 s).
 #
 # The second pair (written 2026-12-25 after the first pair's validation rows and outcome above, before it was trained;
 # no held-out draw of this round seen): the noise hypothesis on the committed, live form. probe_std and probe_std_15

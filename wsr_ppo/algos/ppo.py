@@ -212,11 +212,8 @@ def start_update(actor, critic, opt_actor, opt_critic, batch: Batch, s: PPOSetti
                 adv = normalize(adv, unbiased=unbiased)
 
             # --- actor: clipped surrogate + entropy bonus (Algorithm 1, lines 21-25)
-            if frozen:  # the mean network over the minibatch's states; their neighbours' means are the batch's
-                mu = actor.mu(obs)
-                dist = actor.dist_at(mu)
-            elif s.smooth_temporal:  # one pass of the mean network over the states and the states they reached
-                mu_all = actor.mu(torch.cat((obs, batch.reached[idx])))
+            if s.smooth_temporal:  # one pass of the mean network over the states and (live) the states they reached
+                mu_all = actor.mu(obs if frozen else torch.cat((obs, batch.reached[idx])))
                 mu, mu_reached = mu_all[:len(idx)], mu_all[len(idx):]
                 dist = actor.dist_at(mu)
             else:

@@ -79,9 +79,9 @@ def frozen_neighbours(mu_obs: torch.Tensor, mu_next: torch.Tensor, terminated: t
 def neighbour_loss(mu: torch.Tensor, mu_next: torch.Tensor, next_same: torch.Tensor, mu_prev: torch.Tensor,
                    prev_same: torch.Tensor, power: int = 1) -> tuple[torch.Tensor, torch.Tensor]:
     """The frozen-neighbour form of ``temporal_loss`` on a minibatch: (the term, differentiable through
-    ``mu`` alone, and the mean step to the next state, what ``temporal_loss`` reports). Both sides of a pair
-    over the minibatch's pairs to the next state, so that an epoch's gradient at the frozen means is the
-    live form's; 0 when the minibatch holds no pair."""
+    ``mu`` alone, and the mean step to the next state, what ``temporal_loss`` reports). The steps to both
+    neighbours, divided by the number of pairs to the next state, so that an epoch's gradient at the frozen
+    means is the live form's; 0 when the minibatch holds no pair."""
     w_next, w_prev = next_same.to(mu.dtype), prev_same.to(mu.dtype)
     n = w_next.sum().clamp(min=1.0)
     to_next = (_step(mu, mu_next, power) * w_next).sum()
