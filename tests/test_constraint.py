@@ -734,6 +734,19 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
                                         "constraint": {**curve["algo"]["constraint"], "cost_limit": 2.5}}}  # only what it says
     assert twentyninth["robustness"]["seed"] == "${heldout_round29.seed}" and twentyninth["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round29"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 29)))
+    # the thirtieth round: experiment=safe_docking_curve on half the training plants' spread, and with k1 x2 and x4
+    thirtieth = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round30.yaml"))
+    assert thirtieth["rungs"] == twentyeighth["rungs"]
+    assert [(p["name"], p["seeds"]) for p in thirtieth["probes"]] == [("probe_spread_half", [0, 1]), ("probe_k1_10", [0, 1]), ("probe_k1_20", [0, 1])]
+    half = {k: 0.05 for k in curve["env"]["scenario"]["perturb"]}
+    assert set(curve["env"]["scenario"]["perturb"].values()) == {0.1} and len(half) == 13  # every compound constant, halved
+    for probe, env in zip(thirtieth["probes"], ({"scenario": {**curve["env"]["scenario"], "perturb": half}},
+                                                {"reward": {**curve["env"]["reward"], "k1": 10.0}},
+                                                {"reward": {**curve["env"]["reward"], "k1": 20.0}})):
+        assert probe["overrides"][0] == "experiment=safe_docking_curve"
+        assert _compose(*probe["overrides"]) == {**curve, "env": {**curve["env"], **env}}  # each changes only what it says
+    assert thirtieth["robustness"]["seed"] == "${heldout_round30.seed}" and thirtieth["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round30"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 30)))
 
 
 def _ladder_module():
