@@ -165,6 +165,11 @@ heldout_round29:
 heldout_round30:
   seed: 20281331
   episodes: 1000
+# The thirty-first round's held-out seed (2026-12-25), committed alone before any of that round's variants
+# was written or trained; no choice of the earlier rounds or of this one has seen these draws.
+heldout_round31:
+  seed: 20281435
+  episodes: 1000
 robustness:                 # held out: 1000 distinct draws per scenario, the same for every policy and seed
   episodes: ${heldout.episodes}
   seed: ${heldout.seed}
