@@ -51,6 +51,21 @@ validation:                 # what this round's choices are made on: seed 4242 a
 #   - the spread holds the reserve if probe_spread_half's mean nominal recovery is at least 0.01 x below 1.118 and
 #     its mean commanded force at x = 1.0-0.3 m is lower than safe_docking_curve's (the same script for both);
 #   - the reward's weight on time holds it if a k1 probe's mean nominal recovery is at least 0.01 x below 1.118.
+# The probes by the rule (round30/validation.csv, seeds 0 and 1, 2026-12-25), against safe_docking_curve's seeds 0 and 1:
+# **none is used**. All six runs dock on the nominal plant inside the envelope (0% of the steps above it).
+#   - probe_spread_half: 1.121 and 1.173 x the bound (mean 1.147, 0.029 *above* 1.118), seed 1's force TV 5832 N (over
+#     3528); x0, v0 and tied 100%, compound 85.0% pooled (+1.5).
+#   - probe_k1_10: 1.085 and 1.096 x (mean 1.091, 0.027 below), force TV 3477 and 3450 N, largest step 82 and 97 N,
+#     x0, v0 and tied 100%, but compound 77.5% and 80.0% (pooled 78.75%, -4.75): more than 2 points lost.
+#   - probe_k1_20: 1.126 and 1.072 x (mean 1.099, 0.019 below), compound 89.5% and 74.0% (pooled 81.75%, -1.75), tied
+#     100% and 96.0% (98.0%, -2.0), but seed 1's force TV 3600 N (over 3528).
+# What each says (the rule's reading above): the spread does **not** hold the reserve (half the spread is slower, not
+# faster: mean 1.147); the reward's weight on time does, in part: both k1 probes are faster than 1.118 by more than
+# 0.01 (0.027 and 0.019), and bought it with compound draws (k1_10) or force quality (k1_20's seed 1). The mean command
+# at x = 1.0-0.3 m on the nominal plant (the script in the round's note), safe_docking_curve seeds 0 and 1: 152, 153 N;
+# probe_spread_half 144, 119 N; probe_k1_10 111, 119 N; probe_k1_20 169, 79 N (its 1.072 x seed). Training: 2681-2712 s
+# each, six at a time. As the rule says, all three are evaluated on the held-out draws once, on their two seeds;
+# experiment=safe_docking_curve stays as committed.
 rungs:
   - name: safe_docking
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"
