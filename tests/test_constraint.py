@@ -747,6 +747,16 @@ def test_the_safe_ladder_reaches_experiment_safe_docking_from_docking_and_its_br
         assert _compose(*probe["overrides"]) == {**curve, "env": {**curve["env"], **env}}  # each changes only what it says
     assert thirtieth["robustness"]["seed"] == "${heldout_round30.seed}" and thirtieth["validation"]["seed"] == ladder["validation"]["seed"]
     assert ladder["heldout_round30"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 30)))
+    # the thirty-first round: experiment=safe_docking_curve with the whole stop-point term doubled, its asymmetry kept
+    thirtyfirst = OmegaConf.to_container(OmegaConf.load(ROOT / "conf" / "ladder_safe_round31.yaml"))
+    assert thirtyfirst["rungs"] == twentyeighth["rungs"]
+    [probe] = thirtyfirst["probes"]
+    assert (probe["name"], probe["seeds"]) == ("probe_stop_term_x2", [0, 1, 2, 3])
+    reward = curve["env"]["reward"]
+    assert (reward["k1"], reward["k_overshoot"]) == (5.0, 20.0)  # committed: 25 per metre past the dock, 5x the 5 short of it
+    assert _compose(*probe["overrides"]) == {**curve, "env": {**curve["env"], "reward": {**reward, "k1": 10.0, "k_overshoot": 40.0}}}
+    assert thirtyfirst["robustness"]["seed"] == "${heldout_round31.seed}" and thirtyfirst["validation"]["seed"] == ladder["validation"]["seed"]
+    assert ladder["heldout_round31"]["seed"] not in (*earlier, *(ladder[f"heldout_round{k}"]["seed"] for k in range(6, 31)))
 
 
 def _ladder_module():
