@@ -44,6 +44,15 @@ validation:                 # what this round's choices are made on: seed 4242 a
 # after the validation rows and this rule's outcome are committed.
 # What it says, used or not: the asymmetry explains probe_k1_10's compound loss if the probe loses no more than 2
 # points pooled on compound while it is at least 0.01 x faster.
+# The probe by the rule (round31/validation.csv, seeds 0-3, 2026-12-25), against safe_docking_curve's seeds 0-3:
+# **not used**. All four seeds dock on the nominal plant inside the envelope (0% of the steps above it, 1.8-2.8 mm/s
+# under it at the closest) at 1.094, 1.099, 1.112, 1.091 x the bound (mean 1.099: 0.014 below 1.113), x0, v0 and tied
+# 100%, but compound 77.5-80.5% (pooled 78.75%, -4.9 against 83.6%: more than 2 points lost) and seed 3's force TV
+# 3542 N (over 3528; largest steps 52-87 N). Training: 2420-2456 s each, four at a time beside round 30's held-out
+# draws. What it says: the asymmetry does not explain probe_k1_10's compound loss; doubled with it kept, the term
+# loses the same 4.75-4.9 points for the same gain in time. The mean command at x = 1.0-0.3 m on the nominal plant:
+# 120, 126, 142, 113 N (safe_docking_curve's seeds 0 and 1: 152, 153 N). As the rule says, it is evaluated on the
+# held-out draws once, on its four seeds; experiment=safe_docking_curve stays as committed.
 rungs:
   - name: safe_docking
     change: "experiment=safe_docking as committed (policies/safe_docking_seed0-4: rung standardized_cost_0999 of conf/ladder_safe_round9.yaml), not retrained"
