@@ -36,6 +36,7 @@ LABEL = {"wsr_e_ppo": "WSR-E-PPO", "no_pbrs": "w/o PBRS", "no_entropy": "w/o ent
 PAPER = {"start_return": -14000.0, "final_return": -8500.0, "converged_after": 3000, "recovery_s": 80.0, "peak_speed": 0.042,
          "peak_force": 800.0, "current": (0.51, 0.85),
          "robustness": {"initial_position": 1.0, "initial_velocity": 0.9, "compound": 0.9}}
+FORCE_TV_N, FORCE_STEP_N = 3528.0, 99.0  # N: issue 19's force quality, experiment=docking's (docs/reproduction.md)
 DOCKING_RUNG = "stop_point_feature"  # the top rung of conf/ladder.yaml = experiment=docking
 PAPER_STYLE = dict(color="k", marker="*", ms=11, ls="none", zorder=6)
 
@@ -306,6 +307,8 @@ def main(results: Path, out: Path) -> None:
     for d in sorted((results / "safe_docking").glob("round*/variants.csv"), key=lambda f: int(f.parent.name.removeprefix("round"))):
         k = int(d.parent.name.removeprefix("round"))
         round_figure(d.parent, out, f"fig_safe_docking_round{k}.png", probes=k not in (3, 9))
+    if list((results / "safe_docking").glob("round*/validation.csv")):
+        tradeoff_figure(results / "safe_docking", out)
     if (results / "robustness" / "robustness.csv").is_file():
         fair_robustness_figures(results / "robustness", out)
 
@@ -516,6 +519,73 @@ def round_figure(safe: Path, out: Path, name: str, probes: bool = False) -> None
     fig.savefig(out / name, dpi=110)  # not save(): its tight_layout would drop the legend's margin
     plt.close(fig)
     print(f"wrote {out / name}")
+
+
+def tradeoff_figure(safe: Path, out: Path) -> None:
+    """Every learned run of the safe-docking rounds on the validation draws (seed 4242, 200 per scenario, the
+    same in rounds 3-31): nominal recovery / in-envelope bound against the compound draws docked inside the
+    envelope, beside issue 19's target. A run listed by several rounds (a committed rung) is drawn once."""
+    from wsr_ppo.analysis.compare import ENVELOPE_SHARE, ENVELOPE_TOL
+
+    runs, rounds = {}, defaultdict(set)
+    for f in sorted(safe.glob("round*/validation.csv")):
+        k = int(f.parent.name.removeprefix("round"))
+        for r in read(f):
+            key = (r["variant"], r["seed"], r["recovery_over_bound"], r["val_compound_docked_in_envelope"])
+            runs.setdefault(key, r)
+            rounds[key].add(k)
+    inside = {k: r for k, r in runs.items() if r["docked"] == "True" and float(r["envelope_time_share"]) <= ENVELOPE_SHARE
+              and float(r["envelope_excess_mps"]) <= ENVELOPE_TOL}
+    ceiling = {float(r["val_compound_docking_possible"]) for r in runs.values()}
+    assert len(ceiling) == 1, f"the rounds' validation draws differ: compound ceilings {sorted(ceiling)}"
+    ceiling = 100 * ceiling.pop()
+    last = max(max(v) for v in rounds.values())
+    groups = {"every other run (rounds 3-29)": dict(color="0.55", marker="o", ms=4, alpha=0.6),
+              "experiment=safe_docking_curve (policies/safe_curve_seed0-4)": dict(color="C2", marker="D", ms=7),
+              "experiment=safe_docking (policies/safe_docking_seed0-4)": dict(color="C0", marker="s", ms=6)}
+    def group(key, r):  # the committed rungs as the last round lists them (policies/safe_docking_seed* were re-exported in round 9)
+        if r["variant"] in ("safe_docking_curve", "safe_docking") and last in rounds[key]:
+            return next(g for g in groups if f"experiment={r['variant']} " in g)
+        if min(rounds[key]) >= 30:
+            return f"round {min(rounds[key])}: {r['variant']}"
+        return "every other run (rounds 3-29)"
+
+    def smooth(r):  # issue 19's force-quality target: no rougher than experiment=docking
+        return float(r["force_tv_N"]) <= FORCE_TV_N and float(r["force_max_step_N"]) <= FORCE_STEP_N
+    late = sorted({group(k, r) for k, r in inside.items()} - set(groups))
+    for i, g in enumerate(late):
+        groups[g] = dict(color=f"C{[1, 3, 4, 5, 6, 8, 9][i % 7]}", marker="^v<>Ph*"[i % 7], ms=7)
+    fig, ax = plt.subplots(figsize=(14, 6))
+    ax.axhline(ceiling, color="k", ls="--", lw=1)
+    ax.text(1.055, ceiling + 0.5, f"ceiling: docking possible inside the envelope ({ceiling:.1f}%)", fontsize=8)
+    ax.fill_between([1.0, 1.05], ceiling - 2, 100, color="C2", alpha=0.12, lw=0,
+                    label="issue 19's target: <= 1.05 x the bound, within 2 points of the ceiling")
+    for g, style in groups.items():
+        for ok in (True, False):  # hollow: rougher than the force-quality target
+            pts = [(float(r["recovery_over_bound"]), 100 * float(r["val_compound_docked_in_envelope"]))
+                   for k, r in inside.items() if group(k, r) == g and smooth(r) == ok]
+            if pts:
+                xs, ys = zip(*pts)
+                face = {} if ok else dict(mfc="none", mew=1.3)
+                ax.plot(xs, ys, ls="none", label=f"{g} ({len(pts)}{'' if ok else ', rougher'})", **style, **face)
+    bound = {round(float(r["bound_s"]), 6) for r in runs.values()}.pop()  # s: the nominal in-envelope bound, the same in every row
+    ax.plot([PAPER["recovery_s"] / bound], [100 * PAPER["robustness"]["compound"]], **PAPER_STYLE,
+            label=f"the paper's WSR-E-PPO: its {PAPER['recovery_s']:g} s, its compound success rate")
+    cut = 1.35  # x, the axis' end: the slowest runs are counted, not drawn
+    far = sum(float(r["recovery_over_bound"]) > cut for r in inside.values())
+    ax.set_xlim(1.0, cut)
+    low = sum(100 * float(r["val_compound_docked_in_envelope"]) < 35 for r in inside.values())
+    ax.set_ylim(35, 100)
+    ax.set_xlabel("nominal recovery time / in-envelope time-optimal bound (deterministic policy, 200 s)")
+    ax.set_ylabel("compound +-10% validation draws docked inside the envelope [%]")
+    n_out = len(runs) - len(inside)
+    ax.set_title(textwrap.fill(f"Every learned run of the safe-docking rounds 3-{last} on the validation draws (seed 4242, 200 per scenario): "
+                               f"{len(inside)} dock on the nominal plant inside the envelope and are drawn ({far} slower than {cut} x "
+                               f"and {low} under 35% off the axes); {n_out} do not (not drawn). Hollow: rougher than issue 19's force quality "
+                               f"(force TV > {FORCE_TV_N:g} N or a step > {FORCE_STEP_N:g} N). The paper's star: its success, not docking inside the envelope at 200 s", 110), fontsize=9.5)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), framealpha=0.95)  # beside the axes: no run hidden
+    save(fig, out / "fig_safe_docking_tradeoff.png")
 
 
 def safe_ladder_figure(safe: Path, out: Path, p) -> None:

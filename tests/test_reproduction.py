@@ -29,7 +29,8 @@ FIGURES = ["fig10_learning_curve.png", "fig11_14_wsr_e_ppo.png", "fig15_seeds.pn
            "fig_safe_docking_round22.png", "fig_safe_docking_round23.png",
            "fig_safe_docking_round24.png", "fig_safe_docking_round25.png",
            "fig_safe_docking_round26.png", "fig_safe_docking_round27.png",
-           "fig_safe_docking_round28.png", "fig_safe_docking_round29.png"]
+           "fig_safe_docking_round28.png", "fig_safe_docking_round29.png",
+           "fig_safe_docking_round30.png", "fig_safe_docking_round31.png", "fig_safe_docking_tradeoff.png"]
 
 
 def test_pooled_seeds_names_one_seed_or_the_seeds_it_pools():
