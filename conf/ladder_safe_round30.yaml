@@ -62,7 +62,8 @@ validation:                 # what this round's choices are made on: seed 4242 a
 # What each says (the rule's reading above): the spread does **not** hold the reserve (half the spread is slower, not
 # faster: mean 1.147); the reward's weight on time does, in part: both k1 probes are faster than 1.118 by more than
 # 0.01 (0.027 and 0.019), and bought it with compound draws (k1_10) or force quality (k1_20's seed 1). The mean command
-# at x = 1.0-0.3 m on the nominal plant (the script in the round's note), safe_docking_curve seeds 0 and 1: 152, 153 N;
+# over 0.3 <= x <= 1.0 m before the box on the nominal 200 s episode (seed 0's in round30/trajectories.csv; seed 1's by the
+# same mean over its own episode), safe_docking_curve seeds 0 and 1: 152, 153 N;
 # probe_spread_half 144, 119 N; probe_k1_10 111, 119 N; probe_k1_20 169, 79 N (its 1.072 x seed). Training: 2681-2712 s
 # each, six at a time. As the rule says, all three are evaluated on the held-out draws once, on their two seeds;
 # experiment=safe_docking_curve stays as committed.

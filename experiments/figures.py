@@ -523,8 +523,8 @@ def round_figure(safe: Path, out: Path, name: str, probes: bool = False) -> None
 
 def tradeoff_figure(safe: Path, out: Path) -> None:
     """Every learned run of the safe-docking rounds on the validation draws (seed 4242, 200 per scenario, the
-    same in rounds 3-31): nominal recovery / in-envelope bound against the compound draws docked inside the
-    envelope, beside issue 19's target. A run listed by several rounds (a committed rung) is drawn once."""
+    same in every round since the third): nominal recovery / in-envelope bound against the compound draws docked
+    inside the envelope, beside issue 19's target. A run listed by several rounds (a committed rung) is drawn once."""
     from wsr_ppo.analysis.compare import ENVELOPE_SHARE, ENVELOPE_TOL
 
     runs, rounds = {}, defaultdict(set)
@@ -568,7 +568,9 @@ def tradeoff_figure(safe: Path, out: Path) -> None:
                 xs, ys = zip(*pts)
                 face = {} if ok else dict(mfc="none", mew=1.3)
                 ax.plot(xs, ys, ls="none", label=f"{g} ({len(pts)}{'' if ok else ', rougher'})", **style, **face)
-    bound = {round(float(r["bound_s"]), 6) for r in runs.values()}.pop()  # s: the nominal in-envelope bound, the same in every row
+    bound = {round(float(r["bound_s"]), 6) for r in runs.values()}  # s: the nominal in-envelope bound
+    assert len(bound) == 1, f"the rounds' nominal plants differ: bounds {sorted(bound)} s"
+    bound = bound.pop()
     ax.plot([PAPER["recovery_s"] / bound], [100 * PAPER["robustness"]["compound"]], **PAPER_STYLE,
             label=f"the paper's WSR-E-PPO: its {PAPER['recovery_s']:g} s, its compound success rate")
     cut = 1.35  # x, the axis' end: the slowest runs are counted, not drawn
