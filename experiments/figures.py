@@ -521,19 +521,29 @@ def round_figure(safe: Path, out: Path, name: str, probes: bool = False) -> None
     print(f"wrote {out / name}")
 
 
+def validation_runs(safe: Path) -> tuple[dict, dict]:
+    """Every distinct learned run in the rounds' validation.csv under ``safe``: ({key: its row in the latest round
+    listing it}, {key: the rounds listing it}). A run is known by its numbers (seed, nominal recovery, policy std,
+    the four validation shares), not its name: a probe's seeds copied into a rung, a rung exported as a committed
+    policy, a committed rung listed by every round are one run."""
+    runs, rounds = {}, defaultdict(set)
+    for f in sorted(safe.glob("round*/validation.csv"), key=lambda f: int(f.parent.name.removeprefix("round"))):
+        k = int(f.parent.name.removeprefix("round"))
+        for r in read(f):  # the latest round's row (and name) of each run
+            key = (r["seed"], r["recovery_over_bound"], round(float(r["policy_std"]), 5),
+                   *(r[f"val_{s}_docked_in_envelope"] for s in ("initial_position", "initial_velocity", "compound", "compound_tied")))
+            runs[key] = r
+            rounds[key].add(k)
+    return runs, rounds
+
+
 def tradeoff_figure(safe: Path, out: Path) -> None:
     """Every learned run of the safe-docking rounds on the validation draws (seed 4242, 200 per scenario, the
     same in every round since the third): nominal recovery / in-envelope bound against the compound draws docked
-    inside the envelope, beside issue 19's target. A run listed by several rounds (a committed rung) is drawn once."""
+    inside the envelope, beside issue 19's target; each run once (``validation_runs``)."""
     from wsr_ppo.analysis.compare import ENVELOPE_SHARE, ENVELOPE_TOL
 
-    runs, rounds = {}, defaultdict(set)
-    for f in sorted(safe.glob("round*/validation.csv")):
-        k = int(f.parent.name.removeprefix("round"))
-        for r in read(f):
-            key = (r["variant"], r["seed"], r["recovery_over_bound"], r["val_compound_docked_in_envelope"])
-            runs.setdefault(key, r)
-            rounds[key].add(k)
+    runs, rounds = validation_runs(safe)
     inside = {k: r for k, r in runs.items() if r["docked"] == "True" and float(r["envelope_time_share"]) <= ENVELOPE_SHARE
               and float(r["envelope_excess_mps"]) <= ENVELOPE_TOL}
     ceiling = {float(r["val_compound_docking_possible"]) for r in runs.values()}
@@ -543,7 +553,7 @@ def tradeoff_figure(safe: Path, out: Path) -> None:
     groups = {"every other run (rounds 3-29)": dict(color="0.55", marker="o", ms=4, alpha=0.6),
               "experiment=safe_docking_curve (policies/safe_curve_seed0-4)": dict(color="C2", marker="D", ms=7),
               "experiment=safe_docking (policies/safe_docking_seed0-4)": dict(color="C0", marker="s", ms=6)}
-    def group(key, r):  # the committed rungs as the last round lists them (policies/safe_docking_seed* were re-exported in round 9)
+    def group(key, r):  # the committed rungs as the last round names them (policies/safe_docking_seed* were re-exported in round 9)
         if r["variant"] in ("safe_docking_curve", "safe_docking") and last in rounds[key]:
             return next(g for g in groups if f"experiment={r['variant']} " in g)
         if min(rounds[key]) >= 30:

@@ -105,3 +105,29 @@ def test_make_figures_regenerates_every_figure_from_the_committed_results(tmp_pa
     assert p.returncode == 0, p.stderr[-3000:]
     assert sorted(f.name for f in tmp_path.glob("*.png")) == sorted(FIGURES)
     assert all((tmp_path / f).stat().st_size > 10_000 for f in FIGURES)
+
+
+def test_the_tradeoff_figure_counts_a_run_once_whatever_it_is_named_and_by_its_latest_name(tmp_path):
+    """experiments/figures.py: validation_runs knows a run by its numbers. A probe's seed copied into a rung and
+    then exported as a committed policy is one run under its last round's name; a retrained run of the same name
+    with other numbers is another."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("figures_script", Path(__file__).resolve().parent.parent / "experiments" / "figures.py")
+    figures = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(figures)
+    cols = ["variant", "seed", "recovery_over_bound", "policy_std", *(f"val_{s}_docked_in_envelope" for s in
+                                                                      ("initial_position", "initial_velocity", "compound", "compound_tied"))]
+    same = ["0", "1.0925", "0.27", "1.0", "1.0", "0.845", "1.0"]
+    rows = {3: [["probe_x", *same], ["rung_y", "0", "1.10", "0.30", "1.0", "1.0", "0.80", "1.0"]],
+            10: [["rung_x", *same[:2], "0.2700000001", *same[3:]], ["rung_y", "0", "1.10", "0.31", "1.0", "1.0", "0.79", "1.0"]],
+            27: [["safe_docking_curve", *same]]}
+    for k, rs in rows.items():  # round 10 before round 27 and round 3 by number, not by name
+        (tmp_path / f"round{k}").mkdir()
+        with open(tmp_path / f"round{k}" / "validation.csv", "w", newline="") as f:
+            csv.writer(f).writerows([cols, *rs])
+    runs, rounds = figures.validation_runs(tmp_path)
+    assert len(runs) == 3  # probe_x = rung_x = safe_docking_curve; rung_y retrained (its numbers differ)
+    [(key, row)] = [(k, r) for k, r in runs.items() if r["recovery_over_bound"] == "1.0925"]
+    assert row["variant"] == "safe_docking_curve" and rounds[key] == {3, 10, 27}
+    assert sorted(r["policy_std"] for r in runs.values() if r["variant"] == "rung_y") == ["0.30", "0.31"]
